@@ -1,1 +1,9 @@
-//! placeholder
+//! armgen-gen: arm description → validated model → symbolic expressions → dynamics → Rust code.
+//!
+//! Stages, one module each: [`describe`] (TOML / DH / URDF with source spans) → [`model`]
+//! (validated kinematic tree, affine inertial parameters) → [`sym`] (hash-consed expression DAG)
+//! → [`dynamics`] (RNEA, Christoffel, regressors, base parameters) → [`emit`] (Rust source).
+//! Generation is pure: functions return file contents; only [`write`] touches the file system.
+
+pub mod diag;
+pub mod model;
