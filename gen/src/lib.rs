@@ -8,3 +8,4 @@
 pub mod diag;
 pub mod model;
 pub mod sym;
+pub mod dynamics;

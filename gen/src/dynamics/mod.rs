@@ -1,0 +1,237 @@
+//! Dynamics of an arm as symbolic expressions: everything DESIGN §4 lists.
+//!
+//! * τ = M(q) q̈ + C(q, q̇) q̇ + G(q) + F(q̇) from a symbolic RNEA ([`rnea`]) plus friction;
+//! * M(q) = ∂τ/∂q̈ (exact, τ is linear in q̈), G(q) = RNEA(q, 0, 0);
+//! * C(q, q̇) from the Christoffel symbols of M, so Ṁ − 2C is skew-symmetric;
+//! * Y = ∂τ/∂θ (τ is affine in θ), so τ = Y θ + τ₀ exactly, with τ₀ the known part;
+//! * the Slotine-Li regressor of M a + C v + G + F;
+//! * the base parameters ([`base`]), the Campion-Bastin parts M = M₀ + Σ θᵢ Mᵢ, f = f₀ + Σ θᵢ fᵢ;
+//! * kinetic and potential energy, Ṁ.
+//!
+//! All matrices are row-major `Vec<Ex>` in one shared [`Graph`], so the emitter can share work
+//! between functions.
+
+pub mod base;
+pub mod rnea;
+
+use crate::model::Arm;
+use crate::sym::{Ex, Graph, Var};
+use rnea::Alg;
+
+pub use base::BaseParams;
+
+/// Symbolic dynamics of one arm. `n` = DOF, `p` = number of uncertain parameters θ.
+#[derive(Clone, Debug)]
+pub struct Dynamics {
+    /// The expression graph every field points into.
+    pub graph: Graph,
+    /// Degrees of freedom.
+    pub n: usize,
+    /// Number of uncertain parameters.
+    pub p: usize,
+    /// M(q, θ), n×n row-major, kg·m² (or kg for prismatic rows/columns).
+    pub mass_matrix: Vec<Ex>,
+    /// C(q, q̇, θ), n×n row-major, Christoffel form.
+    pub coriolis: Vec<Ex>,
+    /// G(q, θ), n.
+    pub gravity: Vec<Ex>,
+    /// F(q̇, θ) = F_v q̇ + F_c sign(q̇), n.
+    pub friction: Vec<Ex>,
+    /// τ(q, q̇, q̈, θ), n (from the RNEA, plus friction).
+    pub inverse_dynamics: Vec<Ex>,
+    /// Y(q, q̇, q̈), n×p row-major: τ = Y θ + τ₀.
+    pub regressor: Vec<Ex>,
+    /// τ₀(q, q̇, q̈): the part of τ that does not depend on θ, n.
+    pub known_torque: Vec<Ex>,
+    /// Y_sl(q, q̇, v, a), n×p: M a + C v + G + F = Y_sl θ + known_sl.
+    pub regressor_sl: Vec<Ex>,
+    /// The θ-free part of M a + C v + G + F, n.
+    pub known_sl: Vec<Ex>,
+    /// Ṁ(q, q̇, θ), n×n.
+    pub mass_matrix_dot: Vec<Ex>,
+    /// M₀(q) (θ = 0), n×n.
+    pub mass_matrix_0: Vec<Ex>,
+    /// Mᵢ(q) = ∂M/∂θᵢ, p matrices n×n.
+    pub mass_matrix_i: Vec<Vec<Ex>>,
+    /// f = C q̇ + G + F at θ = 0, n.
+    pub bias_0: Vec<Ex>,
+    /// fᵢ = ∂f/∂θᵢ, p vectors of n.
+    pub bias_i: Vec<Vec<Ex>>,
+    /// T = ½ q̇ᵀ M q̇, J.
+    pub kinetic_energy: Ex,
+    /// V = −Σ gᵀ (mᵢ pᵢ + Rᵢ hᵢ), J (zero at the base origin).
+    pub potential_energy: Ex,
+    /// Base (identifiable) parameters.
+    pub base: BaseParams,
+}
+
+/// Row-major index.
+fn at(n: usize, i: usize, j: usize) -> usize {
+    i * n + j
+}
+
+/// Derives the full symbolic dynamics of an arm.
+pub fn derive(arm: &Arm) -> Dynamics {
+    let n = arm.dof();
+    let p = arm.params.len();
+    let mut graph = Graph::new();
+    let vars = |g: &mut Graph, f: fn(u16) -> Var| -> Vec<Ex> { (0..n).map(|i| g.var(f(i as u16))).collect() };
+    let qd = vars(&mut graph, Var::Qd);
+    let qdd = vars(&mut graph, Var::Qdd);
+    let v = vars(&mut graph, Var::V);
+    let a = vars(&mut graph, Var::A);
+
+    let frames = rnea::JointFrames::new(arm);
+    let mut alg = Alg { g: &mut graph };
+    let links = rnea::links(&mut alg, arm, &frames);
+    let inertia = rnea::inertias(&mut alg, &frames);
+    let zeros = vec![alg.g.zero(); n];
+    let rigid = rnea::rnea(&mut alg, arm, &links, &inertia, &qd, &qdd, arm.gravity);
+    let gravity = rnea::rnea(&mut alg, arm, &links, &inertia, &zeros, &zeros, arm.gravity);
+    let friction: Vec<Ex> = arm
+        .bodies
+        .iter()
+        .enumerate()
+        .map(|(i, b)| {
+            let fv = alg.affine(&b.viscous);
+            let fc = alg.affine(&b.coulomb);
+            let vis = alg.g.mul(fv, qd[i]);
+            let sg = alg.g.sign(qd[i]);
+            let cou = alg.g.mul(fc, sg);
+            alg.g.add(vis, cou)
+        })
+        .collect();
+    let inverse_dynamics: Vec<Ex> = (0..n).map(|i| alg.g.add(rigid[i], friction[i])).collect();
+
+    // M = ∂τ/∂q̈: exact, τ is linear in q̈.
+    let mut mass_matrix = vec![alg.g.zero(); n * n];
+    for j in 0..n {
+        let col = alg.g.diff_all(&rigid, Var::Qdd(j as u16));
+        for i in 0..n {
+            mass_matrix[at(n, i, j)] = col[i];
+        }
+    }
+    // Symmetrise structurally: both triangles are the same function, keep one expression.
+    for i in 0..n {
+        for j in 0..i {
+            mass_matrix[at(n, i, j)] = mass_matrix[at(n, j, i)];
+        }
+    }
+
+    // ∂M/∂q_k for the Christoffel symbols and Ṁ.
+    let dm: Vec<Vec<Ex>> = (0..n).map(|k| alg.g.diff_all(&mass_matrix, Var::Q(k as u16))).collect();
+    let mut coriolis = vec![alg.g.zero(); n * n];
+    let mut mass_matrix_dot = vec![alg.g.zero(); n * n];
+    let half = alg.c(0.5);
+    for i in 0..n {
+        for j in 0..n {
+            // c_ij = Σ_k ½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i) q̇_k
+            let mut terms = Vec::with_capacity(n);
+            let mut dot_terms = Vec::with_capacity(n);
+            for (k, &qdk) in qd.iter().enumerate() {
+                let s = alg.g.add(dm[k][at(n, i, j)], dm[j][at(n, i, k)]);
+                let s = alg.g.sub(s, dm[i][at(n, j, k)]);
+                let s = alg.g.mul(half, s);
+                terms.push(alg.g.mul(s, qdk));
+                dot_terms.push(alg.g.mul(dm[k][at(n, i, j)], qdk));
+            }
+            coriolis[at(n, i, j)] = alg.g.sum(terms);
+            mass_matrix_dot[at(n, i, j)] = alg.g.sum(dot_terms);
+        }
+    }
+
+    // Slotine-Li: M a + C v + G + F.
+    let sl: Vec<Ex> = (0..n)
+        .map(|i| {
+            let ma: Vec<Ex> = (0..n).map(|j| alg.g.mul(mass_matrix[at(n, i, j)], a[j])).collect();
+            let cv: Vec<Ex> = (0..n).map(|j| alg.g.mul(coriolis[at(n, i, j)], v[j])).collect();
+            let s = alg.g.sum(ma.into_iter().chain(cv));
+            let s = alg.g.add(s, gravity[i]);
+            alg.g.add(s, friction[i])
+        })
+        .collect();
+
+    // f = C q̇ + G + F (Campion-Bastin's f).
+    let bias: Vec<Ex> = (0..n)
+        .map(|i| {
+            let cq: Vec<Ex> = (0..n).map(|j| alg.g.mul(coriolis[at(n, i, j)], qd[j])).collect();
+            let s = alg.g.sum(cq);
+            let s = alg.g.add(s, gravity[i]);
+            alg.g.add(s, friction[i])
+        })
+        .collect();
+
+    // Linear-in-θ splits: ∂/∂θⱼ, and the θ = 0 remainder.
+    let theta_zero: std::collections::HashMap<Var, Ex> =
+        (0..p).map(|j| (Var::Theta(j as u16), alg.g.zero())).collect();
+    let split = |g: &mut Graph, es: &[Ex]| -> (Vec<Vec<Ex>>, Vec<Ex>) {
+        let parts = (0..p).map(|j| g.diff_all(es, Var::Theta(j as u16))).collect();
+        let rest = g.substitute(es, &theta_zero);
+        (parts, rest)
+    };
+    let (y_cols, known_torque) = split(alg.g, &inverse_dynamics);
+    let (ysl_cols, known_sl) = split(alg.g, &sl);
+    let (mass_matrix_i, mass_matrix_0) = split(alg.g, &mass_matrix);
+    let (bias_i, bias_0) = split(alg.g, &bias);
+    let row_major = |cols: &[Vec<Ex>]| -> Vec<Ex> {
+        let mut out = Vec::with_capacity(n * p);
+        for i in 0..n {
+            for col in cols {
+                out.push(col[i]);
+            }
+        }
+        out
+    };
+    let regressor = row_major(&y_cols);
+    let regressor_sl = row_major(&ysl_cols);
+
+    // Energies.
+    let mq: Vec<Ex> = (0..n)
+        .map(|i| {
+            let t: Vec<Ex> = (0..n).map(|j| alg.g.mul(mass_matrix[at(n, i, j)], qd[j])).collect();
+            alg.g.sum(t)
+        })
+        .collect();
+    let qmq: Vec<Ex> = (0..n).map(|i| alg.g.mul(qd[i], mq[i])).collect();
+    let qmq = alg.g.sum(qmq);
+    let kinetic_energy = alg.g.mul(half, qmq);
+    let fk = rnea::forward_kinematics(&mut alg, arm, &links);
+    let g_vec = alg.cv(arm.gravity);
+    let mut pe_terms = Vec::with_capacity(n);
+    for (i, (rot, origin)) in fk.iter().enumerate() {
+        let it = &inertia[i];
+        let mp = alg.scale(it.m, *origin);
+        let rh = alg.mv(rot, it.h);
+        let moment = alg.add(mp, rh);
+        let gm = alg.dot(g_vec, moment);
+        pe_terms.push(alg.g.neg(gm));
+    }
+    let potential_energy = alg.g.sum(pe_terms);
+
+    let base = base::identify(&graph, arm, &regressor);
+    Dynamics {
+        graph,
+        n,
+        p,
+        mass_matrix,
+        coriolis,
+        gravity,
+        friction,
+        inverse_dynamics,
+        regressor,
+        known_torque,
+        regressor_sl,
+        known_sl,
+        mass_matrix_dot,
+        mass_matrix_0,
+        mass_matrix_i,
+        bias_0,
+        bias_i,
+        kinetic_energy,
+        potential_energy,
+        base,
+    }
+}
+
+#[cfg(test)]
+mod tests;

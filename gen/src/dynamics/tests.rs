@@ -1,0 +1,138 @@
+//! Unit tests of the derivation on hand-built arms against closed forms; the workspace tests
+//! compare every bundled arm against an independent numeric RNEA.
+
+use super::*;
+use crate::model::{Affine, Body, JointKind, Param, ParamKind, Pose, Region};
+use crate::sym::eval::Env;
+use rand::{Rng, SeedableRng};
+
+/// The book's two-link planar arm (Lewis et al. Example 3.2.2): point masses at the link tips,
+/// standard DH with a = 1 m, masses θ = [m1, m2].
+pub(crate) fn two_link() -> Arm {
+    let body = |i: usize| Body {
+        name: format!("link{}", i + 1),
+        joint_name: format!("joint{}", i + 1),
+        parent: i.checked_sub(1),
+        kind: JointKind::Revolute,
+        pre: Pose::IDENTITY,
+        axis: [0.0, 0.0, 1.0],
+        post: Pose::translation(1.0, 0.0, 0.0),
+        offset: 0.0,
+        inertia: std::array::from_fn(|k| if k == 0 { Affine::param(i, 1.0) } else { Affine::known(0.0) }),
+        viscous: Affine::known(0.0),
+        coulomb: Affine::known(0.0),
+        limits: None,
+        speed_limit: None,
+        effort_limit: None,
+    };
+    let param = |i: usize, nominal: f64| Param {
+        name: format!("link{}_m", i + 1),
+        kind: ParamKind::Mass { body: i },
+        nominal,
+        min: nominal * 0.5,
+        max: nominal * 1.5,
+    };
+    Arm {
+        name: "two_link".into(),
+        source: "test".into(),
+        description: String::new(),
+        gravity: [0.0, -9.8, 0.0],
+        bodies: vec![body(0), body(1)],
+        params: vec![param(0, 0.8), param(1, 2.3)],
+        motors: None,
+        elasticity: None,
+        region: Region { q: vec![[-3.2, 3.2]; 2], qd: vec![5.0; 2], ..Region::default() },
+    }
+}
+
+fn close(a: f64, b: f64, rel: f64) -> bool {
+    (a - b).abs() <= rel * (1.0 + a.abs().max(b.abs()))
+}
+
+#[test]
+fn two_link_matches_closed_form() {
+    let arm = two_link();
+    let d = derive(&arm);
+    let (a1, a2, g) = (1.0, 1.0, 9.8);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+    for _ in 0..1000 {
+        let mut env = Env::zeros(2, 2);
+        for i in 0..2 {
+            env.q[i] = rng.random_range(-3.2..3.2);
+            env.qd[i] = rng.random_range(-4.0..4.0);
+            env.qdd[i] = rng.random_range(-9.0..9.0);
+        }
+        env.theta = vec![rng.random_range(0.4..1.2), rng.random_range(1.5..3.5)];
+        let (m1, m2) = (env.theta[0], env.theta[1]);
+        let (q1, q2) = (env.q[0], env.q[1]);
+        let (qd1, qd2) = (env.qd[0], env.qd[1]);
+        let (c1, c2, s2, c12) = (q1.cos(), q2.cos(), q2.sin(), (q1 + q2).cos());
+        let m = [
+            (m1 + m2) * a1 * a1 + m2 * a2 * a2 + 2.0 * m2 * a1 * a2 * c2,
+            m2 * a2 * a2 + m2 * a1 * a2 * c2,
+            m2 * a2 * a2 + m2 * a1 * a2 * c2,
+            m2 * a2 * a2,
+        ];
+        let k = m2 * a1 * a2 * s2;
+        let c = [-k * qd2, -k * (qd1 + qd2), k * qd1, 0.0];
+        let gv = [(m1 + m2) * g * a1 * c1 + m2 * g * a2 * c12, m2 * g * a2 * c12];
+        let got_m = d.graph.eval_all(&d.mass_matrix, &env);
+        let got_c = d.graph.eval_all(&d.coriolis, &env);
+        let got_g = d.graph.eval_all(&d.gravity, &env);
+        let got_tau = d.graph.eval_all(&d.inverse_dynamics, &env);
+        for i in 0..4 {
+            assert!(close(got_m[i], m[i], 1e-12), "M[{i}] {} vs {}", got_m[i], m[i]);
+            assert!(close(got_c[i], c[i], 1e-12), "C[{i}] {} vs {}", got_c[i], c[i]);
+        }
+        for i in 0..2 {
+            assert!(close(got_g[i], gv[i], 1e-12));
+            let tau = (0..2).map(|j| (m[i * 2 + j]) * env.qdd[j] + c[i * 2 + j] * env.qd[j]).sum::<f64>() + gv[i];
+            assert!(close(got_tau[i], tau, 1e-12), "tau[{i}] {} vs {tau}", got_tau[i]);
+        }
+        // τ = Y θ exactly (no known part: both masses are parameters).
+        let y = d.graph.eval_all(&d.regressor, &env);
+        let tau0 = d.graph.eval_all(&d.known_torque, &env);
+        for i in 0..2 {
+            let yt = y[i * 2] * m1 + y[i * 2 + 1] * m2 + tau0[i];
+            assert!(close(yt, got_tau[i], 1e-12));
+            assert!(tau0[i].abs() < 1e-12);
+        }
+        // The book's plain regressor W (reference §1.1 (a)): W11, W12, W21 = 0, W22.
+        let (qdd1, qdd2) = (env.qdd[0], env.qdd[1]);
+        let w11 = a1 * a1 * qdd1 + g * a1 * c1;
+        let w12 = (a1 * a1 + 2.0 * a1 * a2 * c2 + a2 * a2) * qdd1 + (a2 * a2 + a1 * a2 * c2) * qdd2
+            - a1 * a2 * s2 * (2.0 * qd1 * qd2 + qd2 * qd2)
+            + g * a1 * c1
+            + g * a2 * c12;
+        let w22 = (a2 * a2 + a1 * a2 * c2) * qdd1 + a2 * a2 * qdd2 + a1 * a2 * s2 * qd1 * qd1 + g * a2 * c12;
+        for (got, want) in y.iter().zip([w11, w12, 0.0, w22]) {
+            assert!(close(*got, want, 1e-12), "{got} vs {want}");
+        }
+    }
+    assert_eq!(d.base.rank(), 2);
+}
+
+#[test]
+fn energy_gradient_is_gravity_and_mdot_minus_2c_is_skew() {
+    let arm = two_link();
+    let mut d = derive(&arm);
+    let dv: Vec<Ex> = (0..2).map(|i| d.graph.diff(d.potential_energy, Var::Q(i as u16))).collect();
+    let mut env = Env::zeros(2, 2);
+    env.q = vec![0.4, -1.3];
+    env.qd = vec![0.7, 2.1];
+    env.theta = vec![0.8, 2.3];
+    let gv = d.graph.eval_all(&d.gravity, &env);
+    let grad = d.graph.eval_all(&dv, &env);
+    for i in 0..2 {
+        assert!(close(gv[i], grad[i], 1e-12), "{} vs {}", gv[i], grad[i]);
+    }
+    let md = d.graph.eval_all(&d.mass_matrix_dot, &env);
+    let c = d.graph.eval_all(&d.coriolis, &env);
+    for i in 0..2 {
+        for j in 0..2 {
+            let nij = md[i * 2 + j] - 2.0 * c[i * 2 + j];
+            let nji = md[j * 2 + i] - 2.0 * c[j * 2 + i];
+            assert!((nij + nji).abs() < 1e-12);
+        }
+    }
+}
