@@ -1,1 +1,87 @@
-//! placeholder
+//! The armgen runtime: what generated arm and controller code links against.
+//!
+//! * [`Dynamics`]: the interface every generated arm model implements (M, C, G, F, τ, Y).
+//! * [`Controller`]: a control law stepping from time, measured state and desired sample to
+//!   torques, updating its internal state without allocation.
+//! * [`State`], [`Desired`]: joint-space state and desired-trajectory samples.
+//! * [`integrate`]: fixed-step integrators for closed-loop simulation.
+//! * [`math`]: the few scalar functions generated code needs in `no_std`.
+//!
+//! `no_std`, no heap, sizes in the types (`N` joints, `P` uncertain parameters).
+
+#![no_std]
+#![forbid(unsafe_code)]
+
+pub mod integrate;
+pub mod math;
+
+pub use nalgebra;
+use nalgebra::{SMatrix, SVector};
+
+/// A joint-space vector of `N` entries.
+pub type Vector<const N: usize> = SVector<f64, N>;
+/// An `R`×`C` matrix.
+pub type Matrix<const R: usize, const C: usize> = SMatrix<f64, R, C>;
+
+/// Measured joint state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct State<const N: usize> {
+    /// Joint positions q (rad or m).
+    pub q: Vector<N>,
+    /// Joint velocities q̇.
+    pub qd: Vector<N>,
+}
+
+/// One sample of the desired trajectory and its derivatives.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Desired<const N: usize> {
+    /// q_d.
+    pub q: Vector<N>,
+    /// q̇_d.
+    pub qd: Vector<N>,
+    /// q̈_d.
+    pub qdd: Vector<N>,
+    /// q⃛_d (needed by flexible-joint backstepping; zero otherwise).
+    pub qddd: Vector<N>,
+    /// q_d⁽⁴⁾ (needed by flexible-joint backstepping; zero otherwise).
+    pub qdddd: Vector<N>,
+}
+
+/// Rigid-arm dynamics M(q) q̈ + C(q, q̇) q̇ + G(q) + F(q̇) = τ, linear in the uncertain
+/// parameters θ (P of them): τ = Y(q, q̇, q̈) θ + τ₀.
+pub trait Dynamics<const N: usize, const P: usize> {
+    /// The parameter vector this model instance uses.
+    fn theta(&self) -> Vector<P>;
+    /// Mass matrix M(q), symmetric positive definite.
+    fn mass_matrix(&self, q: &Vector<N>) -> Matrix<N, N>;
+    /// Coriolis/centrifugal matrix in Christoffel form (Ṁ − 2C skew-symmetric).
+    fn coriolis_matrix(&self, q: &Vector<N>, qd: &Vector<N>) -> Matrix<N, N>;
+    /// Gravity torque G(q).
+    fn gravity(&self, q: &Vector<N>) -> Vector<N>;
+    /// Friction torque F(q̇) = F_v q̇ + F_c sign(q̇).
+    fn friction(&self, qd: &Vector<N>) -> Vector<N>;
+    /// Inverse dynamics τ(q, q̇, q̈).
+    fn inverse_dynamics(&self, q: &Vector<N>, qd: &Vector<N>, qdd: &Vector<N>) -> Vector<N>;
+    /// Regressor Y(q, q̇, q̈), N×P.
+    fn regressor(&self, q: &Vector<N>, qd: &Vector<N>, qdd: &Vector<N>) -> Matrix<N, P>;
+    /// The θ-independent part τ₀ of τ.
+    fn known_torque(&self, q: &Vector<N>, qd: &Vector<N>, qdd: &Vector<N>) -> Vector<N>;
+    /// Slotine-Li regressor: M a + C(q, q̇) v + G + F = Y_sl θ + known part.
+    fn regressor_sl(&self, q: &Vector<N>, qd: &Vector<N>, v: &Vector<N>, a: &Vector<N>) -> Matrix<N, P>;
+    /// The θ-independent part of M a + C v + G + F.
+    fn known_sl(&self, q: &Vector<N>, qd: &Vector<N>, v: &Vector<N>, a: &Vector<N>) -> Vector<N>;
+
+    /// Forward dynamics q̈ = M⁻¹ (τ − C q̇ − G − F); `None` if M is not numerically positive
+    /// definite at q (which a valid model never is inside its region).
+    fn forward_dynamics(&self, q: &Vector<N>, qd: &Vector<N>, tau: &Vector<N>) -> Option<Vector<N>> {
+        let rhs = tau - self.coriolis_matrix(q, qd) * qd - self.gravity(q) - self.friction(qd);
+        self.mass_matrix(q).cholesky().map(|c| c.solve(&rhs))
+    }
+}
+
+/// A control law for an `N`-joint arm.
+pub trait Controller<const N: usize> {
+    /// Computes the actuator command at time `t` (s) from the measured state and the desired
+    /// sample, and advances the controller's internal state (estimates, filters, memory) by `dt`.
+    fn step(&mut self, t: f64, dt: f64, state: &State<N>, desired: &Desired<N>) -> Vector<N>;
+}
