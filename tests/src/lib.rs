@@ -1,1 +1,10 @@
-//! Workspace-level integration tests live in `tests/`.
+//! Workspace-level integration tests live in `tests/`; this library holds what they share: an
+//! independent numeric dynamics oracle ([`oracle`], on [`spatial`] algebra) and hand-built arms
+//! ([`fixtures`]).
+
+pub mod fixtures;
+pub mod oracle;
+pub mod spatial;
+
+#[cfg(test)]
+mod oracle_tests;
