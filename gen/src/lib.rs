@@ -5,6 +5,7 @@
 //! → [`dynamics`] (RNEA, Christoffel, regressors, base parameters) → [`emit`] (Rust source).
 //! Generation is pure: functions return file contents; only [`write`] touches the file system.
 
+pub mod describe;
 pub mod diag;
 pub mod model;
 pub mod sym;

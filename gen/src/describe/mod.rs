@@ -1,0 +1,115 @@
+//! Reading arm descriptions: the native TOML format and URDF, into a validated [`model::Arm`].
+//!
+//! Every error is one [`Diagnostic`] with the file, line and column of the offending key, value or
+//! element, what is wrong and what would be right. The formats are documented in
+//! `docs/description-format.md`.
+
+mod raw;
+mod toml_format;
+mod urdf;
+
+#[cfg(test)]
+mod tests;
+
+use std::path::Path;
+
+use crate::diag::Diagnostic;
+use crate::model::Arm;
+
+pub use raw::{DEFAULT_SPEED_PRISMATIC, DEFAULT_SPEED_REVOLUTE};
+pub use toml_format::parse_toml;
+pub use urdf::{parse_urdf, URDF_GRAVITY};
+
+/// At most this many moving joints (degrees of freedom).
+pub const MAX_DOF: usize = 64;
+/// At most this many links (moving and fixed, not counting a URDF root).
+pub const MAX_LINKS: usize = 256;
+/// Description files larger than this are refused before reading, bytes.
+pub const MAX_FILE_BYTES: u64 = 16 * 1024 * 1024;
+
+/// Options for URDF import.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct UrdfOptions {
+    /// Gravity in base coordinates, m/s²; overrides `<armgen gravity>` and the default
+    /// [`URDF_GRAVITY`] (0, 0, −9.81).
+    pub gravity: Option<[f64; 3]>,
+    /// Arm name; overrides `<robot name>`.
+    pub name: Option<String>,
+}
+
+/// Reads and parses a description file, dispatching on the extension (`.toml` or `.urdf`).
+/// Returns the arm and the source text (for rendering diagnostics of later stages).
+pub fn load(path: &Path) -> Result<(Arm, String), Diagnostic> {
+    load_with(path, &UrdfOptions::default())
+}
+
+/// [`load`] with URDF options (ignored for TOML files).
+pub fn load_with(path: &Path, opts: &UrdfOptions) -> Result<(Arm, String), Diagnostic> {
+    let label = path.display().to_string();
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    let kind = match ext.as_deref() {
+        Some("toml") => Kind::Toml,
+        Some("urdf") => Kind::Urdf,
+        Some("xacro") => {
+            return Err(
+                Diagnostic::file(&label, "xacro files are not read directly").help(
+                    "expand it first (`xacro arm.urdf.xacro > arm.urdf`) and load the `.urdf`",
+                ),
+            )
+        }
+        _ => {
+            return Err(Diagnostic::file(&label, "unknown description format")
+                .help("name the file `*.toml` (armgen's format) or `*.urdf`"))
+        }
+    };
+    let meta = std::fs::metadata(path).map_err(|e| io_error(&label, &e))?;
+    if meta.len() > MAX_FILE_BYTES {
+        return Err(Diagnostic::file(
+            &label,
+            format!(
+                "the file is too large ({} bytes, the limit is {MAX_FILE_BYTES})",
+                meta.len()
+            ),
+        )
+        .help(format!(
+            "arm descriptions are small; armgen handles up to {MAX_LINKS} links"
+        )));
+    }
+    let bytes = std::fs::read(path).map_err(|e| io_error(&label, &e))?;
+    let source = String::from_utf8(bytes).map_err(|e| {
+        let off = e.utf8_error().valid_up_to();
+        let valid = String::from_utf8_lossy(&e.as_bytes()[..off]).into_owned();
+        let loc = crate::diag::location_of(&valid, off);
+        Diagnostic {
+            file: label.clone(),
+            location: Some(loc),
+            span: Some((off, off + 1)),
+            message: "the file is not valid UTF-8".to_string(),
+            help: Some("save the file as UTF-8 text".to_string()),
+        }
+    })?;
+    let arm = match kind {
+        Kind::Toml => parse_toml(&label, &source)?,
+        Kind::Urdf => parse_urdf(&label, &source, opts)?,
+    };
+    Ok((arm, source))
+}
+
+enum Kind {
+    Toml,
+    Urdf,
+}
+
+fn io_error(label: &str, e: &std::io::Error) -> Diagnostic {
+    let what = match e.kind() {
+        std::io::ErrorKind::NotFound => "the file does not exist".to_string(),
+        std::io::ErrorKind::PermissionDenied => {
+            "the file cannot be read (permission denied)".to_string()
+        }
+        _ => format!("the file cannot be read: {e}"),
+    };
+    Diagnostic::file(label, what).help("check the path")
+}
