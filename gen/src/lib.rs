@@ -10,3 +10,4 @@ pub mod diag;
 pub mod model;
 pub mod sym;
 pub mod dynamics;
+pub mod emit;

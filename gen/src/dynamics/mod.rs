@@ -234,4 +234,4 @@ pub fn derive(arm: &Arm) -> Dynamics {
 }
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;

@@ -237,21 +237,21 @@ pub(crate) fn links(alg: &mut Alg, arm: &Arm, frames: &JointFrames) -> Vec<Link>
 }
 
 /// Rotation by the angle with sine `s` and cosine `c` about the unit axis `k`:
-/// R = c I + s [k]× + (1 − c) k kᵀ.
+/// R_ij = k_i k_j + (δ_ij − k_i k_j) c + [k]×_ij s, written so constant entries fold.
 fn rodrigues(alg: &mut Alg, k: [f64; 3], s: Ex, c: Ex) -> M3 {
-    let one = alg.g.one();
-    let omc = alg.g.sub(one, c);
     let skew = [[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]];
-    let mut r = [[one; 3]; 3];
+    let mut r = [[s; 3]; 3];
     for i in 0..3 {
         for j in 0..3 {
-            let diag = if i == j { c } else { alg.g.zero() };
+            let outer = k[i] * k[j];
+            let delta = if i == j { 1.0 } else { 0.0 };
+            let k0 = alg.c(outer);
+            let kc = alg.c(delta - outer);
             let ks = alg.c(skew[i][j]);
-            let sk = alg.g.mul(ks, s);
-            let kk = alg.c(k[i] * k[j]);
-            let outer = alg.g.mul(kk, omc);
-            let t = alg.g.add(diag, sk);
-            r[i][j] = alg.g.add(t, outer);
+            let tc = alg.g.mul(kc, c);
+            let ts = alg.g.mul(ks, s);
+            let t = alg.g.add(k0, tc);
+            r[i][j] = alg.g.add(t, ts);
         }
     }
     r
