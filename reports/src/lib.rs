@@ -1,1 +1,4 @@
 //! placeholder
+pub mod bounds;
+pub mod lmi;
+pub mod verdict;
