@@ -14,6 +14,9 @@
 //! allocate: it is the "plain numeric RNEA/CRBA in Rust, spatial algebra, not specialized"
 //! benchmark baseline. The free functions build a model per call and are for tests.
 
+// The recursions walk several per-body arrays in step; indices read better than zipped iterators.
+#![allow(clippy::needless_range_loop)]
+
 use nalgebra::{DMatrix, Vector3};
 
 use armgen_gen::model::{Arm, JointKind, Pose};
@@ -163,9 +166,7 @@ impl NumericModel {
     /// `G(q)`.
     pub fn gravity_torque(&mut self, q: &[f64], tau: &mut [f64]) {
         let n = self.dof();
-        for i in 0..n {
-            self.xup[i] = self.joint_xform(i, q[i]);
-        }
+        self.update_xup(q);
         let a0 = Motion::new(Vector3::zeros(), -self.gravity);
         for i in 0..n {
             let ap = match self.parent[i] {
