@@ -1,4 +1,3 @@
 //! placeholder
-pub mod bounds;
 pub mod lmi;
 pub mod verdict;
