@@ -219,7 +219,8 @@ pub(crate) fn check_inertia(
     let mut e: Vec<f64> = m.symmetric_eigenvalues().iter().copied().collect();
     e.sort_by(f64::total_cmp);
     let trace = e.iter().map(|v| v.abs()).sum::<f64>();
-    let fmt = |e: &[f64]| format!("{:.6e}, {:.6e}, {:.6e}", e[0], e[1], e[2]);
+    let g = |v: f64| format!("{v:.5e}").parse::<f64>().unwrap_or(v);
+    let fmt = |e: &[f64]| format!("{}, {}, {}", g(e[0]), g(e[1]), g(e[2]));
     if e[0] <= 1e-12 * trace {
         return Err(ctx
             .err(span, format!("the inertia of link `{link}` is not positive definite (principal moments {})", fmt(&e)))
@@ -743,13 +744,13 @@ pub(crate) fn build(ctx: &Ctx, raw: RawArm, source_label: &str) -> Result<Arm, D
         bodies[b].inertia = p;
     }
 
-    let motors = all_or_none(ctx, links, &body_link, motors, "motor", "`motor`")?;
+    let motors = all_or_none(ctx, links, &body_link, motors, "a `motor`", "`motor`")?;
     let elasticity = all_or_none(
         ctx,
         links,
         &body_link,
         elastic,
-        "elasticity",
+        "an `elasticity`",
         "`elasticity`",
     )?;
     let region = build_region(ctx, links, &body_link, &bodies, &raw.region)?;
@@ -889,7 +890,7 @@ fn all_or_none<T: Clone>(
                     wol.name, wl.name
                 ),
             )
-            .help(format!("give every moving joint a {what} block, or none")));
+            .help(format!("give every moving joint {what} block, or none")));
     }
     Ok(Some(
         items.into_iter().map(|m| m.expect("checked").0).collect(),

@@ -474,7 +474,7 @@ mass = 1
 q = [-3.0, 3.0]
 [region.trajectory]
 q = [1.0, [-0.5, 0.25]]
-qd = 3.14
+qd = 3.0
 qdd = [9.87, 9.87]
 "#;
     let arm = parse_toml("r.toml", src).unwrap();
@@ -484,7 +484,7 @@ qdd = [9.87, 9.87]
         arm.region.trajectory.q,
         Some(vec![[-1.0, 1.0], [-0.5, 0.25]])
     );
-    assert_eq!(arm.region.trajectory.qd, Some(vec![3.14, 3.14]));
+    assert_eq!(arm.region.trajectory.qd, Some(vec![3.0, 3.0]));
     assert_eq!(arm.region.trajectory.qdd, Some(vec![9.87, 9.87]));
 }
 

@@ -52,7 +52,7 @@ impl<'a, 'i> Table<'a, 'i> {
         if let Some(k) = first {
             let name = k.get_ref().as_ref();
             let list: Vec<String> = allowed.iter().map(|a| format!("`{a}`")).collect();
-            let mut help = format!("the keys allowed in {} are {}", self.what, list.join(", "));
+            let mut help = format!("allowed keys: {}", list.join(", "));
             if let Some(c) = closest(name, allowed.iter().copied()) {
                 help = format!("did you mean `{c}`? {help}");
             }
@@ -182,7 +182,7 @@ fn numbers<const N: usize>(
     }
     let mut out = [0.0; N];
     for (o, e) in out.iter_mut().zip(a.iter()) {
-        *o = num(ctx, e, &format!("each entry of `{what}`"))?;
+        *o = num(ctx, e, &format!("an entry of `{what}`"))?;
     }
     Ok(out)
 }
@@ -352,13 +352,14 @@ pub fn parse_toml(file_label: &str, source: &str) -> Result<Arm, Diagnostic> {
         Some(v) => parse_region(&ctx, v)?,
         None => RawRegion::default(),
     };
+    let span = links.first().map_or((0, 0), |l| l.span);
     let arm = RawArm {
         name,
         description,
         gravity,
         links,
         region,
-        span: (0, 0),
+        span,
     };
     raw::build(&ctx, arm, file_label)
 }
@@ -373,10 +374,17 @@ fn parse_link(
     let t = as_table(
         ctx,
         v,
-        "a `[[link]]`".to_string(),
+        "a `[[link]]` table".to_string(),
         "write each link as a `[[link]]` table",
     )?;
     let span = t.span;
+    let t = match t.get("name").map(|n| n.get_ref()) {
+        Some(DeValue::String(n)) => Table {
+            what: format!("link `{n}`"),
+            ..t
+        },
+        _ => t,
+    };
     t.keys(ctx, LINK_KEYS)?;
     let name_v = t.require(ctx, "name", "give the link a name: `name = \"upper_arm\"`")?;
     let name = string(
@@ -401,10 +409,6 @@ fn parse_link(
             .help("write `name = \"upper_arm\"`"));
     }
     let what = format!("link `{name}`");
-    let t = Table {
-        what: format!("link `{name}`"),
-        ..t
-    };
 
     let (joint_name, joint_span) = match t.get("joint") {
         Some(j) => (
@@ -855,7 +859,7 @@ trait FromEntry: Sized + Clone {
 
 impl FromEntry for f64 {
     fn read(ctx: &Ctx, v: &Val, kind: Entry, label: &str) -> Result<f64, Diagnostic> {
-        let x = num(ctx, v, &format!("each entry of {label}"))?;
+        let x = num(ctx, v, &format!("an entry of {label}"))?;
         let strict = kind == Entry::Positive;
         if (strict && x <= 0.0) || x < 0.0 {
             let need = if strict { "> 0" } else { "≥ 0" };

@@ -165,7 +165,7 @@ fn xml_error(ctx: &Ctx, e: roxmltree::Error) -> Diagnostic {
     let message = text
         .rsplit_once(" at ")
         .map_or(text.as_str(), |(m, _)| m)
-        .to_string();
+        .replace('\'', "`");
     ctx.err((offset, offset), format!("malformed XML: {message}"))
         .help("fix the XML syntax (every element closed, attribute values quoted)")
 }

@@ -1,0 +1,16 @@
+<?xml version="1.0"?>
+<!-- expect: has no `<mass>` @ 6:5 -->
+<robot name="bad">
+  <link name="base"/>
+  <link name="a">
+    <inertial>
+      <inertia ixx="0.01" iyy="0.01" izz="0.01"/>
+    </inertial>
+  </link>
+  <joint name="j1" type="revolute">
+    <parent link="base"/>
+    <child link="a"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="10" velocity="2"/>
+  </joint>
+</robot>
