@@ -616,3 +616,52 @@ fn bundled_rlfj_arm_matches_the_reference() {
     let e = &arm.elasticity.as_ref().unwrap()[0];
     assert_eq!((e.stiffness, e.rotor_inertia, e.damping), (100.0, 1.0, 0.5));
 }
+
+#[test]
+fn the_documented_example_parses() {
+    let doc = include_str!("../../../docs/description-format.md");
+    let start = doc.find("```toml\n").expect("a toml example") + 8;
+    let end = start + doc[start..].find("```").unwrap();
+    let arm = parse_toml("example.toml", &doc[start..end])
+        .unwrap_or_else(|e| panic!("{}", e.render(Some(&doc[start..end]))));
+    assert_eq!(arm.name, "demo_arm");
+    assert_eq!(arm.dof(), 3);
+    let names: Vec<&str> = arm.params.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(names, ["upper_arm_m", "shoulder_fv", "forearm_izz"]);
+    assert_eq!(arm.region.q[0], [-2.0, 2.0]);
+    assert_eq!(arm.region.qd, vec![2.5; 3]);
+    let th = arm.theta_nominal();
+    assert!((arm.bodies[2].inertia[0].eval(&th) - 0.7).abs() < 1e-12);
+}
+
+#[test]
+fn urdf_extension_elements() {
+    let ext = r#"
+  <armgen gravity="0 -9.8 0">
+    <description>two joints</description>
+    <mass link="a" min="1" max="3"/>
+    <param link="b" name="izz" min="0.001" max="0.1"/>
+    <friction joint="j1" viscous="0.5" viscous_min="0.1" viscous_max="1.0" coulomb="0.2"/>
+    <motor joint="*" inductance="0.025" resistance="5" back_emf="0.9" torque_constant="0.9"/>
+    <elasticity joint="*" stiffness="100" rotor_inertia="1" damping="0.5"/>
+    <region joint="*" qd="2.0"/>
+    <region joint="j2" q="-2.9 2.9" qd="1.5"/>
+    <trajectory joint="*" q="1.0" qd="3.0" qdd="9.0"/>
+  </armgen>
+</robot>"#;
+    let src = URDF_ARM.replace("</robot>", ext);
+    let arm = parse_urdf("x.urdf", &src, &UrdfOptions::default()).unwrap();
+    assert_eq!(arm.gravity, [0.0, -9.8, 0.0]);
+    assert_eq!(arm.description, "two joints");
+    let names: Vec<&str> = arm.params.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(names, ["a_m", "j1_fv", "b_izz"]);
+    assert_eq!(arm.bodies[0].coulomb.constant, 0.2);
+    assert_eq!(arm.motors.as_ref().map(Vec::len), Some(2));
+    assert_eq!(arm.elasticity.as_ref().map(Vec::len), Some(2));
+    assert_eq!(arm.region.qd, vec![2.0, 1.5]);
+    assert_eq!(arm.region.q[1], [-2.9, 2.9]);
+    assert_eq!(arm.region.trajectory.q, Some(vec![[-1.0, 1.0]; 2]));
+    assert_eq!(arm.region.trajectory.qdd, Some(vec![9.0; 2]));
+    // The izz parameter of `b` stays about b's origin after merging the fixed tool.
+    assert_eq!(arm.bodies[1].inertia[9].coeffs.get(&2), Some(&1.0));
+}
