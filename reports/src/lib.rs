@@ -1,3 +1,4 @@
 //! placeholder
+pub mod bounds;
 pub mod lmi;
 pub mod verdict;
