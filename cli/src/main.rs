@@ -1,1 +1,137 @@
-fn main() {}
+//! `armgen`: describe an arm, generate its code, evaluate its model.
+//!
+//! Exit codes: 0 success, 2 bad input (one diagnostic on stderr, nothing written), 1 any other
+//! failure (e.g. an I/O error while writing).
+
+mod eval;
+
+use armgen_gen::diag::Diagnostic;
+use clap::{Parser, Subcommand};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// armgen: robot-arm descriptions to allocation-free Rust dynamics, controllers and verified reports.
+#[derive(Parser)]
+#[command(version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Validate a description (`.toml` or `.urdf`): exit 0 if valid, 2 with a diagnostic if not.
+    #[command(after_help = "Example:\n  armgen check generated/src/two_link/arm.toml")]
+    Check {
+        /// The description file.
+        file: PathBuf,
+    },
+    /// Generate the arm's dynamics module into a directory (`mod.rs`, `dynamics.rs`).
+    #[command(after_help = "Example:\n  armgen generate generated/src/two_link/arm.toml -o generated/src/two_link")]
+    Generate {
+        /// The description file.
+        file: PathBuf,
+        /// Output directory (created if missing; files are replaced atomically, only if changed).
+        #[arg(short, long)]
+        out: PathBuf,
+    },
+    /// Evaluate M, C, G, F, τ and Y at one state from the symbolic model; prints one JSON object.
+    #[command(after_help = "Example:\n  armgen eval generated/src/two_link/arm.toml --q 0.1,0.2 --qd 0,1 --qdd 1,0")]
+    Eval {
+        /// The description file.
+        file: PathBuf,
+        /// Joint positions, comma-separated (rad or m).
+        #[arg(long, allow_hyphen_values = true)]
+        q: String,
+        /// Joint velocities (default zero).
+        #[arg(long, allow_hyphen_values = true)]
+        qd: Option<String>,
+        /// Joint accelerations (default zero).
+        #[arg(long, allow_hyphen_values = true)]
+        qdd: Option<String>,
+        /// Parameter vector θ (default: the nominal values).
+        #[arg(long, allow_hyphen_values = true)]
+        theta: Option<String>,
+    },
+}
+
+/// A failure: bad input (exit 2) or anything else (exit 1).
+enum Failure {
+    Input(Diagnostic, Option<String>),
+    Other(String),
+}
+
+fn load(file: &Path) -> Result<(armgen_gen::model::Arm, String), Failure> {
+    armgen_gen::describe::load(file).map_err(|d| {
+        let src = std::fs::read_to_string(file).ok();
+        Failure::Input(d, src)
+    })
+}
+
+fn run(cli: Cli) -> Result<(), Failure> {
+    match cli.command {
+        None => demo(),
+        Some(Command::Check { file }) => {
+            let (arm, _) = load(&file)?;
+            println!(
+                "{}: ok: arm `{}`, {} DOF, {} uncertain parameters",
+                file.display(),
+                arm.name,
+                arm.dof(),
+                arm.params.len()
+            );
+            Ok(())
+        }
+        Some(Command::Generate { file, out }) => {
+            let (arm, _) = load(&file)?;
+            let started = std::time::Instant::now();
+            let cmd = armgen_gen::generate::command(&file.display().to_string(), &out.display().to_string());
+            let g = armgen_gen::generate::generate(&arm, &cmd);
+            let written = armgen_gen::write::write_all(&out, &g.files)
+                .map_err(|e| Failure::Other(format!("cannot write to `{}`: {e}", out.display())))?;
+            eprintln!(
+                "generated `{}` ({} DOF) in {:.2} s: {} file(s) written, {} unchanged",
+                arm.name,
+                arm.dof(),
+                started.elapsed().as_secs_f64(),
+                written.len(),
+                g.files.len() - written.len()
+            );
+            Ok(())
+        }
+        Some(Command::Eval { file, q, qd, qdd, theta }) => {
+            let (arm, _) = load(&file)?;
+            let json = eval::eval(&arm, &q, qd.as_deref(), qdd.as_deref(), theta.as_deref())
+                .map_err(|msg| Failure::Input(Diagnostic::file("<command line>", msg), None))?;
+            println!("{json}");
+            Ok(())
+        }
+    }
+}
+
+/// The default run: the book's two-link arm.
+fn demo() -> Result<(), Failure> {
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("../generated/src/two_link/arm.toml");
+    let (arm, _) = load(&file)?;
+    let g = armgen_gen::generate::generate(&arm, "armgen demo");
+    println!("armgen demo: `{}` ({} DOF, {} uncertain parameters)", arm.name, arm.dof(), arm.params.len());
+    println!("{:<22} {:>6} {:>6} {:>5}", "generated function", "add", "mul", "trig");
+    for (name, c) in armgen_gen::emit::op_counts(&g.dynamics) {
+        println!("{name:<22} {:>6} {:>6} {:>5}", c.add, c.mul, c.trig);
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Input(d, src)) => {
+            eprint!("{}", d.render(src.as_deref()));
+            ExitCode::from(2)
+        }
+        Err(Failure::Other(msg)) => {
+            eprintln!("error: {msg}");
+            ExitCode::from(1)
+        }
+    }
+}

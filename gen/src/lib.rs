@@ -11,3 +11,5 @@ pub mod model;
 pub mod sym;
 pub mod dynamics;
 pub mod emit;
+pub mod generate;
+pub mod write;

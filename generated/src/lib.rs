@@ -1,1 +1,16 @@
-//! placeholder
+//! The bundled arms: each folder holds a description (`arm.toml` or `arm.urdf`) next to the code
+//! generated from it (`mod.rs`, `dynamics.rs`). Regenerate one with
+//! `cargo run -p armgen-cli -- generate generated/src/<arm>/arm.toml -o generated/src/<arm>`;
+//! the workspace test `freshness` fails when a checked-in file is stale.
+
+#![no_std]
+#![forbid(unsafe_code)]
+
+/// The book's two-link planar arm (Lewis, Dawson, Abdallah, Example 3.2.2), masses uncertain.
+pub mod two_link;
+
+/// One-link rigid arm driven by a brushed DC motor (RLED).
+pub mod rled_one_link;
+
+/// One-link arm with an elastic joint (RLFJ).
+pub mod rlfj_one_link;

@@ -87,10 +87,10 @@ pub fn identify(graph: &Graph, arm: &Arm, regressor: &[Ex]) -> BaseParams {
             columns.push(j);
         }
     }
-    let kept = DMatrix::from_columns(&columns.iter().map(|&j| w.column(j).into_owned()).collect::<Vec<_>>());
     let mut regroup: Vec<Vec<(usize, f64)>> = columns.iter().map(|&j| vec![(j, 1.0)]).collect();
     let mut residual: f64 = 0.0;
     if !columns.is_empty() {
+        let kept = DMatrix::from_columns(&columns.iter().map(|&j| w.column(j).into_owned()).collect::<Vec<_>>());
         let svd = kept.clone().svd(true, true);
         for d in (0..p).filter(|j| !columns.contains(j)) {
             let target = w.column(d).into_owned();

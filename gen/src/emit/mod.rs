@@ -540,7 +540,7 @@ pub fn arm_module(arm: &Arm, d: &Dynamics, command: &str) -> String {
          //! Dynamics of the arm `{name}` ({n} DOF, {p} uncertain parameters, {r} base parameters), from `{source}`.\n\
          {desc}\
          #![forbid(unsafe_code)]\n\
-         #![allow(unused_parens, clippy::excessive_precision, clippy::too_many_lines)]\n\n{pretty}",
+         #![allow(unused_parens, clippy::approx_constant, clippy::excessive_precision, clippy::let_and_return, clippy::too_many_lines)]\n\n{pretty}",
         name = arm.name,
         source = arm.source,
     )
