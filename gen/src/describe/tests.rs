@@ -665,3 +665,21 @@ fn urdf_extension_elements() {
     // The izz parameter of `b` stays about b's origin after merging the fixed tool.
     assert_eq!(arm.bodies[1].inertia[9].coeffs.get(&2), Some(&1.0));
 }
+
+#[test]
+fn degenerate_inputs_do_not_panic() {
+    for src in [
+        "",
+        "\n",
+        "name = 1",
+        "[[link]]",
+        "link = 3",
+        "name=\"x\"\ngravity=[0,0,0]\nkinematics=\"dh\"\nlink=[]",
+    ] {
+        assert!(parse_toml("x.toml", src).is_err(), "{src:?}");
+    }
+    for src in ["", "<robot/>", "<robot><link/></robot>", "<notrobot/>", "<!DOCTYPE r [<!ENTITY a \"b\">]><robot/>", "<robot><link name=\"a\"/><link name=\"b\"/><joint name=\"j\" type=\"fixed\"><parent link=\"b\"/><child link=\"a\"/></joint><joint name=\"k\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>"] {
+        let e = parse_urdf("x.urdf", src, &UrdfOptions::default()).unwrap_err();
+        assert!(e.help.is_some(), "{e}");
+    }
+}

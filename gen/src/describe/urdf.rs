@@ -155,7 +155,7 @@ fn xml_error(ctx: &Ctx, e: roxmltree::Error) -> Diagnostic {
         if i + 1 == pos.row as usize {
             offset += line
                 .char_indices()
-                .nth(pos.col as usize - 1)
+                .nth((pos.col as usize).saturating_sub(1))
                 .map_or(line.len(), |(b, _)| b);
             break;
         }
