@@ -9,10 +9,17 @@ use serde_json::{json, Value};
 fn parse_list(name: &str, text: &str, len: usize) -> Result<Vec<f64>, String> {
     let values: Vec<f64> = text
         .split(',')
-        .map(|s| s.trim().parse::<f64>().map_err(|_| format!("`--{name}`: `{}` is not a number", s.trim())))
+        .map(|s| {
+            s.trim()
+                .parse::<f64>()
+                .map_err(|_| format!("`--{name}`: `{}` is not a number", s.trim()))
+        })
         .collect::<Result<_, _>>()?;
     if values.len() != len {
-        return Err(format!("`--{name}` has {} values, the arm needs {len}", values.len()));
+        return Err(format!(
+            "`--{name}` has {} values, the arm needs {len}",
+            values.len()
+        ));
     }
     if let Some(bad) = values.iter().find(|v| !v.is_finite()) {
         return Err(format!("`--{name}`: `{bad}` is not finite"));
@@ -28,7 +35,13 @@ fn rows(values: &[f64], cols: usize) -> Value {
 }
 
 /// Evaluates M, C, G, F, τ, Y at the given state; returns the JSON text.
-pub fn eval(arm: &Arm, q: &str, qd: Option<&str>, qdd: Option<&str>, theta: Option<&str>) -> Result<String, String> {
+pub fn eval(
+    arm: &Arm,
+    q: &str,
+    qd: Option<&str>,
+    qdd: Option<&str>,
+    theta: Option<&str>,
+) -> Result<String, String> {
     let (n, p) = (arm.dof(), arm.params.len());
     let mut env = Env::zeros(n, p);
     env.q = parse_list("q", q, n)?;

@@ -27,7 +27,9 @@ enum Command {
         file: PathBuf,
     },
     /// Generate the arm's dynamics module into a directory (`mod.rs`, `dynamics.rs`).
-    #[command(after_help = "Example:\n  armgen generate generated/src/two_link/arm.toml -o generated/src/two_link")]
+    #[command(
+        after_help = "Example:\n  armgen generate generated/src/two_link/arm.toml -o generated/src/two_link"
+    )]
     Generate {
         /// The description file.
         file: PathBuf,
@@ -36,7 +38,9 @@ enum Command {
         out: PathBuf,
     },
     /// Evaluate M, C, G, F, τ and Y at one state from the symbolic model; prints one JSON object.
-    #[command(after_help = "Example:\n  armgen eval generated/src/two_link/arm.toml --q 0.1,0.2 --qd 0,1 --qdd 1,0")]
+    #[command(
+        after_help = "Example:\n  armgen eval generated/src/two_link/arm.toml --q 0.1,0.2 --qd 0,1 --qdd 1,0"
+    )]
     Eval {
         /// The description file.
         file: PathBuf,
@@ -85,7 +89,10 @@ fn run(cli: Cli) -> Result<(), Failure> {
         Some(Command::Generate { file, out }) => {
             let (arm, _) = load(&file)?;
             let started = std::time::Instant::now();
-            let cmd = armgen_gen::generate::command(&file.display().to_string(), &out.display().to_string());
+            let cmd = armgen_gen::generate::command(
+                &file.display().to_string(),
+                &out.display().to_string(),
+            );
             let g = armgen_gen::generate::generate(&arm, &cmd);
             let written = armgen_gen::write::write_all(&out, &g.files)
                 .map_err(|e| Failure::Other(format!("cannot write to `{}`: {e}", out.display())))?;
@@ -99,7 +106,13 @@ fn run(cli: Cli) -> Result<(), Failure> {
             );
             Ok(())
         }
-        Some(Command::Eval { file, q, qd, qdd, theta }) => {
+        Some(Command::Eval {
+            file,
+            q,
+            qd,
+            qdd,
+            theta,
+        }) => {
             let (arm, _) = load(&file)?;
             let json = eval::eval(&arm, &q, qd.as_deref(), qdd.as_deref(), theta.as_deref())
                 .map_err(|msg| Failure::Input(Diagnostic::file("<command line>", msg), None))?;
@@ -114,8 +127,16 @@ fn demo() -> Result<(), Failure> {
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("../generated/src/two_link/arm.toml");
     let (arm, _) = load(&file)?;
     let g = armgen_gen::generate::generate(&arm, "armgen demo");
-    println!("armgen demo: `{}` ({} DOF, {} uncertain parameters)", arm.name, arm.dof(), arm.params.len());
-    println!("{:<22} {:>6} {:>6} {:>5}", "generated function", "add", "mul", "trig");
+    println!(
+        "armgen demo: `{}` ({} DOF, {} uncertain parameters)",
+        arm.name,
+        arm.dof(),
+        arm.params.len()
+    );
+    println!(
+        "{:<22} {:>6} {:>6} {:>5}",
+        "generated function", "add", "mul", "trig"
+    );
     for (name, c) in armgen_gen::emit::op_counts(&g.dynamics) {
         println!("{name:<22} {:>6} {:>6} {:>5}", c.add, c.mul, c.trig);
     }

@@ -30,7 +30,12 @@ pub struct Diagnostic {
 
 impl Diagnostic {
     /// A diagnostic at a byte offset range of `source`.
-    pub fn at(file: &str, source: &str, span: (usize, usize), message: impl Into<String>) -> Diagnostic {
+    pub fn at(
+        file: &str,
+        source: &str,
+        span: (usize, usize),
+        message: impl Into<String>,
+    ) -> Diagnostic {
         Diagnostic {
             file: file.to_string(),
             location: Some(location_of(source, span.0)),
@@ -42,7 +47,13 @@ impl Diagnostic {
 
     /// A diagnostic without a position inside the file.
     pub fn file(file: &str, message: impl Into<String>) -> Diagnostic {
-        Diagnostic { file: file.to_string(), location: None, span: None, message: message.into(), help: None }
+        Diagnostic {
+            file: file.to_string(),
+            location: None,
+            span: None,
+            message: message.into(),
+            help: None,
+        }
     }
 
     /// Adds the hint of what would be right.
@@ -55,7 +66,10 @@ impl Diagnostic {
     pub fn render(&self, source: Option<&str>) -> String {
         let mut out = format!("error: {}\n", self.message);
         match self.location {
-            Some(loc) => out.push_str(&format!("  --> {}:{}:{}\n", self.file, loc.line, loc.column)),
+            Some(loc) => out.push_str(&format!(
+                "  --> {}:{}:{}\n",
+                self.file, loc.line, loc.column
+            )),
             None => out.push_str(&format!("  --> {}\n", self.file)),
         }
         if let (Some(src), Some(loc)) = (source, self.location) {
@@ -63,12 +77,20 @@ impl Diagnostic {
                 let gutter = loc.line.to_string().len();
                 let width = self
                     .span
-                    .map(|(a, b)| src.get(a..b.max(a)).map_or(1, |s| s.lines().next().unwrap_or("").chars().count()))
+                    .map(|(a, b)| {
+                        src.get(a..b.max(a))
+                            .map_or(1, |s| s.lines().next().unwrap_or("").chars().count())
+                    })
                     .unwrap_or(1)
                     .max(1);
                 out.push_str(&format!("{:gutter$} |\n", ""));
                 out.push_str(&format!("{} | {}\n", loc.line, text));
-                out.push_str(&format!("{:gutter$} | {}{}\n", "", " ".repeat(loc.column - 1), "^".repeat(width)));
+                out.push_str(&format!(
+                    "{:gutter$} | {}{}\n",
+                    "",
+                    " ".repeat(loc.column - 1),
+                    "^".repeat(width)
+                ));
             }
         }
         if let Some(help) = &self.help {
@@ -81,7 +103,11 @@ impl Diagnostic {
 impl fmt::Display for Diagnostic {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self.location {
-            Some(loc) => write!(f, "{}:{}:{}: {}", self.file, loc.line, loc.column, self.message)?,
+            Some(loc) => write!(
+                f,
+                "{}:{}:{}: {}",
+                self.file, loc.line, loc.column, self.message
+            )?,
             None => write!(f, "{}: {}", self.file, self.message)?,
         }
         if let Some(help) = &self.help {
@@ -110,11 +136,20 @@ mod tests {
     fn locations_count_characters() {
         let src = "a = 1\nbé = [2, x]\n";
         let off = src.find('x').unwrap();
-        assert_eq!(location_of(src, off), Location { line: 2, column: 10 });
+        assert_eq!(
+            location_of(src, off),
+            Location {
+                line: 2,
+                column: 10
+            }
+        );
         let d = Diagnostic::at("arm.toml", src, (off, off + 1), "bad `x`").help("write a number");
         let r = d.render(Some(src));
         assert!(r.contains("arm.toml:2:10"), "{r}");
         assert!(r.contains("         ^"), "{r}");
-        assert_eq!(d.to_string(), "arm.toml:2:10: bad `x` (help: write a number)");
+        assert_eq!(
+            d.to_string(),
+            "arm.toml:2:10: bad `x` (help: write a number)"
+        );
     }
 }

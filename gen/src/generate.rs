@@ -30,8 +30,14 @@ pub fn generate(arm: &Arm, command: &str) -> Generated {
     );
     Generated {
         files: vec![
-            OutFile { path: "mod.rs".into(), contents: mod_rs },
-            OutFile { path: "dynamics.rs".into(), contents: dynamics_rs },
+            OutFile {
+                path: "mod.rs".into(),
+                contents: mod_rs,
+            },
+            OutFile {
+                path: "dynamics.rs".into(),
+                contents: dynamics_rs,
+            },
         ],
         dynamics: d,
     }

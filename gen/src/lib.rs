@@ -7,9 +7,9 @@
 
 pub mod describe;
 pub mod diag;
-pub mod model;
-pub mod sym;
 pub mod dynamics;
 pub mod emit;
 pub mod generate;
+pub mod model;
+pub mod sym;
 pub mod write;

@@ -33,9 +33,9 @@ impl Pose {
     pub fn compose(&self, other: &Pose) -> Pose {
         let mut rot = [[0.0; 3]; 3];
         let mut trans = self.trans;
-        for i in 0..3 {
-            for j in 0..3 {
-                rot[i][j] = (0..3).map(|k| self.rot[i][k] * other.rot[k][j]).sum();
+        for (i, row) in rot.iter_mut().enumerate() {
+            for (j, cell) in row.iter_mut().enumerate() {
+                *cell = (0..3).map(|k| self.rot[i][k] * other.rot[k][j]).sum();
             }
             trans[i] += (0..3).map(|k| self.rot[i][k] * other.trans[k]).sum::<f64>();
         }
@@ -44,19 +44,28 @@ impl Pose {
 
     /// Pure translation.
     pub fn translation(x: f64, y: f64, z: f64) -> Pose {
-        Pose { trans: [x, y, z], ..Pose::IDENTITY }
+        Pose {
+            trans: [x, y, z],
+            ..Pose::IDENTITY
+        }
     }
 
     /// Rotation by `angle` (rad) about the x axis.
     pub fn rot_x(angle: f64) -> Pose {
         let (s, c) = angle.sin_cos();
-        Pose { rot: [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]], trans: [0.0; 3] }
+        Pose {
+            rot: [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]],
+            trans: [0.0; 3],
+        }
     }
 
     /// Rotation by `angle` (rad) about the z axis.
     pub fn rot_z(angle: f64) -> Pose {
         let (s, c) = angle.sin_cos();
-        Pose { rot: [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]], trans: [0.0; 3] }
+        Pose {
+            rot: [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]],
+            trans: [0.0; 3],
+        }
     }
 
     /// URDF `origin`: translation `xyz` and fixed-axis roll-pitch-yaw `rpy`, R = Rz(y)·Ry(p)·Rx(r).
@@ -99,14 +108,20 @@ pub struct Affine {
 impl Affine {
     /// A known constant.
     pub fn known(value: f64) -> Affine {
-        Affine { constant: value, coeffs: BTreeMap::new() }
+        Affine {
+            constant: value,
+            coeffs: BTreeMap::new(),
+        }
     }
 
     /// `coeff · θ_index`.
     pub fn param(index: usize, coeff: f64) -> Affine {
         let mut coeffs = BTreeMap::new();
         coeffs.insert(index, coeff);
-        Affine { constant: 0.0, coeffs }
+        Affine {
+            constant: 0.0,
+            coeffs,
+        }
     }
 
     /// The value at a given θ.
@@ -139,7 +154,9 @@ impl Affine {
 pub type InertialParams = [Affine; 10];
 
 /// Names of the ten standard inertial parameters, in [`InertialParams`] order.
-pub const INERTIAL_NAMES: [&str; 10] = ["m", "mcx", "mcy", "mcz", "ixx", "ixy", "iyy", "ixz", "iyz", "izz"];
+pub const INERTIAL_NAMES: [&str; 10] = [
+    "m", "mcx", "mcy", "mcz", "ixx", "ixy", "iyy", "ixz", "iyz", "izz",
+];
 
 /// One moving body and the actuated joint that connects it to its parent.
 #[derive(Clone, Debug)]
@@ -315,11 +332,12 @@ pub fn ident(text: &str) -> String {
 
 fn is_keyword(s: &str) -> bool {
     const KEYWORDS: &[&str] = &[
-        "as", "async", "await", "break", "const", "continue", "crate", "dyn", "else", "enum", "extern",
-        "false", "fn", "for", "gen", "if", "impl", "in", "let", "loop", "match", "mod", "move", "mut", "pub",
-        "ref", "return", "self", "static", "struct", "super", "trait", "true", "type", "unsafe", "use",
-        "where", "while", "abstract", "become", "box", "do", "final", "macro", "override", "priv", "try",
-        "typeof", "unsized", "virtual", "yield", "union",
+        "as", "async", "await", "break", "const", "continue", "crate", "dyn", "else", "enum",
+        "extern", "false", "fn", "for", "gen", "if", "impl", "in", "let", "loop", "match", "mod",
+        "move", "mut", "pub", "ref", "return", "self", "static", "struct", "super", "trait",
+        "true", "type", "unsafe", "use", "where", "while", "abstract", "become", "box", "do",
+        "final", "macro", "override", "priv", "try", "typeof", "unsized", "virtual", "yield",
+        "union",
     ];
     KEYWORDS.contains(&s)
 }

@@ -16,7 +16,8 @@ pub struct OutFile {
 
 /// Whether a relative path stays inside its directory (no root, no `..`).
 pub fn is_contained(path: &Path) -> bool {
-    path.components().all(|c| matches!(c, std::path::Component::Normal(_)))
+    path.components()
+        .all(|c| matches!(c, std::path::Component::Normal(_)))
 }
 
 /// Writes every file under `dir` (creating directories), skipping files whose contents are
@@ -25,7 +26,10 @@ pub fn write_all(dir: &Path, files: &[OutFile]) -> io::Result<Vec<PathBuf>> {
     if let Some(bad) = files.iter().find(|f| !is_contained(&f.path)) {
         return Err(io::Error::new(
             io::ErrorKind::InvalidInput,
-            format!("refusing to write `{}` outside the output directory", bad.path.display()),
+            format!(
+                "refusing to write `{}` outside the output directory",
+                bad.path.display()
+            ),
         ));
     }
     let mut written = Vec::new();
@@ -37,7 +41,10 @@ pub fn write_all(dir: &Path, files: &[OutFile]) -> io::Result<Vec<PathBuf>> {
         if let Some(parent) = target.parent() {
             std::fs::create_dir_all(parent)?;
         }
-        let name = target.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let name = target
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
         let tmp = target.with_file_name(format!(".{name}.armgen-tmp"));
         std::fs::write(&tmp, &f.contents)?;
         if let Err(e) = std::fs::rename(&tmp, &target) {
@@ -56,7 +63,10 @@ mod tests {
     #[test]
     fn writes_only_changes_and_stays_inside() {
         let dir = std::env::temp_dir().join(format!("armgen-write-{}", std::process::id()));
-        let f = |p: &str, c: &str| OutFile { path: p.into(), contents: c.into() };
+        let f = |p: &str, c: &str| OutFile {
+            path: p.into(),
+            contents: c.into(),
+        };
         assert_eq!(write_all(&dir, &[f("a/b.rs", "x")]).unwrap().len(), 1);
         assert_eq!(write_all(&dir, &[f("a/b.rs", "x")]).unwrap().len(), 0);
         assert_eq!(std::fs::read_to_string(dir.join("a/b.rs")).unwrap(), "x");

@@ -67,13 +67,24 @@ pub trait Dynamics<const N: usize, const P: usize> {
     /// The θ-independent part τ₀ of τ.
     fn known_torque(&self, q: &Vector<N>, qd: &Vector<N>, qdd: &Vector<N>) -> Vector<N>;
     /// Slotine-Li regressor: M a + C(q, q̇) v + G + F = Y_sl θ + known part.
-    fn regressor_sl(&self, q: &Vector<N>, qd: &Vector<N>, v: &Vector<N>, a: &Vector<N>) -> Matrix<N, P>;
+    fn regressor_sl(
+        &self,
+        q: &Vector<N>,
+        qd: &Vector<N>,
+        v: &Vector<N>,
+        a: &Vector<N>,
+    ) -> Matrix<N, P>;
     /// The θ-independent part of M a + C v + G + F.
     fn known_sl(&self, q: &Vector<N>, qd: &Vector<N>, v: &Vector<N>, a: &Vector<N>) -> Vector<N>;
 
     /// Forward dynamics q̈ = M⁻¹ (τ − C q̇ − G − F); `None` if M is not numerically positive
     /// definite at q (which a valid model never is inside its region).
-    fn forward_dynamics(&self, q: &Vector<N>, qd: &Vector<N>, tau: &Vector<N>) -> Option<Vector<N>> {
+    fn forward_dynamics(
+        &self,
+        q: &Vector<N>,
+        qd: &Vector<N>,
+        tau: &Vector<N>,
+    ) -> Option<Vector<N>> {
         let rhs = tau - self.coriolis_matrix(q, qd) * qd - self.gravity(q) - self.friction(qd);
         self.mass_matrix(q).cholesky().map(|c| c.solve(&rhs))
     }

@@ -13,13 +13,26 @@ fn rel_close(a: f64, b: f64, tol: f64, scale: f64) -> bool {
 }
 
 fn load(rel: &str) -> armgen_gen::model::Arm {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../generated/src").join(rel);
-    armgen_gen::describe::load(&path).unwrap_or_else(|d| panic!("{d}")).0
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../generated/src")
+        .join(rel);
+    armgen_gen::describe::load(&path)
+        .unwrap_or_else(|d| panic!("{d}"))
+        .0
 }
 
 /// Random θ inside the declared ranges.
 fn random_theta(arm: &armgen_gen::model::Arm, rng: &mut impl Rng) -> Vec<f64> {
-    arm.params.iter().map(|p| if p.max > p.min { rng.random_range(p.min..=p.max) } else { p.nominal }).collect()
+    arm.params
+        .iter()
+        .map(|p| {
+            if p.max > p.min {
+                rng.random_range(p.min..=p.max)
+            } else {
+                p.nominal
+            }
+        })
+        .collect()
 }
 
 fn max_abs<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> f64 {
@@ -65,20 +78,70 @@ macro_rules! bundled_arm_tests {
                     };
                     let ev = |es: &[armgen_gen::sym::Ex]| d.graph.eval_all(es, &env);
                     let pairs: Vec<(Vec<f64>, Vec<f64>)> = vec![
-                        (ev(&d.mass_matrix), arm_mod::mass_matrix(&q, &th).transpose().as_slice().to_vec()),
-                        (ev(&d.coriolis), arm_mod::coriolis_matrix(&q, &qd, &th).transpose().as_slice().to_vec()),
-                        (ev(&d.gravity), arm_mod::gravity(&q, &th).as_slice().to_vec()),
-                        (ev(&d.friction), arm_mod::friction(&qd, &th).as_slice().to_vec()),
-                        (ev(&d.inverse_dynamics), arm_mod::inverse_dynamics(&q, &qd, &qdd, &th).as_slice().to_vec()),
-                        (ev(&d.regressor), arm_mod::regressor(&q, &qd, &qdd).transpose().as_slice().to_vec()),
-                        (ev(&d.regressor_sl), arm_mod::regressor_sl(&q, &qd, &qd, &qdd).transpose().as_slice().to_vec()),
-                        (ev(&d.mass_matrix_dot), arm_mod::mass_matrix_dot(&q, &qd, &th).transpose().as_slice().to_vec()),
-                        (ev(&[d.kinetic_energy, d.potential_energy]), vec![arm_mod::kinetic_energy(&q, &qd, &th), arm_mod::potential_energy(&q, &th)]),
+                        (
+                            ev(&d.mass_matrix),
+                            arm_mod::mass_matrix(&q, &th)
+                                .transpose()
+                                .as_slice()
+                                .to_vec(),
+                        ),
+                        (
+                            ev(&d.coriolis),
+                            arm_mod::coriolis_matrix(&q, &qd, &th)
+                                .transpose()
+                                .as_slice()
+                                .to_vec(),
+                        ),
+                        (
+                            ev(&d.gravity),
+                            arm_mod::gravity(&q, &th).as_slice().to_vec(),
+                        ),
+                        (
+                            ev(&d.friction),
+                            arm_mod::friction(&qd, &th).as_slice().to_vec(),
+                        ),
+                        (
+                            ev(&d.inverse_dynamics),
+                            arm_mod::inverse_dynamics(&q, &qd, &qdd, &th)
+                                .as_slice()
+                                .to_vec(),
+                        ),
+                        (
+                            ev(&d.regressor),
+                            arm_mod::regressor(&q, &qd, &qdd)
+                                .transpose()
+                                .as_slice()
+                                .to_vec(),
+                        ),
+                        (
+                            ev(&d.regressor_sl),
+                            arm_mod::regressor_sl(&q, &qd, &qd, &qdd)
+                                .transpose()
+                                .as_slice()
+                                .to_vec(),
+                        ),
+                        (
+                            ev(&d.mass_matrix_dot),
+                            arm_mod::mass_matrix_dot(&q, &qd, &th)
+                                .transpose()
+                                .as_slice()
+                                .to_vec(),
+                        ),
+                        (
+                            ev(&[d.kinetic_energy, d.potential_energy]),
+                            vec![
+                                arm_mod::kinetic_energy(&q, &qd, &th),
+                                arm_mod::potential_energy(&q, &th),
+                            ],
+                        ),
                     ];
                     for (k, (sym, gen)) in pairs.iter().enumerate() {
                         assert_eq!(sym.len(), gen.len());
                         for (a, b) in sym.iter().zip(gen) {
-                            assert!(rel_close(*a, *b, 1e-12, a.abs()), "function #{k}: symbolic {a} vs generated {b}");
+                            assert!(
+                                rel_close(*a, *b, 1e-12, a.abs()),
+                                "function #{k}: symbolic {a} vs generated {b}"
+                            );
                         }
                     }
                 }
@@ -92,28 +155,38 @@ macro_rules! bundled_arm_tests {
                 for _ in 0..200 {
                     let (q, qd, qdd) = random_state(&arm, &mut rng);
                     let theta = random_theta(&arm, &mut rng);
-                    let model = arm_mod::Model { theta: SVector::<f64, P>::from_column_slice(&theta) };
+                    let model = arm_mod::Model {
+                        theta: SVector::<f64, P>::from_column_slice(&theta),
+                    };
                     let m = model.mass_matrix(&q);
                     let c = model.coriolis_matrix(&q, &qd);
                     let g = model.gravity(&q);
                     let f = model.friction(&qd);
                     let tau = model.inverse_dynamics(&q, &qd, &qdd);
-                    let scale = max_abs(&m) * (1.0 + qdd.amax() + qd.amax() * qd.amax()) + g.amax() + f.amax();
+                    let scale = max_abs(&m) * (1.0 + qdd.amax() + qd.amax() * qd.amax())
+                        + g.amax()
+                        + f.amax();
                     // M symmetric positive definite.
                     assert!(max_abs(&(m - m.transpose())) <= 1e-12 * max_abs(&m));
                     let eig = m.symmetric_eigenvalues();
                     assert!(eig.min() > 0.0, "M not positive definite: {eig}");
                     // τ = M q̈ + C q̇ + G + F.
                     let sum = m * qdd + c * qd + g + f;
-                    assert!((tau - sum).amax() <= 1e-10 * scale, "τ vs M q̈ + C q̇ + G + F");
+                    assert!(
+                        (tau - sum).amax() <= 1e-10 * scale,
+                        "τ vs M q̈ + C q̇ + G + F"
+                    );
                     // τ = Y θ + τ₀.
-                    let yt = model.regressor(&q, &qd, &qdd) * model.theta + model.known_torque(&q, &qd, &qdd);
+                    let yt = model.regressor(&q, &qd, &qdd) * model.theta
+                        + model.known_torque(&q, &qd, &qdd);
                     assert!((tau - yt).amax() <= 1e-10 * scale, "τ vs Y θ");
                     // Slotine-Li regressor with v = q̇, a = q̈ reproduces τ.
-                    let ysl = model.regressor_sl(&q, &qd, &qd, &qdd) * model.theta + model.known_sl(&q, &qd, &qd, &qdd);
+                    let ysl = model.regressor_sl(&q, &qd, &qd, &qdd) * model.theta
+                        + model.known_sl(&q, &qd, &qd, &qdd);
                     assert!((tau - ysl).amax() <= 1e-10 * scale, "τ vs Y_sl θ");
                     // Base regressor reproduces τ.
-                    let yb = arm_mod::regressor_base(&q, &qd, &qdd) * arm_mod::base_parameters(&model.theta)
+                    let yb = arm_mod::regressor_base(&q, &qd, &qdd)
+                        * arm_mod::base_parameters(&model.theta)
                         + model.known_torque(&q, &qd, &qdd);
                     assert!((tau - yb).amax() <= 1e-8 * scale, "τ vs Y_b θ_b");
                     // Independent numeric RNEA (spatial algebra) and CRBA.
@@ -123,7 +196,12 @@ macro_rules! bundled_arm_tests {
                     let mut f_or = vec![0.0; N];
                     oracle.friction(qd.as_slice(), &mut f_or);
                     for i in 0..N {
-                        assert!(rel_close(tau[i], t_or[i] + f_or[i], 1e-10, scale), "τ[{i}] {} vs oracle {}", tau[i], t_or[i] + f_or[i]);
+                        assert!(
+                            rel_close(tau[i], t_or[i] + f_or[i], 1e-10, scale),
+                            "τ[{i}] {} vs oracle {}",
+                            tau[i],
+                            t_or[i] + f_or[i]
+                        );
                     }
                     let mut m_or = DMatrix::zeros(N, N);
                     oracle.crba(q.as_slice(), &mut m_or);
@@ -134,11 +212,20 @@ macro_rules! bundled_arm_tests {
                     }
                     // Ṁ by central differences of M along q̇; Ṁ − 2C skew-symmetric.
                     let h = 1e-6;
-                    let md_fd = (model.mass_matrix(&(q + qd * h)) - model.mass_matrix(&(q - qd * h))) / (2.0 * h);
+                    let md_fd = (model.mass_matrix(&(q + qd * h))
+                        - model.mass_matrix(&(q - qd * h)))
+                        / (2.0 * h);
                     let md = arm_mod::mass_matrix_dot(&q, &qd, &model.theta);
-                    assert!(max_abs(&(md - md_fd)) <= 1e-6 * max_abs(&m) * (1.0 + qd.amax()), "Ṁ vs finite differences");
+                    assert!(
+                        max_abs(&(md - md_fd)) <= 1e-6 * max_abs(&m) * (1.0 + qd.amax()),
+                        "Ṁ vs finite differences"
+                    );
                     let nmat = md - c * 2.0;
-                    assert!(max_abs(&(nmat + nmat.transpose())) <= 1e-10 * max_abs(&m) * (1.0 + qd.amax()), "Ṁ − 2C not skew");
+                    assert!(
+                        max_abs(&(nmat + nmat.transpose()))
+                            <= 1e-10 * max_abs(&m) * (1.0 + qd.amax()),
+                        "Ṁ − 2C not skew"
+                    );
                 }
                 // Base parameters: full column rank on random samples.
                 let mut rows = Vec::new();
@@ -153,7 +240,10 @@ macro_rules! bundled_arm_tests {
                     let w = DMatrix::from_fn(rows.len(), arm_mod::BASE_PARAMS, |i, j| rows[i][j]);
                     let sv = w.singular_values();
                     let ratio = sv.min() / sv.max();
-                    assert!(ratio > 1e-8, "base regressor rank-deficient: σ_min/σ_max = {ratio:e}");
+                    assert!(
+                        ratio > 1e-8,
+                        "base regressor rank-deficient: σ_min/σ_max = {ratio:e}"
+                    );
                 }
             }
 
@@ -179,9 +269,18 @@ macro_rules! bundled_arm_tests {
                 let energy = |x: &DVector<f64>| {
                     let q = V::from_fn(|i, _| x[i]);
                     let qd = V::from_fn(|i, _| x[N + i]);
-                    arm_mod::kinetic_energy(&q, &qd, &model.theta) + arm_mod::potential_energy(&q, &model.theta)
+                    arm_mod::kinetic_energy(&q, &qd, &model.theta)
+                        + arm_mod::potential_energy(&q, &model.theta)
                 };
-                let mut x = DVector::from_fn(2 * N + 1, |i, _| if i < N { 0.3 } else if i < 2 * N { 0.2 } else { 0.0 });
+                let mut x = DVector::from_fn(2 * N + 1, |i, _| {
+                    if i < N {
+                        0.3
+                    } else if i < 2 * N {
+                        0.2
+                    } else {
+                        0.0
+                    }
+                });
                 let e0 = energy(&x);
                 let dt = 1e-3;
                 let mut t = 0.0;
@@ -195,7 +294,10 @@ macro_rules! bundled_arm_tests {
                 }
                 let de = energy(&x) - e0;
                 let work = x[2 * N];
-                assert!((de - work).abs() <= 1e-7 * (1.0 + work.abs() + e0.abs()), "ΔE = {de}, work = {work}");
+                assert!(
+                    (de - work).abs() <= 1e-7 * (1.0 + work.abs() + e0.abs()),
+                    "ΔE = {de}, work = {work}"
+                );
             }
         }
     };

@@ -34,7 +34,13 @@ impl BaseParams {
 }
 
 /// Evaluates the n×p regressor at `samples` random states, stacked: (samples·n) × p.
-pub fn sample_regressor(graph: &Graph, arm: &Arm, regressor: &[Ex], samples: usize, seed: u64) -> DMatrix<f64> {
+pub fn sample_regressor(
+    graph: &Graph,
+    arm: &Arm,
+    regressor: &[Ex],
+    samples: usize,
+    seed: u64,
+) -> DMatrix<f64> {
     let n = arm.dof();
     let p = arm.params.len();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
@@ -90,11 +96,18 @@ pub fn identify(graph: &Graph, arm: &Arm, regressor: &[Ex]) -> BaseParams {
     let mut regroup: Vec<Vec<(usize, f64)>> = columns.iter().map(|&j| vec![(j, 1.0)]).collect();
     let mut residual: f64 = 0.0;
     if !columns.is_empty() {
-        let kept = DMatrix::from_columns(&columns.iter().map(|&j| w.column(j).into_owned()).collect::<Vec<_>>());
+        let kept = DMatrix::from_columns(
+            &columns
+                .iter()
+                .map(|&j| w.column(j).into_owned())
+                .collect::<Vec<_>>(),
+        );
         let svd = kept.clone().svd(true, true);
         for d in (0..p).filter(|j| !columns.contains(j)) {
             let target = w.column(d).into_owned();
-            let k = svd.solve(&target, 1e-13).unwrap_or_else(|_| DVector::zeros(columns.len()));
+            let k = svd
+                .solve(&target, 1e-13)
+                .unwrap_or_else(|_| DVector::zeros(columns.len()));
             let res = (&kept * &k - &target).norm() / target.norm().max(1.0);
             residual = residual.max(res);
             for (slot, &kj) in k.iter().enumerate() {
@@ -105,5 +118,10 @@ pub fn identify(graph: &Graph, arm: &Arm, regressor: &[Ex]) -> BaseParams {
             }
         }
     }
-    BaseParams { columns, regroup, residual, samples }
+    BaseParams {
+        columns,
+        regroup,
+        residual,
+        samples,
+    }
 }

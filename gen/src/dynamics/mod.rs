@@ -75,7 +75,9 @@ pub fn derive(arm: &Arm) -> Dynamics {
     let n = arm.dof();
     let p = arm.params.len();
     let mut graph = Graph::new();
-    let vars = |g: &mut Graph, f: fn(u16) -> Var| -> Vec<Ex> { (0..n).map(|i| g.var(f(i as u16))).collect() };
+    let vars = |g: &mut Graph, f: fn(u16) -> Var| -> Vec<Ex> {
+        (0..n).map(|i| g.var(f(i as u16))).collect()
+    };
     let qd = vars(&mut graph, Var::Qd);
     let qdd = vars(&mut graph, Var::Qdd);
     let v = vars(&mut graph, Var::V);
@@ -119,7 +121,9 @@ pub fn derive(arm: &Arm) -> Dynamics {
     }
 
     // ∂M/∂q_k for the Christoffel symbols and Ṁ.
-    let dm: Vec<Vec<Ex>> = (0..n).map(|k| alg.g.diff_all(&mass_matrix, Var::Q(k as u16))).collect();
+    let dm: Vec<Vec<Ex>> = (0..n)
+        .map(|k| alg.g.diff_all(&mass_matrix, Var::Q(k as u16)))
+        .collect();
     let mut coriolis = vec![alg.g.zero(); n * n];
     let mut mass_matrix_dot = vec![alg.g.zero(); n * n];
     let half = alg.c(0.5);
@@ -143,8 +147,12 @@ pub fn derive(arm: &Arm) -> Dynamics {
     // Slotine-Li: M a + C v + G + F.
     let sl: Vec<Ex> = (0..n)
         .map(|i| {
-            let ma: Vec<Ex> = (0..n).map(|j| alg.g.mul(mass_matrix[at(n, i, j)], a[j])).collect();
-            let cv: Vec<Ex> = (0..n).map(|j| alg.g.mul(coriolis[at(n, i, j)], v[j])).collect();
+            let ma: Vec<Ex> = (0..n)
+                .map(|j| alg.g.mul(mass_matrix[at(n, i, j)], a[j]))
+                .collect();
+            let cv: Vec<Ex> = (0..n)
+                .map(|j| alg.g.mul(coriolis[at(n, i, j)], v[j]))
+                .collect();
             let s = alg.g.sum(ma.into_iter().chain(cv));
             let s = alg.g.add(s, gravity[i]);
             alg.g.add(s, friction[i])
@@ -154,7 +162,9 @@ pub fn derive(arm: &Arm) -> Dynamics {
     // f = C q̇ + G + F (Campion-Bastin's f).
     let bias: Vec<Ex> = (0..n)
         .map(|i| {
-            let cq: Vec<Ex> = (0..n).map(|j| alg.g.mul(coriolis[at(n, i, j)], qd[j])).collect();
+            let cq: Vec<Ex> = (0..n)
+                .map(|j| alg.g.mul(coriolis[at(n, i, j)], qd[j]))
+                .collect();
             let s = alg.g.sum(cq);
             let s = alg.g.add(s, gravity[i]);
             alg.g.add(s, friction[i])
@@ -162,10 +172,13 @@ pub fn derive(arm: &Arm) -> Dynamics {
         .collect();
 
     // Linear-in-θ splits: ∂/∂θⱼ, and the θ = 0 remainder.
-    let theta_zero: std::collections::HashMap<Var, Ex> =
-        (0..p).map(|j| (Var::Theta(j as u16), alg.g.zero())).collect();
+    let theta_zero: std::collections::HashMap<Var, Ex> = (0..p)
+        .map(|j| (Var::Theta(j as u16), alg.g.zero()))
+        .collect();
     let split = |g: &mut Graph, es: &[Ex]| -> (Vec<Vec<Ex>>, Vec<Ex>) {
-        let parts = (0..p).map(|j| g.diff_all(es, Var::Theta(j as u16))).collect();
+        let parts = (0..p)
+            .map(|j| g.diff_all(es, Var::Theta(j as u16)))
+            .collect();
         let rest = g.substitute(es, &theta_zero);
         (parts, rest)
     };
@@ -188,7 +201,9 @@ pub fn derive(arm: &Arm) -> Dynamics {
     // Energies.
     let mq: Vec<Ex> = (0..n)
         .map(|i| {
-            let t: Vec<Ex> = (0..n).map(|j| alg.g.mul(mass_matrix[at(n, i, j)], qd[j])).collect();
+            let t: Vec<Ex> = (0..n)
+                .map(|j| alg.g.mul(mass_matrix[at(n, i, j)], qd[j]))
+                .collect();
             alg.g.sum(t)
         })
         .collect();

@@ -34,10 +34,18 @@ impl Alg<'_> {
         [z; 3]
     }
     pub fn add(&mut self, a: V3, b: V3) -> V3 {
-        [self.g.add(a[0], b[0]), self.g.add(a[1], b[1]), self.g.add(a[2], b[2])]
+        [
+            self.g.add(a[0], b[0]),
+            self.g.add(a[1], b[1]),
+            self.g.add(a[2], b[2]),
+        ]
     }
     pub fn scale(&mut self, k: Ex, a: V3) -> V3 {
-        [self.g.mul(k, a[0]), self.g.mul(k, a[1]), self.g.mul(k, a[2])]
+        [
+            self.g.mul(k, a[0]),
+            self.g.mul(k, a[1]),
+            self.g.mul(k, a[2]),
+        ]
     }
     pub fn dot(&mut self, a: V3, b: V3) -> Ex {
         let t: Vec<Ex> = (0..3).map(|i| self.g.mul(a[i], b[i])).collect();
@@ -59,12 +67,24 @@ impl Alg<'_> {
     }
     /// mᵀ · v.
     pub fn mtv(&mut self, m: &M3, v: V3) -> V3 {
-        let cols = [[m[0][0], m[1][0], m[2][0]], [m[0][1], m[1][1], m[2][1]], [m[0][2], m[1][2], m[2][2]]];
-        [self.dot(cols[0], v), self.dot(cols[1], v), self.dot(cols[2], v)]
+        let cols = [
+            [m[0][0], m[1][0], m[2][0]],
+            [m[0][1], m[1][1], m[2][1]],
+            [m[0][2], m[1][2], m[2][2]],
+        ];
+        [
+            self.dot(cols[0], v),
+            self.dot(cols[1], v),
+            self.dot(cols[2], v),
+        ]
     }
     /// a · b.
     pub fn mm(&mut self, a: &M3, b: &M3) -> M3 {
-        let bt = [[b[0][0], b[1][0], b[2][0]], [b[0][1], b[1][1], b[2][1]], [b[0][2], b[1][2], b[2][2]]];
+        let bt = [
+            [b[0][0], b[1][0], b[2][0]],
+            [b[0][1], b[1][1], b[2][1]],
+            [b[0][2], b[1][2], b[2][2]],
+        ];
         let mut out = *a;
         for i in 0..3 {
             for j in 0..3 {
@@ -183,7 +203,11 @@ impl JointFrames {
                 None => b.pre,
             })
             .collect();
-        let inertia = arm.bodies.iter().map(|b| transform_inertia(&b.post, &b.inertia)).collect();
+        let inertia = arm
+            .bodies
+            .iter()
+            .map(|b| transform_inertia(&b.post, &b.inertia))
+            .collect();
         JointFrames { fixed, inertia }
     }
 }
@@ -221,7 +245,11 @@ pub(crate) fn links(alg: &mut Alg, arm: &Arm, frames: &JointFrames) -> Vec<Link>
                     let cs = alg.g.mul(c, cso);
                     let sin = alg.g.add(sc, cs);
                     let rm = rodrigues(alg, b.axis, sin, cos);
-                    Link { rot: alg.mm(&pre_rot, &rm), trans: pre_trans, axis }
+                    Link {
+                        rot: alg.mm(&pre_rot, &rm),
+                        trans: pre_trans,
+                        axis,
+                    }
                 }
                 JointKind::Prismatic => {
                     let q = alg.g.var(Var::Q(i as u16));
@@ -229,7 +257,11 @@ pub(crate) fn links(alg: &mut Alg, arm: &Arm, frames: &JointFrames) -> Vec<Link>
                     let d = alg.g.add(q, off);
                     let along = alg.scale(d, axis);
                     let moved = alg.mv(&pre_rot, along);
-                    Link { rot: pre_rot, trans: alg.add(pre_trans, moved), axis }
+                    Link {
+                        rot: pre_rot,
+                        trans: alg.add(pre_trans, moved),
+                        axis,
+                    }
                 }
             }
         })
@@ -264,7 +296,11 @@ pub(crate) fn inertias(alg: &mut Alg, frames: &JointFrames) -> Vec<SymInertia> {
         .iter()
         .map(|p| {
             let e: Vec<Ex> = p.iter().map(|a| alg.affine(a)).collect();
-            SymInertia { m: e[0], h: [e[1], e[2], e[3]], i: [[e[4], e[5], e[7]], [e[5], e[6], e[8]], [e[7], e[8], e[9]]] }
+            SymInertia {
+                m: e[0],
+                h: [e[1], e[2], e[3]],
+                i: [[e[4], e[5], e[7]], [e[5], e[6], e[8]], [e[7], e[8], e[9]]],
+            }
         })
         .collect()
 }

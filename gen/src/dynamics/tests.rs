@@ -18,7 +18,13 @@ pub(crate) fn two_link() -> Arm {
         axis: [0.0, 0.0, 1.0],
         post: Pose::translation(1.0, 0.0, 0.0),
         offset: 0.0,
-        inertia: std::array::from_fn(|k| if k == 0 { Affine::param(i, 1.0) } else { Affine::known(0.0) }),
+        inertia: std::array::from_fn(|k| {
+            if k == 0 {
+                Affine::param(i, 1.0)
+            } else {
+                Affine::known(0.0)
+            }
+        }),
         viscous: Affine::known(0.0),
         coulomb: Affine::known(0.0),
         limits: None,
@@ -41,7 +47,11 @@ pub(crate) fn two_link() -> Arm {
         params: vec![param(0, 0.8), param(1, 2.3)],
         motors: None,
         elasticity: None,
-        region: Region { q: vec![[-3.2, 3.2]; 2], qd: vec![5.0; 2], ..Region::default() },
+        region: Region {
+            q: vec![[-3.2, 3.2]; 2],
+            qd: vec![5.0; 2],
+            ..Region::default()
+        },
     }
 }
 
@@ -75,19 +85,39 @@ fn two_link_matches_closed_form() {
         ];
         let k = m2 * a1 * a2 * s2;
         let c = [-k * qd2, -k * (qd1 + qd2), k * qd1, 0.0];
-        let gv = [(m1 + m2) * g * a1 * c1 + m2 * g * a2 * c12, m2 * g * a2 * c12];
+        let gv = [
+            (m1 + m2) * g * a1 * c1 + m2 * g * a2 * c12,
+            m2 * g * a2 * c12,
+        ];
         let got_m = d.graph.eval_all(&d.mass_matrix, &env);
         let got_c = d.graph.eval_all(&d.coriolis, &env);
         let got_g = d.graph.eval_all(&d.gravity, &env);
         let got_tau = d.graph.eval_all(&d.inverse_dynamics, &env);
         for i in 0..4 {
-            assert!(close(got_m[i], m[i], 1e-12), "M[{i}] {} vs {}", got_m[i], m[i]);
-            assert!(close(got_c[i], c[i], 1e-12), "C[{i}] {} vs {}", got_c[i], c[i]);
+            assert!(
+                close(got_m[i], m[i], 1e-12),
+                "M[{i}] {} vs {}",
+                got_m[i],
+                m[i]
+            );
+            assert!(
+                close(got_c[i], c[i], 1e-12),
+                "C[{i}] {} vs {}",
+                got_c[i],
+                c[i]
+            );
         }
         for i in 0..2 {
             assert!(close(got_g[i], gv[i], 1e-12));
-            let tau = (0..2).map(|j| (m[i * 2 + j]) * env.qdd[j] + c[i * 2 + j] * env.qd[j]).sum::<f64>() + gv[i];
-            assert!(close(got_tau[i], tau, 1e-12), "tau[{i}] {} vs {tau}", got_tau[i]);
+            let tau = (0..2)
+                .map(|j| (m[i * 2 + j]) * env.qdd[j] + c[i * 2 + j] * env.qd[j])
+                .sum::<f64>()
+                + gv[i];
+            assert!(
+                close(got_tau[i], tau, 1e-12),
+                "tau[{i}] {} vs {tau}",
+                got_tau[i]
+            );
         }
         // τ = Y θ exactly (no known part: both masses are parameters).
         let y = d.graph.eval_all(&d.regressor, &env);
@@ -104,7 +134,10 @@ fn two_link_matches_closed_form() {
             - a1 * a2 * s2 * (2.0 * qd1 * qd2 + qd2 * qd2)
             + g * a1 * c1
             + g * a2 * c12;
-        let w22 = (a2 * a2 + a1 * a2 * c2) * qdd1 + a2 * a2 * qdd2 + a1 * a2 * s2 * qd1 * qd1 + g * a2 * c12;
+        let w22 = (a2 * a2 + a1 * a2 * c2) * qdd1
+            + a2 * a2 * qdd2
+            + a1 * a2 * s2 * qd1 * qd1
+            + g * a2 * c12;
         for (got, want) in y.iter().zip([w11, w12, 0.0, w22]) {
             assert!(close(*got, want, 1e-12), "{got} vs {want}");
         }
@@ -116,7 +149,9 @@ fn two_link_matches_closed_form() {
 fn energy_gradient_is_gravity_and_mdot_minus_2c_is_skew() {
     let arm = two_link();
     let mut d = derive(&arm);
-    let dv: Vec<Ex> = (0..2).map(|i| d.graph.diff(d.potential_energy, Var::Q(i as u16))).collect();
+    let dv: Vec<Ex> = (0..2)
+        .map(|i| d.graph.diff(d.potential_energy, Var::Q(i as u16)))
+        .collect();
     let mut env = Env::zeros(2, 2);
     env.q = vec![0.4, -1.3];
     env.qd = vec![0.7, 2.1];

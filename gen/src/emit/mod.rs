@@ -95,7 +95,9 @@ fn body(g: &Graph, spec: &FnSpec, n: usize, p: usize) -> Body {
     let mut temp = 0usize;
     // Operands: atoms by name, negations inline (free), others by their temporary.
     let operand = |names: &[Option<TokenStream>], e: Ex| -> TokenStream {
-        names[e.index()].clone().expect("operand scheduled before use")
+        names[e.index()]
+            .clone()
+            .expect("operand scheduled before use")
     };
     for &e in &order {
         let tokens = match g.node(e) {
@@ -124,7 +126,9 @@ fn body(g: &Graph, spec: &FnSpec, n: usize, p: usize) -> Body {
                     Node::Add(a, b) => {
                         let la = operand(&names, a);
                         match (g.node(a), g.node(b)) {
-                            (Node::Neg(x), Node::Neg(_)) | (Node::Neg(x), _) if !matches!(g.node(b), Node::Neg(_)) => {
+                            (Node::Neg(x), Node::Neg(_)) | (Node::Neg(x), _)
+                                if !matches!(g.node(b), Node::Neg(_)) =>
+                            {
                                 let (x, lb) = (operand(&names, x), operand(&names, b));
                                 quote!(#lb - #x)
                             }
@@ -188,13 +192,25 @@ fn body(g: &Graph, spec: &FnSpec, n: usize, p: usize) -> Body {
     }
     for (&i, &(s, c)) in &trig {
         let q = format_ident!("q{}", i);
-        let sn = if s { format_ident!("s{}", i) } else { format_ident!("_") };
-        let cn = if c { format_ident!("c{}", i) } else { format_ident!("_") };
+        let sn = if s {
+            format_ident!("s{}", i)
+        } else {
+            format_ident!("_")
+        };
+        let cn = if c {
+            format_ident!("c{}", i)
+        } else {
+            format_ident!("_")
+        };
         prelude.push(quote!(let (#sn, #cn) = armgen::math::sin_cos(#q);));
     }
     prelude.extend(stmts);
     let outputs = spec.outputs.iter().map(|&e| operand(&names, e)).collect();
-    Body { stmts: prelude, outputs, used_inputs }
+    Body {
+        stmts: prelude,
+        outputs,
+        used_inputs,
+    }
 }
 
 fn shape_type(shape: Shape) -> TokenStream {
@@ -238,7 +254,11 @@ fn function(g: &Graph, spec: &FnSpec, n: usize, p: usize) -> TokenStream {
     let name = ident(spec.name);
     let doc = &spec.doc;
     let args = spec.inputs.iter().map(|&i| {
-        let id = if b.used_inputs.contains(&i) { ident(i.name()) } else { format_ident!("_{}", i.name()) };
+        let id = if b.used_inputs.contains(&i) {
+            ident(i.name())
+        } else {
+            format_ident!("_{}", i.name())
+        };
         let ty = input_type(i);
         quote!(#id: #ty)
     });
@@ -405,7 +425,10 @@ fn specs(d: &Dynamics) -> Vec<FnSpec> {
 
 /// Names of the generated functions with their operation counts, for reports and the CLI.
 pub fn op_counts(d: &Dynamics) -> Vec<(&'static str, crate::sym::schedule::OpCount)> {
-    specs(d).iter().map(|s| (s.name, d.graph.op_count(&s.outputs))).collect()
+    specs(d)
+        .iter()
+        .map(|s| (s.name, d.graph.op_count(&s.outputs)))
+        .collect()
 }
 
 fn f64_array(xs: impl IntoIterator<Item = f64>) -> TokenStream {
@@ -418,8 +441,15 @@ fn f64_array(xs: impl IntoIterator<Item = f64>) -> TokenStream {
 pub fn arm_module(arm: &Arm, d: &Dynamics, command: &str) -> String {
     let (n, p) = (d.n, d.p);
     let r = d.base.rank();
-    let (n_lit, p_lit, r_lit) = (Literal::usize_unsuffixed(n), Literal::usize_unsuffixed(p), Literal::usize_unsuffixed(r));
-    let functions: Vec<TokenStream> = specs(d).iter().map(|s| function(&d.graph, s, n, p)).collect();
+    let (n_lit, p_lit, r_lit) = (
+        Literal::usize_unsuffixed(n),
+        Literal::usize_unsuffixed(p),
+        Literal::usize_unsuffixed(r),
+    );
+    let functions: Vec<TokenStream> = specs(d)
+        .iter()
+        .map(|s| function(&d.graph, s, n, p))
+        .collect();
     let param_names = arm.params.iter().map(|x| x.name.as_str());
     let joint_names = arm.bodies.iter().map(|b| b.joint_name.as_str());
     let nominal = f64_array(arm.params.iter().map(|x| x.nominal));
@@ -445,7 +475,8 @@ pub fn arm_module(arm: &Arm, d: &Dynamics, command: &str) -> String {
         });
         quote!(#(#t)+*)
     });
-    let used: std::collections::BTreeSet<usize> = d.base.regroup.iter().flatten().map(|&(i, _)| i).collect();
+    let used: std::collections::BTreeSet<usize> =
+        d.base.regroup.iter().flatten().map(|&(i, _)| i).collect();
     let theta_slots = (0..p).map(|i| {
         if used.contains(&i) {
             let th = format_ident!("th{}", i);
@@ -454,8 +485,16 @@ pub fn arm_module(arm: &Arm, d: &Dynamics, command: &str) -> String {
             quote!(_)
         }
     });
-    let theta_bind = if used.is_empty() { quote!() } else { quote!(let [[#(#theta_slots),*]] = theta.data.0;) };
-    let theta_arg = if used.is_empty() { quote!(_theta) } else { quote!(theta) };
+    let theta_bind = if used.is_empty() {
+        quote!()
+    } else {
+        quote!(let [[#(#theta_slots),*]] = theta.data.0;)
+    };
+    let theta_arg = if used.is_empty() {
+        quote!(_theta)
+    } else {
+        quote!(theta)
+    };
     let file = quote! {
         use armgen::nalgebra::{ArrayStorage, SMatrix, SVector};
 
@@ -534,7 +573,11 @@ pub fn arm_module(arm: &Arm, d: &Dynamics, command: &str) -> String {
     };
     let parsed: syn::File = syn::parse2(file).expect("emitted tokens are valid Rust");
     let pretty = prettyplease::unparse(&parsed);
-    let desc = arm.description.lines().map(|l| format!("//! {l}\n").replace("//! \n", "//!\n")).collect::<String>();
+    let desc = arm
+        .description
+        .lines()
+        .map(|l| format!("//! {l}\n").replace("//! \n", "//!\n"))
+        .collect::<String>();
     format!(
         "// Generated by `{command}`, do not edit.\n\
          //! Dynamics of the arm `{name}` ({n} DOF, {p} uncertain parameters, {r} base parameters), from `{source}`.\n\

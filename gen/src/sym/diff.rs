@@ -15,7 +15,9 @@ impl Graph {
     /// ∂eₖ/∂v for many expressions, sharing one memo table.
     pub fn diff_all(&mut self, es: &[Ex], v: Var) -> Vec<Ex> {
         let mut memo = HashMap::new();
-        es.iter().map(|&e| self.diff_memo(e, v, &mut memo)).collect()
+        es.iter()
+            .map(|&e| self.diff_memo(e, v, &mut memo))
+            .collect()
     }
 
     fn diff_memo(&mut self, e: Ex, v: Var, memo: &mut HashMap<Ex, Ex>) -> Ex {
@@ -71,7 +73,9 @@ impl Graph {
     /// atoms: substitute positions only through prismatic coordinates).
     pub fn substitute(&mut self, es: &[Ex], map: &HashMap<Var, Ex>) -> Vec<Ex> {
         let mut memo = HashMap::new();
-        es.iter().map(|&e| self.subst_memo(e, map, &mut memo)).collect()
+        es.iter()
+            .map(|&e| self.subst_memo(e, map, &mut memo))
+            .collect()
     }
 
     fn subst_memo(&mut self, e: Ex, map: &HashMap<Var, Ex>, memo: &mut HashMap<Ex, Ex>) -> Ex {
@@ -129,7 +133,11 @@ mod tests {
         let e = g.sum([t1, t2]);
         let e = g.sub(e, t3);
         let e = g.add(e, sg);
-        let at = |q: [f64; 3], qd0: f64| Env { q: q.to_vec(), qd: vec![qd0, 0.0, 0.0], ..Env::zeros(3, 0) };
+        let at = |q: [f64; 3], qd0: f64| Env {
+            q: q.to_vec(),
+            qd: vec![qd0, 0.0, 0.0],
+            ..Env::zeros(3, 0)
+        };
         let q = [0.3, -1.2, 0.7];
         let h = 1e-6;
         for (var, idx) in [(Var::Q(0), 0usize), (Var::Q(1), 1), (Var::Q(2), 2)] {

@@ -152,8 +152,8 @@ impl Graph {
     pub fn add(&mut self, a: Ex, b: Ex) -> Ex {
         match (self.as_const(a), self.as_const(b)) {
             (Some(x), Some(y)) => return self.constant(x + y),
-            (Some(x), None) if x == 0.0 => return b,
-            (None, Some(y)) if y == 0.0 => return a,
+            (Some(0.0), None) => return b,
+            (None, Some(0.0)) => return a,
             _ => {}
         }
         if self.node(a) == Node::Neg(b) || self.node(b) == Node::Neg(a) {
@@ -191,10 +191,10 @@ impl Graph {
         match (self.as_const(a), self.as_const(b)) {
             (Some(x), Some(y)) => return self.constant(x * y),
             (Some(x), _) | (_, Some(x)) if x == 0.0 => return self.zero(),
-            (Some(x), None) if x == 1.0 => return b,
-            (None, Some(y)) if y == 1.0 => return a,
-            (Some(x), None) if x == -1.0 => return self.neg(b),
-            (None, Some(y)) if y == -1.0 => return self.neg(a),
+            (Some(1.0), None) => return b,
+            (None, Some(1.0)) => return a,
+            (Some(-1.0), None) => return self.neg(b),
+            (None, Some(-1.0)) => return self.neg(a),
             _ => {}
         }
         // Pull negations out so that signs cancel: (−x)·y = −(x·y).
@@ -290,7 +290,9 @@ impl Graph {
             _ => None,
         };
         match (square_of(self, ra), square_of(self, rb)) {
-            (Some(Node::Sin(i)), Some(Node::Cos(j))) | (Some(Node::Cos(i)), Some(Node::Sin(j))) if i == j => {
+            (Some(Node::Sin(i)), Some(Node::Cos(j))) | (Some(Node::Cos(i)), Some(Node::Sin(j)))
+                if i == j =>
+            {
                 Some(self.constant(ka))
             }
             _ => None,

@@ -39,7 +39,11 @@ impl Graph {
                 Node::Const(_) | Node::Var(_) | Node::Sin(_) | Node::Cos(_) => {}
             }
         }
-        mark.iter().enumerate().filter(|(_, &m)| m).map(|(i, _)| Ex(i as u32)).collect()
+        mark.iter()
+            .enumerate()
+            .filter(|(_, &m)| m)
+            .map(|(i, _)| Ex(i as u32))
+            .collect()
     }
 
     /// How many operations evaluating all outputs costs.
@@ -89,7 +93,16 @@ mod tests {
         let a = g.add(xs, x);
         let b = g.mul(xs, s);
         let c = g.op_count(&[a, b]);
-        assert_eq!(c, OpCount { add: 1, mul: 2, neg: 0, trig: 1, sign: 0 });
+        assert_eq!(
+            c,
+            OpCount {
+                add: 1,
+                mul: 2,
+                neg: 0,
+                trig: 1,
+                sign: 0
+            }
+        );
         let order = g.reachable(&[a, b]);
         assert!(order.windows(2).all(|w| w[0] < w[1]));
         assert_eq!(g.use_counts(&[a, b])[xs.index()], 2);
