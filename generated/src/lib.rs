@@ -7,10 +7,13 @@
 #![forbid(unsafe_code)]
 
 /// The book's two-link planar arm (Lewis, Dawson, Abdallah, Example 3.2.2), masses uncertain.
+#[rustfmt::skip]
 pub mod two_link;
 
 /// One-link rigid arm driven by a brushed DC motor (RLED).
+#[rustfmt::skip]
 pub mod rled_one_link;
 
 /// One-link arm with an elastic joint (RLFJ).
+#[rustfmt::skip]
 pub mod rlfj_one_link;

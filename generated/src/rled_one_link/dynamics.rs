@@ -2,13 +2,7 @@
 //! Dynamics of the arm `rled_one_link` (1 DOF, 0 uncertain parameters, 0 base parameters), from `generated/src/rled_one_link/arm.toml`.
 //! One-link arm driven by a brushed DC motor (RLED), Dawson et al. 1994 parameters
 #![forbid(unsafe_code)]
-#![allow(
-    unused_parens,
-    clippy::approx_constant,
-    clippy::excessive_precision,
-    clippy::let_and_return,
-    clippy::too_many_lines
-)]
+#![allow(unused_parens, clippy::approx_constant, clippy::excessive_precision, clippy::let_and_return, clippy::too_many_lines)]
 
 use armgen::nalgebra::{ArrayStorage, SMatrix, SVector};
 /// Degrees of freedom.
@@ -42,7 +36,10 @@ pub fn base_parameters(_theta: &SVector<f64, PARAMS>) -> SVector<f64, BASE_PARAM
 }
 /// Mass matrix M(q) (DOF×DOF, kg·m² / kg), symmetric positive definite.
 #[inline]
-pub fn mass_matrix(_q: &SVector<f64, DOF>, _theta: &SVector<f64, PARAMS>) -> SMatrix<f64, 1, 1> {
+pub fn mass_matrix(
+    _q: &SVector<f64, DOF>,
+    _theta: &SVector<f64, PARAMS>,
+) -> SMatrix<f64, 1, 1> {
     SMatrix::from_array_storage(ArrayStorage([[0.05777990106666666]]))
 }
 /// Coriolis/centrifugal matrix C(q, q̇) from the Christoffel symbols of M, so that Ṁ − 2C is skew-symmetric.
@@ -64,7 +61,10 @@ pub fn gravity(q: &SVector<f64, DOF>, _theta: &SVector<f64, PARAMS>) -> SVector<
 }
 /// Friction torque F(q̇) = F_v q̇ + F_c sign(q̇).
 #[inline]
-pub fn friction(qd: &SVector<f64, DOF>, _theta: &SVector<f64, PARAMS>) -> SVector<f64, 1> {
+pub fn friction(
+    qd: &SVector<f64, DOF>,
+    _theta: &SVector<f64, PARAMS>,
+) -> SVector<f64, 1> {
     let [[qd0]] = qd.data.0;
     let x0 = 0.01625 * qd0;
     SVector::from_array_storage(ArrayStorage([[x0]]))
@@ -206,7 +206,10 @@ pub fn mass_matrix_parts(_q: &SVector<f64, DOF>) -> SMatrix<f64, 1, 0> {
 }
 /// The fᵢ(q, q̇) = ∂f/∂θᵢ as columns (DOF×PARAMS).
 #[inline]
-pub fn bias_parts(_q: &SVector<f64, DOF>, _qd: &SVector<f64, DOF>) -> SMatrix<f64, 1, 0> {
+pub fn bias_parts(
+    _q: &SVector<f64, DOF>,
+    _qd: &SVector<f64, DOF>,
+) -> SMatrix<f64, 1, 0> {
     SMatrix::from_array_storage(ArrayStorage([]))
 }
 /// The arm with a given parameter vector, as an `armgen::Dynamics` implementation.

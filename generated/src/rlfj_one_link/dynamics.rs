@@ -2,13 +2,7 @@
 //! Dynamics of the arm `rlfj_one_link` (1 DOF, 0 uncertain parameters, 0 base parameters), from `generated/src/rlfj_one_link/arm.toml`.
 //! One-link flexible-joint arm (RLFJ), Spong's model with test values I = J = 1, MgL = 10, K = 100
 #![forbid(unsafe_code)]
-#![allow(
-    unused_parens,
-    clippy::approx_constant,
-    clippy::excessive_precision,
-    clippy::let_and_return,
-    clippy::too_many_lines
-)]
+#![allow(unused_parens, clippy::approx_constant, clippy::excessive_precision, clippy::let_and_return, clippy::too_many_lines)]
 
 use armgen::nalgebra::{ArrayStorage, SMatrix, SVector};
 /// Degrees of freedom.
@@ -42,7 +36,10 @@ pub fn base_parameters(_theta: &SVector<f64, PARAMS>) -> SVector<f64, BASE_PARAM
 }
 /// Mass matrix M(q) (DOF×DOF, kg·m² / kg), symmetric positive definite.
 #[inline]
-pub fn mass_matrix(_q: &SVector<f64, DOF>, _theta: &SVector<f64, PARAMS>) -> SMatrix<f64, 1, 1> {
+pub fn mass_matrix(
+    _q: &SVector<f64, DOF>,
+    _theta: &SVector<f64, PARAMS>,
+) -> SMatrix<f64, 1, 1> {
     SMatrix::from_array_storage(ArrayStorage([[1.0]]))
 }
 /// Coriolis/centrifugal matrix C(q, q̇) from the Christoffel symbols of M, so that Ṁ − 2C is skew-symmetric.
@@ -64,7 +61,10 @@ pub fn gravity(q: &SVector<f64, DOF>, _theta: &SVector<f64, PARAMS>) -> SVector<
 }
 /// Friction torque F(q̇) = F_v q̇ + F_c sign(q̇).
 #[inline]
-pub fn friction(_qd: &SVector<f64, DOF>, _theta: &SVector<f64, PARAMS>) -> SVector<f64, 1> {
+pub fn friction(
+    _qd: &SVector<f64, DOF>,
+    _theta: &SVector<f64, PARAMS>,
+) -> SVector<f64, 1> {
     SVector::from_array_storage(ArrayStorage([[0.0]]))
 }
 /// Inverse dynamics τ = M(q) q̈ + C(q, q̇) q̇ + G(q) + F(q̇).
@@ -188,7 +188,10 @@ pub fn mass_matrix_parts(_q: &SVector<f64, DOF>) -> SMatrix<f64, 1, 0> {
 }
 /// The fᵢ(q, q̇) = ∂f/∂θᵢ as columns (DOF×PARAMS).
 #[inline]
-pub fn bias_parts(_q: &SVector<f64, DOF>, _qd: &SVector<f64, DOF>) -> SMatrix<f64, 1, 0> {
+pub fn bias_parts(
+    _q: &SVector<f64, DOF>,
+    _qd: &SVector<f64, DOF>,
+) -> SMatrix<f64, 1, 0> {
     SMatrix::from_array_storage(ArrayStorage([]))
 }
 /// The arm with a given parameter vector, as an `armgen::Dynamics` implementation.

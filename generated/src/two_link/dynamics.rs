@@ -2,13 +2,7 @@
 //! Dynamics of the arm `two_link` (2 DOF, 2 uncertain parameters, 2 base parameters), from `generated/src/two_link/arm.toml`.
 //! Two-link planar elbow arm, point masses at the tips (Lewis et al., Example 3.2.2)
 #![forbid(unsafe_code)]
-#![allow(
-    unused_parens,
-    clippy::approx_constant,
-    clippy::excessive_precision,
-    clippy::let_and_return,
-    clippy::too_many_lines
-)]
+#![allow(unused_parens, clippy::approx_constant, clippy::excessive_precision, clippy::let_and_return, clippy::too_many_lines)]
 
 use armgen::nalgebra::{ArrayStorage, SMatrix, SVector};
 /// Degrees of freedom.
@@ -46,7 +40,10 @@ pub fn base_parameters(theta: &SVector<f64, PARAMS>) -> SVector<f64, BASE_PARAMS
 }
 /// Mass matrix M(q) (DOF×DOF, kg·m² / kg), symmetric positive definite.
 #[inline]
-pub fn mass_matrix(q: &SVector<f64, DOF>, theta: &SVector<f64, PARAMS>) -> SMatrix<f64, 2, 2> {
+pub fn mass_matrix(
+    q: &SVector<f64, DOF>,
+    theta: &SVector<f64, PARAMS>,
+) -> SMatrix<f64, 2, 2> {
     let [[_, q1]] = q.data.0;
     let [[th0, th1]] = theta.data.0;
     let (s1, c1) = armgen::math::sin_cos(q1);
@@ -115,7 +112,10 @@ pub fn gravity(q: &SVector<f64, DOF>, theta: &SVector<f64, PARAMS>) -> SVector<f
 }
 /// Friction torque F(q̇) = F_v q̇ + F_c sign(q̇).
 #[inline]
-pub fn friction(_qd: &SVector<f64, DOF>, _theta: &SVector<f64, PARAMS>) -> SVector<f64, 2> {
+pub fn friction(
+    _qd: &SVector<f64, DOF>,
+    _theta: &SVector<f64, PARAMS>,
+) -> SVector<f64, 2> {
     SVector::from_array_storage(ArrayStorage([[0.0, 0.0]]))
 }
 /// Inverse dynamics τ = M(q) q̈ + C(q, q̇) q̇ + G(q) + F(q̇).
@@ -402,7 +402,9 @@ pub fn mass_matrix_parts(q: &SVector<f64, DOF>) -> SMatrix<f64, 2, 4> {
     let x2 = c1 * x0;
     let x3 = x1 + x2;
     let x4 = x0 + x3;
-    SMatrix::from_array_storage(ArrayStorage([[1.0, 0.0], [0.0, 0.0], [x4, x0], [x0, 1.0]]))
+    SMatrix::from_array_storage(
+        ArrayStorage([[1.0, 0.0], [0.0, 0.0], [x4, x0], [x0, 1.0]]),
+    )
 }
 /// The fᵢ(q, q̇) = ∂f/∂θᵢ as columns (DOF×PARAMS).
 #[inline]
