@@ -1,4 +1,5 @@
 //! placeholder
 pub mod bounds;
 pub mod lmi;
+pub mod render;
 pub mod verdict;

@@ -1,0 +1,83 @@
+//! The per-arm index page (`<arm>/index.md`).
+
+use super::{markdown::render_template, Report};
+use crate::verdict::Verdict;
+use serde::Serialize;
+use std::path::PathBuf;
+
+const INDEX_TEMPLATE: &str = include_str!("../../templates/index.md.tera");
+
+/// What the index shows about one report.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReportSummary {
+    /// Controller name.
+    pub controller: String,
+    /// Theorem name.
+    pub theorem: String,
+    /// Overall verdict (computed).
+    pub verdict: Verdict,
+    /// Number of conditions and LMI checks that PASS.
+    pub passed: usize,
+    /// Number of conditions and LMI checks.
+    pub total: usize,
+    /// Link to the Markdown report, relative to the index (`<controller>.md`).
+    pub link: String,
+}
+
+impl From<&Report> for ReportSummary {
+    fn from(r: &Report) -> Self {
+        let verdicts = r
+            .conditions
+            .iter()
+            .map(|c| c.verdict)
+            .chain(r.lmis.iter().map(|l| l.verdict));
+        ReportSummary {
+            controller: r.controller.clone(),
+            theorem: r.theorem.name.clone(),
+            verdict: r.verdict(),
+            passed: verdicts.clone().filter(|v| v.is_pass()).count(),
+            total: verdicts.count(),
+            link: format!("{}.md", r.file_stem()),
+        }
+    }
+}
+
+#[derive(Serialize)]
+struct Row {
+    controller: String,
+    theorem: String,
+    passed: usize,
+    total: usize,
+    verdict: &'static str,
+    link: String,
+}
+
+#[derive(Serialize)]
+struct View<'a> {
+    arm: &'a str,
+    rows: Vec<Row>,
+}
+
+/// Renders the index page of one arm (rows in the given order).
+pub fn render_index(arm: &str, reports: &[ReportSummary]) -> String {
+    let rows = reports
+        .iter()
+        .map(|r| Row {
+            controller: r.controller.replace('|', "\\|"),
+            theorem: super::markdown::cell(&r.theorem),
+            passed: r.passed,
+            total: r.total,
+            verdict: r.verdict.as_str(),
+            link: r.link.clone(),
+        })
+        .collect();
+    render_template("index.md", INDEX_TEMPLATE, &View { arm, rows })
+}
+
+/// The index file of one arm: `(<arm>/index.md, contents)`.
+pub fn index_file(arm: &str, reports: &[ReportSummary]) -> (PathBuf, String) {
+    (
+        PathBuf::from(super::slug(arm)).join("index.md"),
+        render_index(arm, reports),
+    )
+}

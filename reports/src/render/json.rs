@@ -1,0 +1,62 @@
+//! JSON rendering: every number exactly (shortest round-trip `f64`), in a fixed
+//! key order. `verdict` is the computed overall verdict; `timing`, if present,
+//! is the only non-deterministic content and is kept under its own key.
+
+use super::{
+    svg, BoundEntry, Condition, GainValue, LmiEntry, Report, SimSummary, Simulation, Theorem,
+};
+use crate::verdict::Verdict;
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+#[derive(Serialize)]
+struct JsonView<'a> {
+    arm: &'a str,
+    arm_source: &'a str,
+    controller: &'a str,
+    gains: &'a BTreeMap<String, GainValue>,
+    verdict: Verdict,
+    theorem: &'a Theorem,
+    assumptions: &'a [String],
+    conditions: &'a [Condition],
+    bounds: &'a BTreeMap<String, BoundEntry>,
+    lmis: &'a [LmiEntry],
+    certificates: &'a str,
+    simulation: Option<&'a Simulation>,
+    simulation_summary: Option<SimSummary>,
+    plots: Vec<String>,
+    regenerate: &'a str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    timing: Option<&'a BTreeMap<String, f64>>,
+}
+
+/// Renders the JSON report (pretty-printed, trailing newline).
+///
+/// The output deserialises back into a [`Report`] (extra keys such as
+/// `verdict` and `simulation_summary` are ignored on input).
+pub fn render_json(report: &Report) -> String {
+    let v = JsonView {
+        arm: &report.arm,
+        arm_source: &report.arm_source,
+        controller: &report.controller,
+        gains: &report.gains,
+        verdict: report.verdict(),
+        theorem: &report.theorem,
+        assumptions: &report.assumptions,
+        conditions: &report.conditions,
+        bounds: &report.bounds,
+        lmis: &report.lmis,
+        certificates: &report.certificates,
+        simulation: report.simulation.as_ref(),
+        simulation_summary: report.simulation.as_ref().map(Simulation::summary),
+        plots: svg::plot_specs(report)
+            .into_iter()
+            .map(|p| p.file)
+            .collect(),
+        regenerate: &report.regenerate,
+        timing: report.timing.as_ref(),
+    };
+    let mut s = serde_json::to_string_pretty(&v).expect("report serialises");
+    s.push('\n');
+    s
+}

@@ -1,0 +1,350 @@
+//! Markdown rendering through the tera template `templates/report.md.tera`.
+//!
+//! All numbers are formatted in Rust (6 significant digits; certified
+//! intervals outwards) into a view model, so the template only lays them out.
+
+use super::{
+    fmt_gain, fmt_interval, fmt_interval_outward, fmt_num, svg, Condition, LmiEntry, Matrix, Report,
+};
+use crate::verdict::Verdict;
+use serde::Serialize;
+
+const REPORT_TEMPLATE: &str = include_str!("../../templates/report.md.tera");
+
+/// Escapes text for a Markdown table cell (pipes, line breaks).
+pub fn cell(s: &str) -> String {
+    s.replace('|', "\\|")
+        .replace("\r\n", "<br>")
+        .replace('\n', "<br>")
+}
+
+fn opt_num(x: Option<f64>) -> String {
+    x.map_or_else(|| "—".to_string(), fmt_num)
+}
+
+/// Formats a matrix as aligned rows of numbers (6 significant digits).
+pub fn fmt_matrix(m: &Matrix) -> String {
+    let cells: Vec<Vec<String>> = m
+        .iter()
+        .map(|r| r.iter().map(|&x| fmt_num(x)).collect())
+        .collect();
+    let ncol = cells.iter().map(Vec::len).max().unwrap_or(0);
+    let widths: Vec<usize> = (0..ncol)
+        .map(|j| {
+            cells
+                .iter()
+                .filter_map(|r| r.get(j))
+                .map(|s| s.chars().count())
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
+    let lines: Vec<String> = cells
+        .iter()
+        .map(|r| {
+            let parts: Vec<String> = r
+                .iter()
+                .enumerate()
+                .map(|(j, s)| format!("{:>w$}", s, w = widths[j]))
+                .collect();
+            format!("[ {} ]", parts.join("  "))
+        })
+        .collect();
+    if lines.is_empty() {
+        "[ ]".to_string()
+    } else {
+        lines.join("\n")
+    }
+}
+
+#[derive(Serialize)]
+struct NameValue {
+    name: String,
+    value: String,
+}
+
+#[derive(Serialize)]
+struct TheoremView<'a> {
+    name: &'a str,
+    statement: &'a str,
+    source: &'a str,
+    derivation_link: &'a str,
+}
+
+#[derive(Serialize)]
+struct CondRow {
+    name: String,
+    source: String,
+    lhs: String,
+    rel: &'static str,
+    rhs: String,
+    margin: String,
+    verdict: &'static str,
+    note: Option<String>,
+}
+
+#[derive(Serialize)]
+struct BoundRow {
+    name: String,
+    description: String,
+    certified: String,
+    sampled: String,
+    method: String,
+}
+
+#[derive(Serialize)]
+struct MatrixView {
+    label: &'static str,
+    text: String,
+}
+
+#[derive(Serialize)]
+struct LmiRow {
+    name: String,
+    kind: &'static str,
+    value: String,
+    min_eig: String,
+    tolerance: String,
+    verdict: &'static str,
+    note: Option<String>,
+    matrices: Vec<MatrixView>,
+}
+
+#[derive(Serialize)]
+struct JointRow {
+    joint: usize,
+    max_abs_e: String,
+    final_abs_e: String,
+    max_abs_tau: String,
+}
+
+#[derive(Serialize)]
+struct PlotLink {
+    title: String,
+    file: String,
+}
+
+#[derive(Serialize)]
+struct SimView {
+    description: String,
+    samples: usize,
+    t_start: String,
+    t_end: String,
+    joints: Vec<JointRow>,
+    plots: Vec<PlotLink>,
+}
+
+#[derive(Serialize)]
+struct View<'a> {
+    arm: &'a str,
+    arm_source: &'a str,
+    controller: &'a str,
+    verdict: &'static str,
+    verdict_counts: String,
+    non_pass: Vec<String>,
+    gains: Vec<NameValue>,
+    theorem: TheoremView<'a>,
+    assumptions: &'a [String],
+    conditions: Vec<CondRow>,
+    bounds: Vec<BoundRow>,
+    lmis: Vec<LmiRow>,
+    certificates: &'a str,
+    simulation: Option<SimView>,
+    regenerate: &'a str,
+}
+
+fn counts(report: &Report) -> String {
+    let all: Vec<Verdict> = report
+        .conditions
+        .iter()
+        .map(|c| c.verdict)
+        .chain(report.lmis.iter().map(|l| l.verdict))
+        .collect();
+    let n = |v: Verdict| all.iter().filter(|&&x| x == v).count();
+    format!(
+        "{} checks: {} PASS, {} FAIL, {} INCONCLUSIVE",
+        all.len(),
+        n(Verdict::Pass),
+        n(Verdict::Fail),
+        n(Verdict::Inconclusive)
+    )
+}
+
+fn non_pass_condition(c: &Condition) -> Option<String> {
+    if c.verdict.is_pass() {
+        return None;
+    }
+    let mut s = format!(
+        "{} — condition **{}** ({}): {} {} {} required, margin {}",
+        c.verdict,
+        c.name,
+        c.source,
+        fmt_num(c.lhs),
+        c.relation.symbol(),
+        fmt_num(c.rhs),
+        fmt_num(c.margin)
+    );
+    if let Some(n) = &c.note {
+        s.push_str(&format!(". {n}"));
+    }
+    Some(s)
+}
+
+fn non_pass_lmi(l: &LmiEntry) -> Option<String> {
+    if l.verdict.is_pass() {
+        return None;
+    }
+    let mut s = format!(
+        "{} — LMI check **{}** (`{}`)",
+        l.verdict,
+        l.name,
+        l.kind.as_str()
+    );
+    if let Some(n) = &l.note {
+        s.push_str(&format!(": {n}"));
+    }
+    Some(s)
+}
+
+fn view(report: &Report) -> View<'_> {
+    let verdict = report.verdict();
+    let mut non_pass: Vec<String> = report
+        .conditions
+        .iter()
+        .filter_map(non_pass_condition)
+        .chain(report.lmis.iter().filter_map(non_pass_lmi))
+        .collect();
+    if report.conditions.is_empty() && report.lmis.is_empty() {
+        non_pass.push("INCONCLUSIVE — nothing was checked.".to_string());
+    }
+    let gains = report
+        .gains
+        .iter()
+        .map(|(k, v)| NameValue {
+            name: k.clone(),
+            value: cell(&fmt_gain(v)),
+        })
+        .collect();
+    let conditions = report
+        .conditions
+        .iter()
+        .map(|c| CondRow {
+            name: cell(&c.name),
+            source: cell(&c.source),
+            lhs: fmt_num(c.lhs),
+            rel: c.relation.symbol(),
+            rhs: fmt_num(c.rhs),
+            margin: fmt_num(c.margin),
+            verdict: c.verdict.as_str(),
+            note: c.note.clone(),
+        })
+        .collect();
+    let bounds = report
+        .bounds
+        .iter()
+        .map(|(k, b)| BoundRow {
+            name: k.clone(),
+            description: cell(b.description.as_deref().unwrap_or("")),
+            certified: b
+                .certified
+                .map_or_else(|| "— (not certified)".to_string(), fmt_interval_outward),
+            sampled: b.sampled.map_or_else(|| "—".to_string(), fmt_interval),
+            method: cell(&b.method),
+        })
+        .collect();
+    let lmis = report
+        .lmis
+        .iter()
+        .map(|l| {
+            let matrices = [
+                ("A", &l.a),
+                ("B", &l.b),
+                ("C", &l.c),
+                ("D", &l.d),
+                ("P", &l.p),
+            ]
+            .into_iter()
+            .filter_map(|(label, m)| {
+                m.as_ref().map(|m| MatrixView {
+                    label,
+                    text: fmt_matrix(m),
+                })
+            })
+            .collect();
+            LmiRow {
+                name: cell(&l.name),
+                kind: l.kind.as_str(),
+                value: opt_num(l.value),
+                min_eig: opt_num(l.min_eig),
+                tolerance: opt_num(l.tolerance),
+                verdict: l.verdict.as_str(),
+                note: l.note.clone(),
+                matrices,
+            }
+        })
+        .collect();
+    let simulation = report.simulation.as_ref().map(|s| {
+        let sum = s.summary();
+        SimView {
+            description: s.description.clone(),
+            samples: sum.samples,
+            t_start: fmt_num(sum.t_start),
+            t_end: fmt_num(sum.t_end),
+            joints: sum
+                .joints
+                .iter()
+                .map(|j| JointRow {
+                    joint: j.joint,
+                    max_abs_e: fmt_num(j.max_abs_e),
+                    final_abs_e: fmt_num(j.final_abs_e),
+                    max_abs_tau: fmt_num(j.max_abs_tau),
+                })
+                .collect(),
+            plots: svg::plot_specs(report)
+                .into_iter()
+                .map(|p| PlotLink {
+                    title: p.title,
+                    file: p.file,
+                })
+                .collect(),
+        }
+    });
+    View {
+        arm: &report.arm,
+        arm_source: &report.arm_source,
+        controller: &report.controller,
+        verdict: verdict.as_str(),
+        verdict_counts: counts(report),
+        non_pass,
+        gains,
+        theorem: TheoremView {
+            name: &report.theorem.name,
+            statement: &report.theorem.statement,
+            source: &report.theorem.source,
+            derivation_link: &report.theorem.derivation_link,
+        },
+        assumptions: &report.assumptions,
+        conditions,
+        bounds,
+        lmis,
+        certificates: &report.certificates,
+        simulation,
+        regenerate: &report.regenerate,
+    }
+}
+
+/// Renders a tera template (autoescape off: the output is Markdown).
+pub(crate) fn render_template(name: &str, template: &str, ctx: &impl Serialize) -> String {
+    let mut tera = tera::Tera::default();
+    tera.autoescape_on(vec![]);
+    tera.add_raw_template(name, template)
+        .unwrap_or_else(|e| panic!("template {name} does not parse: {e:?}"));
+    let ctx = tera::Context::from_serialize(ctx).expect("view model serialises");
+    tera.render(name, &ctx)
+        .unwrap_or_else(|e| panic!("template {name} does not render: {e:?}"))
+}
+
+/// Renders the Markdown report.
+pub fn render_markdown(report: &Report) -> String {
+    render_template("report.md", REPORT_TEMPLATE, &view(report))
+}

@@ -1,0 +1,256 @@
+//! SVG plots of the simulated signals (plotters, SVG backend into a string).
+//!
+//! Output is deterministic: no timestamps, fixed size, fixed palette, and
+//! axis labels formatted by [`fmt_num`](super::fmt_num). Long signals are
+//! decimated per series to at most [`MAX_POINTS`] points by keeping, in each
+//! bucket of samples, both the minimum and the maximum, so peaks stay visible.
+//! Non-finite samples break the line instead of being drawn.
+
+use super::{fmt_num, Matrix, Report};
+use plotters::prelude::*;
+
+/// Maximum number of points drawn per series.
+pub const MAX_POINTS: usize = 2000;
+
+const SIZE: (u32, u32) = (800, 360);
+
+const PALETTE: [RGBColor; 10] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+];
+
+/// One plot of a report: its file name (relative to the report) and title.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlotSpec {
+    /// File name, e.g. `computed_torque-error.svg`.
+    pub file: String,
+    /// Title shown in the plot and as the image's alt text.
+    pub title: String,
+    /// Y axis label.
+    pub y_label: String,
+    /// Series label prefix (`e1`, `e2`, …).
+    pub series: String,
+    which: Signal,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Signal {
+    Error,
+    Torque,
+    Estimates,
+}
+
+/// The plots a report has (none without a simulation; estimates only when the
+/// controller has `theta_hat`).
+pub fn plot_specs(report: &Report) -> Vec<PlotSpec> {
+    let Some(sim) = &report.simulation else {
+        return Vec::new();
+    };
+    let stem = report.file_stem();
+    let mut specs = vec![
+        PlotSpec {
+            file: format!("{stem}-error.svg"),
+            title: format!("{} on {}: tracking error", report.controller, report.arm),
+            y_label: "e [rad]".into(),
+            series: "e".into(),
+            which: Signal::Error,
+        },
+        PlotSpec {
+            file: format!("{stem}-torque.svg"),
+            title: format!("{} on {}: joint torques", report.controller, report.arm),
+            y_label: "τ [N·m]".into(),
+            series: "τ".into(),
+            which: Signal::Torque,
+        },
+    ];
+    if sim.theta_hat.is_some() {
+        specs.push(PlotSpec {
+            file: format!("{stem}-estimates.svg"),
+            title: format!(
+                "{} on {}: parameter estimates",
+                report.controller, report.arm
+            ),
+            y_label: "θ̂".into(),
+            series: "θ̂".into(),
+            which: Signal::Estimates,
+        });
+    }
+    specs
+}
+
+/// Renders the report's plots as `(file name, SVG text)`.
+pub fn render_svgs(report: &Report) -> Vec<(String, String)> {
+    let Some(sim) = &report.simulation else {
+        return Vec::new();
+    };
+    plot_specs(report)
+        .into_iter()
+        .map(|spec| {
+            let m = match spec.which {
+                Signal::Error => &sim.e,
+                Signal::Torque => &sim.tau,
+                Signal::Estimates => sim.theta_hat.as_ref().expect("spec only when present"),
+            };
+            let svg = line_plot(&spec, &sim.t, m);
+            (spec.file, svg)
+        })
+        .collect()
+}
+
+/// Splits column `j` of `m` against `t` into runs of finite points.
+fn runs(t: &[f64], m: &Matrix, j: usize) -> Vec<Vec<(f64, f64)>> {
+    let mut out = Vec::new();
+    let mut cur = Vec::new();
+    for (k, &tk) in t.iter().enumerate() {
+        match m.get(k).and_then(|r| r.get(j)) {
+            Some(&y) if y.is_finite() && tk.is_finite() => cur.push((tk, y)),
+            _ => {
+                if !cur.is_empty() {
+                    out.push(std::mem::take(&mut cur));
+                }
+            }
+        }
+    }
+    if !cur.is_empty() {
+        out.push(cur);
+    }
+    out
+}
+
+/// Min/max decimation to at most about `max` points, preserving order.
+pub fn decimate(points: &[(f64, f64)], max: usize) -> Vec<(f64, f64)> {
+    if points.len() <= max || max < 4 {
+        return points.to_vec();
+    }
+    let buckets = max / 2;
+    let size = points.len().div_ceil(buckets);
+    let mut out = Vec::with_capacity(max + 2);
+    for chunk in points.chunks(size) {
+        let (mut imin, mut imax) = (0, 0);
+        for (i, p) in chunk.iter().enumerate() {
+            if p.1 < chunk[imin].1 {
+                imin = i;
+            }
+            if p.1 > chunk[imax].1 {
+                imax = i;
+            }
+        }
+        let (a, b) = if imin <= imax {
+            (imin, imax)
+        } else {
+            (imax, imin)
+        };
+        out.push(chunk[a]);
+        if b != a {
+            out.push(chunk[b]);
+        }
+    }
+    // Keep the exact end points.
+    if out.last() != points.last() {
+        out.push(*points.last().expect("non-empty"));
+    }
+    out
+}
+
+fn padded_range(lo: f64, hi: f64) -> (f64, f64) {
+    if !(lo.is_finite() && hi.is_finite()) {
+        return (-1.0, 1.0);
+    }
+    if hi - lo <= f64::EPSILON * lo.abs().max(hi.abs()).max(1e-300) {
+        let d = if lo == 0.0 { 1.0 } else { lo.abs() * 0.1 };
+        return (lo - d, hi + d);
+    }
+    let pad = 0.05 * (hi - lo);
+    (lo - pad, hi + pad)
+}
+
+fn line_plot(spec: &PlotSpec, t: &[f64], m: &Matrix) -> String {
+    let ncol = m.iter().map(Vec::len).max().unwrap_or(0);
+    let series: Vec<Vec<Vec<(f64, f64)>>> = (0..ncol)
+        .map(|j| {
+            runs(t, m, j)
+                .iter()
+                .map(|r| decimate(r, MAX_POINTS))
+                .collect()
+        })
+        .collect();
+    let pts = || series.iter().flatten().flatten();
+    let fold = |f: fn(f64, f64) -> f64, init: f64, sel: fn(&(f64, f64)) -> f64| {
+        pts().map(sel).fold(init, f)
+    };
+    let (x0, x1) = {
+        let lo = fold(f64::min, f64::INFINITY, |p| p.0);
+        let hi = fold(f64::max, f64::NEG_INFINITY, |p| p.0);
+        if lo.is_finite() && hi > lo {
+            (lo, hi)
+        } else {
+            padded_range(lo, hi)
+        }
+    };
+    let (y0, y1) = padded_range(
+        fold(f64::min, f64::INFINITY, |p| p.1),
+        fold(f64::max, f64::NEG_INFINITY, |p| p.1),
+    );
+    let mut out = String::new();
+    draw(&mut out, spec, &series, (x0, x1), (y0, y1))
+        .unwrap_or_else(|e| panic!("plot {} failed: {e}", spec.file));
+    out
+}
+
+type Series = Vec<Vec<(f64, f64)>>;
+
+fn draw(
+    out: &mut String,
+    spec: &PlotSpec,
+    series: &[Series],
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+) -> Result<(), Box<dyn std::error::Error>> {
+    let root = SVGBackend::with_string(out, SIZE).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(&spec.title, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    chart
+        .configure_mesh()
+        .x_desc("t [s]")
+        .y_desc(spec.y_label.as_str())
+        .x_label_formatter(&|x| fmt_num(*x))
+        .y_label_formatter(&|y| fmt_num(*y))
+        .light_line_style(WHITE.mix(0.0))
+        .draw()?;
+    for (j, runs) in series.iter().enumerate() {
+        let color = PALETTE[j % PALETTE.len()];
+        let label = format!("{}{}", spec.series, j + 1);
+        for (r, run) in runs.iter().enumerate() {
+            let s =
+                chart.draw_series(LineSeries::new(run.iter().copied(), color.stroke_width(2)))?;
+            if r == 0 {
+                s.label(label.clone()).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+            }
+        }
+    }
+    if series.iter().any(|s| !s.is_empty()) {
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()?;
+    }
+    root.present()?;
+    Ok(())
+}

@@ -1,0 +1,466 @@
+use super::*;
+use crate::verdict::Verdict;
+use serde_json::Value;
+
+const KP: f64 = 100.0;
+const KV: f64 = 20.0;
+
+fn block(a: f64, b: f64, c: f64, d: f64) -> Matrix {
+    // [[a I, b I], [c I, d I]] for two joints.
+    vec![
+        vec![a, 0.0, b, 0.0],
+        vec![0.0, a, 0.0, b],
+        vec![c, 0.0, d, 0.0],
+        vec![0.0, c, 0.0, d],
+    ]
+}
+
+fn matmul(x: &Matrix, y: &Matrix) -> Matrix {
+    let n = x.len();
+    (0..n)
+        .map(|i| {
+            (0..n)
+                .map(|j| (0..n).map(|k| x[i][k] * y[k][j]).sum())
+                .collect()
+        })
+        .collect()
+}
+
+fn transpose(x: &Matrix) -> Matrix {
+    let n = x.len();
+    (0..n).map(|i| (0..n).map(|j| x[j][i]).collect()).collect()
+}
+
+/// Computed torque on a two-link arm: A = [[0, I], [-Kp, -Kv]], and the
+/// Lyapunov P with AᵀP + PA = -I (closed form for each decoupled joint).
+fn lyapunov_entry() -> LmiEntry {
+    let a = block(0.0, 1.0, -KP, -KV);
+    let p12 = 1.0 / (2.0 * KP);
+    let p22 = (2.0 * p12 + 1.0) / (2.0 * KV);
+    let p11 = KV * p12 + KP * p22;
+    let p = block(p11, p12, p12, p22);
+    // Residual check: AᵀP + PA = -I.
+    let at_p = matmul(&transpose(&a), &p);
+    let p_a = matmul(&p, &a);
+    for i in 0..4 {
+        for j in 0..4 {
+            let want = if i == j { -1.0 } else { 0.0 };
+            assert!((at_p[i][j] + p_a[i][j] - want).abs() < 1e-12);
+        }
+    }
+    LmiEntry {
+        name: "Lyapunov P for the error dynamics".into(),
+        kind: LmiKind::Lyapunov,
+        a: Some(a),
+        b: None,
+        c: None,
+        d: None,
+        p: Some(p),
+        value: Some(1.0),
+        verdict: Verdict::Pass,
+        min_eig: Some(1.0),
+        tolerance: Some(1e-9),
+        note: Some("-(AᵀP + PA) = I re-checked with nalgebra eigenvalues.".into()),
+    }
+}
+
+fn cond(name: &str, lhs: f64, rhs: f64, verdict: Verdict) -> Condition {
+    Condition {
+        name: name.into(),
+        source: "Spong, Hutchinson & Vidyasagar, Robot Modeling and Control, §8.3".into(),
+        lhs,
+        rhs,
+        relation: Relation::Lt,
+        margin: rhs - lhs,
+        verdict,
+        note: None,
+    }
+}
+
+fn sample() -> Report {
+    let n = 501;
+    let t: Vec<f64> = (0..n).map(|k| k as f64 * 0.01).collect();
+    let e0 = [0.1, -0.05];
+    // Critically damped error (double pole at -10): e = e0 (1 + 10 t) exp(-10 t).
+    let e: Matrix = t
+        .iter()
+        .map(|&tk| {
+            e0.iter()
+                .map(|&x| x * (1.0 + 10.0 * tk) * (-10.0 * tk).exp())
+                .collect()
+        })
+        .collect();
+    let q_des: Matrix = t
+        .iter()
+        .map(|&tk| vec![0.5 * tk.sin(), 0.3 * (2.0 * tk).cos()])
+        .collect();
+    let qd_des: Matrix = t
+        .iter()
+        .map(|&tk| vec![0.5 * tk.cos(), -0.6 * (2.0 * tk).sin()])
+        .collect();
+    let q: Matrix = q_des
+        .iter()
+        .zip(&e)
+        .map(|(d, e)| vec![d[0] - e[0], d[1] - e[1]])
+        .collect();
+    let tau: Matrix = t
+        .iter()
+        .map(|&tk| vec![12.0 + 3.0 * tk.sin(), 4.0 - 1.5 * (2.0 * tk).cos()])
+        .collect();
+    let mut gains = BTreeMap::new();
+    gains.insert("Kp".to_string(), GainValue::Vector(vec![KP, KP]));
+    gains.insert("Kv".to_string(), GainValue::Vector(vec![KV, KV]));
+    let mut bounds = BTreeMap::new();
+    bounds.insert(
+        "mu1".to_string(),
+        BoundEntry {
+            certified: Some([0.123456789, 0.25]),
+            sampled: Some([0.130112, 0.24]),
+            method: "interval B&B on M(q), 1024 boxes".into(),
+            description: Some("λ_min(M(q)) over the region".into()),
+        },
+    );
+    bounds.insert(
+        "mu2".to_string(),
+        BoundEntry {
+            certified: Some([2.5, 3.14159265358979]),
+            sampled: Some([2.61, 3.01]),
+            method: "interval B&B on M(q), 1024 boxes".into(),
+            description: Some("λ_max(M(q)) over the region".into()),
+        },
+    );
+    Report {
+        arm: "two_link".into(),
+        arm_source: "arms/two_link.toml".into(),
+        controller: "computed_torque".into(),
+        gains,
+        theorem: Theorem {
+            name: "Computed-torque tracking".into(),
+            statement: "With exact model knowledge, the error obeys ë + Kv ė + Kp e = 0 and \
+                        converges exponentially for Kp, Kv ≻ 0."
+                .into(),
+            source: "Spong, Hutchinson & Vidyasagar (2006), §8.3".into(),
+            derivation_link: "../../../docs/theorems/computed_torque.md".into(),
+        },
+        assumptions: vec!["M, C, g are known exactly.".into()],
+        conditions: vec![
+            cond("λ_min(Kp) > 0", 0.0, KP, Verdict::Pass),
+            cond(
+                "μ1 > 0 (M uniformly positive definite)",
+                0.0,
+                0.123456789,
+                Verdict::Pass,
+            ),
+        ],
+        bounds,
+        lmis: vec![lyapunov_entry()],
+        certificates: "P ≻ 0 with -(AᵀP + PA) = I; eigenvalues recomputed.".into(),
+        simulation: Some(Simulation {
+            t,
+            q,
+            q_des,
+            qd_des,
+            e,
+            tau,
+            theta_hat: None,
+            description: "Generated two_link plant, RK4, h = 10 ms.".into(),
+        }),
+        regenerate: "cargo run --release -p armgen-cli -- report two_link computed_torque".into(),
+        timing: None,
+    }
+}
+
+#[test]
+fn render_markdown_has_required_sections() {
+    let r = sample();
+    let md = render_markdown(&r);
+    assert!(md.starts_with("# two_link — computed_torque"));
+    assert!(md.contains("**Overall verdict: PASS**"), "{md}");
+    assert!(md.contains("`arms/two_link.toml`"));
+    assert!(md.contains("| Condition | Source | Left side | | Right side | Margin | Verdict |"));
+    assert!(md.contains("| λ_min(Kp) > 0 | Spong, Hutchinson & Vidyasagar, Robot Modeling and Control, §8.3 | 0 | < | 100 | 100 | **PASS** |"), "{md}");
+    assert!(md.contains("| μ1 > 0 (M uniformly positive definite) |"));
+    assert!(
+        md.contains("| 0 | < | 0.123457 | 0.123457 | **PASS** |"),
+        "{md}"
+    );
+    assert!(
+        md.contains("| Bound | Description | Certified [lo, hi] | Sampled [min, max] | Method |")
+    );
+    // Certified interval rounded outwards, sampled to nearest.
+    assert!(
+        md.contains(
+            "| `mu1` | λ_min(M(q)) over the region | [0.123456, 0.25] | [0.130112, 0.24] |"
+        ),
+        "{md}"
+    );
+    assert!(
+        md.contains("[2.5, 3.14160]") || md.contains("[2.5, 3.1416]"),
+        "{md}"
+    );
+    assert!(md.contains(
+        "```sh\ncargo run --release -p armgen-cli -- report two_link computed_torque\n```"
+    ));
+    assert!(md.contains(
+        "[../../../docs/theorems/computed_torque.md](../../../docs/theorems/computed_torque.md)"
+    ));
+    assert!(md.contains("`lyapunov`"));
+    assert!(md.contains("`P` ="));
+    assert!(
+        md.contains("![computed_torque on two_link: tracking error](computed_torque-error.svg)")
+    );
+    assert!(
+        md.contains("![computed_torque on two_link: joint torques](computed_torque-torque.svg)")
+    );
+    assert!(!md.contains("estimates.svg"));
+    assert!(!md.contains("{{") && !md.contains("{%"));
+    // Autoescape is off: no HTML entities.
+    assert!(!md.contains("&amp;") && !md.contains("&lt;"), "{md}");
+}
+
+#[test]
+fn render_json_has_required_keys_and_types() {
+    let r = sample();
+    let v: Value = serde_json::from_str(&render_json(&r)).unwrap();
+    assert_eq!(v["arm"], "two_link");
+    assert_eq!(v["controller"], "computed_torque");
+    assert_eq!(v["verdict"], "PASS");
+    assert!(v["gains"]["Kp"].is_array());
+    let c0 = &v["conditions"][0];
+    for k in ["lhs", "rhs", "margin"] {
+        assert!(c0[k].is_number(), "{k}");
+    }
+    assert!(c0["name"].is_string() && c0["source"].is_string());
+    assert_eq!(c0["verdict"], "PASS");
+    // Exact values in the JSON.
+    assert_eq!(v["conditions"][1]["rhs"].as_f64(), Some(0.123456789));
+    for b in ["mu1", "mu2"] {
+        let cert = v["bounds"][b]["certified"].as_array().unwrap();
+        assert_eq!(cert.len(), 2);
+        assert!(cert.iter().all(Value::is_number));
+        assert!(v["bounds"][b]["sampled"].is_array());
+        assert!(v["bounds"][b]["method"].is_string());
+    }
+    let l0 = &v["lmis"][0];
+    assert_eq!(l0["kind"], "lyapunov");
+    assert_eq!(l0["A"].as_array().unwrap().len(), 4);
+    assert_eq!(l0["A"][2][0].as_f64(), Some(-KP));
+    assert!(l0["B"].is_null());
+    let p00 = lyapunov_entry().p.unwrap()[0][0];
+    assert_eq!(l0["P"][0][0].as_f64(), Some(p00));
+    assert!((p00 - 2.625).abs() < 1e-12);
+    assert!(l0["value"].is_number());
+    assert_eq!(l0["verdict"], "PASS");
+    let s = &v["simulation"];
+    for k in ["t", "q", "q_des", "qd_des", "e", "tau"] {
+        assert_eq!(s[k].as_array().unwrap().len(), 501, "{k}");
+    }
+    assert!(s["q"][0].is_array());
+    assert!(s.get("theta_hat").is_none());
+    assert!(v["regenerate"].is_string());
+    assert!(v["simulation_summary"]["joints"][0]["max_abs_e"].is_number());
+    assert!(v.get("timing").is_none());
+    // Round trip into the model.
+    let back: Report = serde_json::from_str(&render_json(&r)).unwrap();
+    assert_eq!(back, r);
+}
+
+#[test]
+fn render_svgs_are_svg_with_lines() {
+    let mut r = sample();
+    let svgs = render_svgs(&r);
+    let names: Vec<&str> = svgs.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(
+        names,
+        ["computed_torque-error.svg", "computed_torque-torque.svg"]
+    );
+    for (name, svg) in &svgs {
+        assert!(
+            svg.starts_with("<svg"),
+            "{name}: {}",
+            &svg[..60.min(svg.len())]
+        );
+        assert!(svg.trim_end().ends_with("</svg>"), "{name}");
+        assert!(svg.contains("<polyline") || svg.contains("<path"), "{name}");
+        assert!(!svg.contains("NaN"), "{name}");
+    }
+    // Estimates appear when present, NaN samples break the line.
+    let sim = r.simulation.as_mut().unwrap();
+    let mut th: Matrix = sim.t.iter().map(|&t| vec![1.0 - (-t).exp(), 0.5]).collect();
+    th[10][0] = f64::NAN;
+    sim.theta_hat = Some(th);
+    let svgs = render_svgs(&r);
+    assert_eq!(svgs.len(), 3);
+    assert_eq!(svgs[2].0, "computed_torque-estimates.svg");
+    assert!(!svgs[2].1.contains("NaN"));
+    assert!(render_markdown(&r).contains("(computed_torque-estimates.svg)"));
+}
+
+#[test]
+fn render_is_deterministic() {
+    let a = report_files(&sample());
+    let b = report_files(&sample());
+    assert_eq!(a, b);
+    let paths: Vec<String> = a.iter().map(|(p, _)| p.display().to_string()).collect();
+    assert_eq!(
+        paths,
+        [
+            "two_link/computed_torque.md",
+            "two_link/computed_torque.json",
+            "two_link/computed_torque-error.svg",
+            "two_link/computed_torque-torque.svg"
+        ]
+    );
+}
+
+#[test]
+fn render_timing_only_under_timing_key() {
+    let plain = sample();
+    let mut timed = sample();
+    let mut timing = BTreeMap::new();
+    timing.insert("lmi_seconds".to_string(), 0.0123);
+    timed.timing = Some(timing);
+    assert_eq!(render_markdown(&plain), render_markdown(&timed));
+    let mut v: Value = serde_json::from_str(&render_json(&timed)).unwrap();
+    assert_eq!(v["timing"]["lmi_seconds"].as_f64(), Some(0.0123));
+    v.as_object_mut().unwrap().remove("timing");
+    let w: Value = serde_json::from_str(&render_json(&plain)).unwrap();
+    assert_eq!(v, w);
+}
+
+#[test]
+fn render_overall_verdict_rule() {
+    let p = || cond("a", 0.0, 1.0, Verdict::Pass);
+    let f = || cond("b", 2.0, 1.0, Verdict::Fail);
+    let i = || cond("c", 1.0, 1.0, Verdict::Inconclusive);
+    let lmi = |v| LmiEntry {
+        verdict: v,
+        ..lyapunov_entry()
+    };
+    assert_eq!(
+        overall_verdict(&[p(), p()], &[lmi(Verdict::Pass)]),
+        Verdict::Pass
+    );
+    assert_eq!(overall_verdict(&[p(), f(), i()], &[]), Verdict::Fail);
+    assert_eq!(
+        overall_verdict(&[p()], &[lmi(Verdict::Fail)]),
+        Verdict::Fail
+    );
+    assert_eq!(overall_verdict(&[p(), i()], &[]), Verdict::Inconclusive);
+    assert_eq!(
+        overall_verdict(&[p()], &[lmi(Verdict::Inconclusive)]),
+        Verdict::Inconclusive
+    );
+    assert_eq!(overall_verdict(&[], &[]), Verdict::Inconclusive);
+    assert_eq!(overall_verdict(&[], &[lmi(Verdict::Pass)]), Verdict::Pass);
+
+    // The rendered verdict follows the rule and names the failing condition.
+    let mut r = sample();
+    r.conditions.push(Condition {
+        note: Some("ζ_c bound too loose".into()),
+        ..f()
+    });
+    let md = render_markdown(&r);
+    assert!(md.contains("**Overall verdict: FAIL**"));
+    assert!(md.contains("- FAIL — condition **b**"), "{md}");
+    let v: Value = serde_json::from_str(&render_json(&r)).unwrap();
+    assert_eq!(v["verdict"], "FAIL");
+    r.conditions.clear();
+    r.lmis.clear();
+    assert!(render_markdown(&r).contains("**Overall verdict: INCONCLUSIVE**"));
+}
+
+#[test]
+fn render_number_formatting() {
+    assert_eq!(fmt_num(0.0), "0");
+    assert_eq!(fmt_num(100.0), "100");
+    assert_eq!(fmt_num(0.123456789), "0.123457");
+    assert_eq!(fmt_num(-2.5), "-2.5");
+    assert_eq!(fmt_num(1.0e-7), "1e-7");
+    assert_eq!(fmt_num(-1.234567e9), "-1.23457e9");
+    assert_eq!(fmt_num(999999.7), "1e6");
+    assert_eq!(fmt_num(0.001), "0.001");
+    assert_eq!(fmt_num(f64::INFINITY), "∞");
+    assert_eq!(fmt_num_dir(0.123456789, Round::Down), "0.123456");
+    assert_eq!(fmt_num_dir(0.123456789, Round::Up), "0.123457");
+    assert_eq!(fmt_num_dir(-0.123456789, Round::Down), "-0.123457");
+    assert_eq!(fmt_num_dir(-0.123456789, Round::Up), "-0.123456");
+    assert_eq!(fmt_num_dir(2.5, Round::Down), "2.5");
+    assert_eq!(fmt_num_dir(2.5, Round::Up), "2.5");
+    assert_eq!(fmt_num_dir(9.999999, Round::Up), "10");
+    // 0.1 as an f64 is slightly above 1/10, so an upper bound must show more.
+    assert_eq!(fmt_num_dir(0.1, Round::Up), "0.100001");
+    assert_eq!(fmt_num_dir(0.1, Round::Down), "0.1");
+    // Directed rounding really encloses.
+    for &x in &[
+        0.123456789,
+        3.14159265358979,
+        1e-9 / 3.0,
+        123456.789,
+        -7.77777777,
+    ] {
+        let lo: f64 = fmt_num_dir(x, Round::Down).parse().unwrap();
+        let hi: f64 = fmt_num_dir(x, Round::Up).parse().unwrap();
+        assert!(lo <= x && x <= hi, "{x}: {lo} {hi}");
+    }
+}
+
+#[test]
+fn render_index_table() {
+    let a = sample();
+    let mut b = sample();
+    b.controller = "pd gravity".into();
+    b.lmis[0].verdict = Verdict::Inconclusive;
+    let rows = [ReportSummary::from(&a), ReportSummary::from(&b)];
+    let (path, md) = index_file("two_link", &rows);
+    assert_eq!(path, PathBuf::from("two_link/index.md"));
+    assert!(md.contains("| Controller | Theorem | Conditions passed | Verdict | Report |"));
+    assert!(md.contains("| `computed_torque` | Computed-torque tracking | 3 / 3 | **PASS** | [computed_torque.md](computed_torque.md) |"), "{md}");
+    assert!(md.contains("| `pd gravity` | Computed-torque tracking | 2 / 3 | **INCONCLUSIVE** | [pd-gravity.md](pd-gravity.md) |"), "{md}");
+    assert_eq!(slug("../x y"), "-x-y");
+    assert_eq!(render_index("two_link", &rows), md);
+}
+
+#[test]
+fn render_decimation_keeps_extremes() {
+    let pts: Vec<(f64, f64)> = (0..10_000)
+        .map(|k| {
+            (
+                k as f64,
+                if k == 4321 {
+                    5.0
+                } else {
+                    (k as f64 * 0.01).sin()
+                },
+            )
+        })
+        .collect();
+    let d = svg::decimate(&pts, svg::MAX_POINTS);
+    assert!(d.len() <= svg::MAX_POINTS + 1);
+    assert!(d.contains(&(4321.0, 5.0)));
+    assert_eq!(d.first(), pts.first());
+    assert_eq!(d.last(), pts.last());
+    assert!(d.windows(2).all(|w| w[0].0 < w[1].0));
+}
+
+#[test]
+fn render_validate_simulation() {
+    let mut s = sample().simulation.unwrap();
+    assert!(s.validate().is_ok());
+    s.tau.pop();
+    assert!(s.validate().unwrap_err().contains("tau"));
+}
+
+#[test]
+fn render_files_write_with_the_atomic_writer() {
+    let dir = std::env::temp_dir().join(format!("armgen-render-test-{}", std::process::id()));
+    let files: Vec<armgen_gen::write::OutFile> = report_files(&sample())
+        .into_iter()
+        .map(|(path, contents)| armgen_gen::write::OutFile { path, contents })
+        .collect();
+    armgen_gen::write::write_all(&dir, &files).unwrap();
+    let md = std::fs::read_to_string(dir.join("two_link/computed_torque.md")).unwrap();
+    assert_eq!(md, files[0].contents);
+    assert!(dir.join("two_link/computed_torque-error.svg").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
