@@ -66,15 +66,19 @@ pub(crate) unsafe fn potrf<T: Real>(
         // SAFETY: A is lda x n (lda >= n), not aliased by the other arguments.
         let a = unsafe { slice_mut(a, mat_len(n, n, lda)) };
         let am = mat_mut(a, n, n, lda);
-        // faer factors the lower triangle (the other one is not accessed).
-        let low = if ul == b'U' { am.transpose_mut() } else { am };
+        let mut low = if ul == b'U' { am.transpose_mut() } else { am };
+        // faer factors the lower triangle of its argument but may use the
+        // strictly upper one as scratch, which LAPACK must leave untouched:
+        // work on a copy of the referenced triangle.
+        let mut l = Mat::<T>::zeros(n, n);
+        l.copy_from_triangular_lower(low.rb());
         let mut mem = stack_buffer(cholesky_in_place_scratch::<T>(
             n,
             Par::Seq,
             Default::default(),
         ));
-        match cholesky_in_place(
-            low,
+        let code = match cholesky_in_place(
+            l.as_mut(),
             LltRegularization::default(),
             Par::Seq,
             MemStack::new(&mut mem),
@@ -83,7 +87,14 @@ pub(crate) unsafe fn potrf<T: Real>(
             Ok(_) => 0,
             // The leading minor of order index + 1 is not positive definite.
             Err(LltError::NonPositivePivot { index }) => index as i32 + 1,
+        };
+        // The factor (partial, on failure) goes back into the triangle.
+        for j in 0..n {
+            for i in j..n {
+                low[(i, j)] = l[(i, j)];
+            }
         }
+        code
     };
     // SAFETY: info is a writable output scalar.
     unsafe { write(info, code) }
