@@ -10,6 +10,7 @@ pub mod diag;
 pub mod dynamics;
 pub mod emit;
 pub mod generate;
+pub mod macro_api;
 pub mod model;
 pub mod sym;
 pub mod write;

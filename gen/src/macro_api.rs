@@ -1,0 +1,238 @@
+//! The library side of the `armgen-macros` proc-macros.
+//!
+//! A proc-macro crate is hard to test (its functions run only inside the compiler), so everything
+//! the macros do besides parsing their input and building `compile_error!` lives here as ordinary,
+//! unit-tested code: resolving the description path, reading and parsing it, generating the arm
+//! module, and turning a [`Diagnostic`] into a one-line message naming the file, line and column.
+
+use std::fmt;
+use std::path::Path;
+
+use crate::describe::{self, UrdfOptions};
+use crate::diag::Diagnostic;
+use crate::generate;
+
+/// An error to report at the macro's path literal, as `compile_error!`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct MacroError {
+    /// The full message: file, line and column of the problem, what is wrong and what would be right.
+    pub message: String,
+}
+
+impl MacroError {
+    fn new(message: impl Into<String>) -> MacroError {
+        MacroError {
+            message: message.into(),
+        }
+    }
+}
+
+impl fmt::Display for MacroError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for MacroError {}
+
+impl From<Diagnostic> for MacroError {
+    /// `` error in `arm.toml` at 12:9: what is wrong (help: what would be right) ``.
+    fn from(d: Diagnostic) -> MacroError {
+        let mut message = match d.location {
+            Some(loc) => format!(
+                "error in `{}` at {}:{}: {}",
+                d.file, loc.line, loc.column, d.message
+            ),
+            None => format!("error in `{}`: {}", d.file, d.message),
+        };
+        if let Some(help) = &d.help {
+            message.push_str(&format!(" (help: {help})"));
+        }
+        MacroError::new(message)
+    }
+}
+
+/// The body of the module `armgen::arm!(mod NAME = "path")` expands to: the items
+/// `armgen generate` writes to `dynamics.rs` for the description at `path`, to be placed between
+/// the braces of `mod NAME { ... }`.
+///
+/// `path` is relative to `manifest_dir` (the invoking crate's `CARGO_MANIFEST_DIR`; `None` when
+/// the variable is unset) unless it is absolute. The body starts with inner doc comments and
+/// attributes (valid at the start of a module block), then a `const _: &str = include_str!(..)` of
+/// the description's absolute path so that cargo rebuilds the crate when the file changes, then the
+/// generated items. The generated header comment (naming the CLI command) is left out.
+pub fn arm_module(manifest_dir: Option<&str>, path: &str) -> Result<String, MacroError> {
+    if path.trim().is_empty() {
+        return Err(MacroError::new(
+            "the description path is empty (help: name an `.toml` or `.urdf` file, relative to the crate's directory)",
+        ));
+    }
+    let Some(manifest_dir) = manifest_dir else {
+        return Err(MacroError::new(format!(
+            "cannot resolve `{path}`: CARGO_MANIFEST_DIR is not set (help: build with cargo, or give an absolute path)"
+        )));
+    };
+    let full = Path::new(manifest_dir).join(path);
+    if !full.is_file() {
+        let what = if full.exists() {
+            "is not a file"
+        } else {
+            "does not exist"
+        };
+        return Err(MacroError::new(format!(
+            "error in `{path}`: the file {what} (help: the path is relative to the crate's directory, the one holding its Cargo.toml)"
+        )));
+    }
+    let (arm, _source) = describe::load_with(&full, &UrdfOptions::default()).map_err(|mut d| {
+        // `load_with` labels diagnostics with the path it was given; show the user's spelling.
+        if d.file == full.display().to_string() {
+            d.file = path.to_string();
+        }
+        MacroError::from(d)
+    })?;
+    let mut arm = arm;
+    arm.source = path.to_string();
+    let command = format!("armgen::arm!(mod {} = {path:?})", arm.name);
+    let generated = generate::generate(&arm, &command);
+    let code = generated
+        .files
+        .iter()
+        .find(|f| f.path.as_os_str() == "dynamics.rs")
+        .map(|f| f.contents.as_str())
+        .ok_or_else(|| MacroError::new("internal error: the generator wrote no `dynamics.rs`"))?;
+    let absolute = full.canonicalize().unwrap_or(full);
+    let absolute = absolute.to_str().ok_or_else(|| {
+        MacroError::new(format!(
+            "error in `{path}`: the path is not valid UTF-8 (help: rename the file or its folders)"
+        ))
+    })?;
+    Ok(module_body(code, path, absolute))
+}
+
+/// Rearranges a generated `dynamics.rs` into a module body (see [`arm_module`]).
+fn module_body(code: &str, path: &str, absolute: &str) -> String {
+    let mut head = String::new();
+    let mut rest = String::new();
+    let mut in_head = true;
+    for line in code.lines() {
+        let t = line.trim_start();
+        if in_head {
+            if t.starts_with("//!") || t.starts_with("#![") {
+                head.push_str(line);
+                head.push('\n');
+                continue;
+            }
+            // The header comment naming the CLI command means nothing inside a macro expansion.
+            if t.starts_with("//") || t.is_empty() {
+                continue;
+            }
+            in_head = false;
+        }
+        rest.push_str(line);
+        rest.push('\n');
+    }
+    let doc = format!("Generated by `armgen::arm!` from `{path}`.");
+    format!(
+        "#![doc = {doc:?}]\n#![doc = \"\"]\n{head}\n\
+         /// The description this module was generated from; cargo rebuilds the crate when it changes.\n\
+         const _: &str = include_str!({absolute:?});\n\n{rest}"
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TWO_LINK: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../generated/src/two_link");
+
+    fn tmp_dir(name: &str) -> std::path::PathBuf {
+        let dir =
+            std::env::temp_dir().join(format!("armgen-macro-api-{name}-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    #[test]
+    fn expands_the_two_link_arm_into_a_valid_module() {
+        let body = arm_module(Some(TWO_LINK), "arm.toml").unwrap();
+        let file: syn::File = syn::parse_str(&format!("mod two_link {{\n{body}\n}}")).unwrap();
+        let syn::Item::Mod(m) = &file.items[0] else {
+            panic!("not a module")
+        };
+        let items = &m.content.as_ref().unwrap().1;
+        assert!(items
+            .iter()
+            .any(|i| matches!(i, syn::Item::Fn(f) if f.sig.ident == "mass_matrix")));
+        // The rebuild trigger names the description by absolute path.
+        let abs = Path::new(TWO_LINK).join("arm.toml").canonicalize().unwrap();
+        assert!(body.contains(&format!("include_str!({:?})", abs.to_str().unwrap())));
+        assert!(body.starts_with("#![doc = \"Generated by `armgen::arm!` from `arm.toml`.\"]"));
+        assert!(body.contains("#![forbid(unsafe_code)]"));
+        assert!(!body.contains("// Generated by `armgen generate"), "{body}");
+        // Inner attributes only before the first item.
+        let first_item = body.find("\nuse ").unwrap();
+        assert!(!body[first_item..].contains("#!["));
+    }
+
+    #[test]
+    fn the_items_are_those_the_cli_writes() {
+        let body = arm_module(Some(TWO_LINK), "arm.toml").unwrap();
+        let checked_in = std::fs::read_to_string(Path::new(TWO_LINK).join("dynamics.rs")).unwrap();
+        let from = checked_in.find("\nuse ").unwrap();
+        assert!(body.ends_with(&checked_in[from + 1..]));
+    }
+
+    #[test]
+    fn diagnostics_name_the_file_line_and_column() {
+        let dir = tmp_dir("neg");
+        let src = std::fs::read_to_string(Path::new(TWO_LINK).join("arm.toml"))
+            .unwrap()
+            .replace(
+                "nominal = 2.3, min = 1.5, max = 3.5",
+                "nominal = -2.3, min = -3.5, max = -1.5",
+            );
+        std::fs::write(dir.join("bad.toml"), src).unwrap();
+        let e = arm_module(Some(dir.to_str().unwrap()), "bad.toml").unwrap_err();
+        assert!(e.message.starts_with("error in `bad.toml` at 33:"), "{e}");
+        assert!(
+            e.message.contains("link2") || e.message.contains("mass"),
+            "{e}"
+        );
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    #[test]
+    fn missing_files_and_unset_manifest_dir_are_clear_errors() {
+        let e = arm_module(Some(TWO_LINK), "nope.toml").unwrap_err();
+        assert_eq!(
+            e.message,
+            "error in `nope.toml`: the file does not exist (help: the path is relative to the \
+             crate's directory, the one holding its Cargo.toml)"
+        );
+        let e = arm_module(Some(TWO_LINK), ".").unwrap_err();
+        assert!(e.message.contains("is not a file"), "{e}");
+        let e = arm_module(None, "arm.toml").unwrap_err();
+        assert!(e.message.contains("CARGO_MANIFEST_DIR"), "{e}");
+        assert!(arm_module(Some(TWO_LINK), " ").is_err());
+    }
+
+    #[test]
+    fn diagnostic_conversion() {
+        let d = Diagnostic::at(
+            "arm.toml",
+            "a\nmass = -1\n",
+            (9, 11),
+            "the mass must be positive",
+        )
+        .help("write a mass in kg > 0");
+        assert_eq!(
+            MacroError::from(d).message,
+            "error in `arm.toml` at 2:8: the mass must be positive (help: write a mass in kg > 0)"
+        );
+        let d = Diagnostic::file("arm.urdf", "closed kinematic loop");
+        assert_eq!(
+            MacroError::from(d).to_string(),
+            "error in `arm.urdf`: closed kinematic loop"
+        );
+    }
+}
