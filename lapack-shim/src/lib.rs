@@ -51,8 +51,11 @@
 //! # System OpenBLAS
 //!
 //! With the cargo feature `system-openblas` none of the functions above are
-//! compiled; instead the system's OpenBLAS is linked through
-//! `openblas-src` (feature `system`), for users who have it installed.
+//! compiled; instead the system's OpenBLAS (which provides all of them) is
+//! linked through `openblas-src` with its `system` feature (found with
+//! pkg-config, else plain `-lopenblas`), for users who have it installed.
+//! `faer` is still a (then unused) dependency. The default build needs no
+//! system package at all.
 
 #![deny(unsafe_op_in_unsafe_fn)]
 
