@@ -6,6 +6,7 @@
 //! * [`State`], [`Desired`]: joint-space state and desired-trajectory samples.
 //! * [`integrate`]: fixed-step integrators for closed-loop simulation.
 //! * [`math`]: the few scalar functions generated code needs in `no_std`.
+//! * [`arm!`](arm) (feature `macros`, default): generates an arm's module at compile time.
 //!
 //! `no_std`, no heap, sizes in the types (`N` joints, `P` uncertain parameters).
 
@@ -16,6 +17,10 @@ pub mod integrate;
 pub mod math;
 
 pub use nalgebra;
+
+/// `armgen::arm!(mod NAME = "arm.toml");`: an arm's generated dynamics module, at compile time.
+#[cfg(feature = "macros")]
+pub use armgen_macros::arm;
 use nalgebra::{SMatrix, SVector};
 
 /// A joint-space vector of `N` entries.

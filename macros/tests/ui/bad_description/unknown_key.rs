@@ -1,0 +1,7 @@
+armgen::arm!(pub mod arm = "fixtures/unknown_key.toml");
+
+// The failed expansion still declares the (empty) module: no second error here.
+#[allow(unused_imports)]
+use arm::*;
+
+fn main() {}
