@@ -29,7 +29,7 @@ impl From<&Report> for ReportSummary {
         let verdicts = r
             .conditions
             .iter()
-            .map(|c| c.verdict)
+            .map(|c| c.effective_verdict())
             .chain(r.lmis.iter().map(|l| l.verdict));
         ReportSummary {
             controller: r.controller.clone(),

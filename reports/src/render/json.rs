@@ -33,8 +33,10 @@ struct JsonView<'a> {
 /// Renders the JSON report (pretty-printed, trailing newline).
 ///
 /// The output deserialises back into a [`Report`] (extra keys such as
-/// `verdict` and `simulation_summary` are ignored on input).
+/// `verdict` and `simulation_summary` are ignored on input). Renders
+/// [`Report::normalized`], so condition verdicts are the effective ones.
 pub fn render_json(report: &Report) -> String {
+    let report = &report.normalized();
     let v = JsonView {
         arm: &report.arm,
         arm_source: &report.arm_source,

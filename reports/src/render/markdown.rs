@@ -345,6 +345,10 @@ pub(crate) fn render_template(name: &str, template: &str, ctx: &impl Serialize) 
 }
 
 /// Renders the Markdown report.
+///
+/// Renders [`Report::normalized`]: a stored PASS contradicted by its numbers
+/// is shown as INCONCLUSIVE with a note.
 pub fn render_markdown(report: &Report) -> String {
-    render_template("report.md", REPORT_TEMPLATE, &view(report))
+    let report = report.normalized();
+    render_template("report.md", REPORT_TEMPLATE, &view(&report))
 }

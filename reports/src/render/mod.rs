@@ -323,13 +323,70 @@ impl Report {
     }
 }
 
+impl Relation {
+    /// Whether `lhs <relation> rhs` holds (false if either side is NaN).
+    pub fn holds(self, lhs: f64, rhs: f64) -> bool {
+        match self {
+            Relation::Lt => lhs < rhs,
+            Relation::Le => lhs <= rhs,
+            Relation::Gt => lhs > rhs,
+            Relation::Ge => lhs >= rhs,
+        }
+    }
+}
+
+impl Condition {
+    /// Whether a stored PASS is backed by the numbers: the relation holds on
+    /// `lhs`/`rhs` and the margin is not negative (or NaN).
+    pub fn pass_is_consistent(&self) -> bool {
+        self.relation.holds(self.lhs, self.rhs) && self.margin >= 0.0
+    }
+
+    /// The verdict used for this condition: the stored one, except that a
+    /// PASS contradicted by its own numbers counts as INCONCLUSIVE.
+    pub fn effective_verdict(&self) -> Verdict {
+        if self.verdict.is_pass() && !self.pass_is_consistent() {
+            Verdict::Inconclusive
+        } else {
+            self.verdict
+        }
+    }
+}
+
+impl Report {
+    /// The report as rendered: every condition whose stored PASS contradicts
+    /// its numbers is downgraded to INCONCLUSIVE, with a note saying so. All
+    /// renderers render this form.
+    pub fn normalized(&self) -> Report {
+        let mut r = self.clone();
+        for c in &mut r.conditions {
+            let v = c.effective_verdict();
+            if v != c.verdict {
+                let why = format!(
+                    "stored verdict {} contradicts its own numbers (needs lhs {} rhs and margin ≥ 0); counted as {}",
+                    c.verdict,
+                    c.relation.symbol(),
+                    v
+                );
+                c.note = Some(match c.note.take() {
+                    Some(n) => format!("{n} ({why})"),
+                    None => why,
+                });
+                c.verdict = v;
+            }
+        }
+        r
+    }
+}
+
 /// The overall verdict rule: FAIL if any condition or LMI is FAIL; PASS only if
 /// there is at least one and all are PASS; INCONCLUSIVE otherwise (including
-/// when there is nothing to check).
+/// when there is nothing to check). Conditions count with their
+/// [`Condition::effective_verdict`].
 pub fn overall_verdict(conditions: &[Condition], lmis: &[LmiEntry]) -> Verdict {
     let all: Vec<Verdict> = conditions
         .iter()
-        .map(|c| c.verdict)
+        .map(Condition::effective_verdict)
         .chain(lmis.iter().map(|l| l.verdict))
         .collect();
     if all.contains(&Verdict::Fail) {

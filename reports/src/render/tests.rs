@@ -123,7 +123,7 @@ fn sample() -> Report {
     bounds.insert(
         "mu2".to_string(),
         BoundEntry {
-            certified: Some([2.5, 3.14159265358979]),
+            certified: Some([2.5, 3.01234567]),
             sampled: Some([2.61, 3.01]),
             method: "interval B&B on M(q), 1024 boxes".into(),
             description: Some("λ_max(M(q)) over the region".into()),
@@ -194,10 +194,7 @@ fn render_markdown_has_required_sections() {
         ),
         "{md}"
     );
-    assert!(
-        md.contains("[2.5, 3.14160]") || md.contains("[2.5, 3.1416]"),
-        "{md}"
-    );
+    assert!(md.contains("| [2.5, 3.01235] | [2.61, 3.01] |"), "{md}");
     assert!(md.contains(
         "```sh\ncargo run --release -p armgen-cli -- report two_link computed_torque\n```"
     ));
@@ -394,7 +391,7 @@ fn render_number_formatting() {
     // Directed rounding really encloses.
     for &x in &[
         0.123456789,
-        3.14159265358979,
+        std::f64::consts::PI,
         1e-9 / 3.0,
         123456.789,
         -7.77777777,
@@ -463,4 +460,30 @@ fn render_files_write_with_the_atomic_writer() {
     assert_eq!(md, files[0].contents);
     assert!(dir.join("two_link/computed_torque-error.svg").exists());
     std::fs::remove_dir_all(&dir).unwrap();
+}
+#[test]
+fn render_contradicted_pass_is_inconclusive() {
+    let mut r = sample();
+    // Claims PASS although lhs < rhs does not hold.
+    r.conditions.push(cond("bogus", 3.0, 1.0, Verdict::Pass));
+    assert_eq!(r.verdict(), Verdict::Inconclusive);
+    assert_eq!(r.conditions[2].effective_verdict(), Verdict::Inconclusive);
+    let md = render_markdown(&r);
+    assert!(md.contains("| bogus |"));
+    assert!(md.contains("| 3 | < | 1 | -2 | **INCONCLUSIVE** |"), "{md}");
+    assert!(md.contains("contradicts its own numbers"));
+    let v: Value = serde_json::from_str(&render_json(&r)).unwrap();
+    assert_eq!(v["conditions"][2]["verdict"], "INCONCLUSIVE");
+    assert_eq!(v["verdict"], "INCONCLUSIVE");
+    let s = ReportSummary::from(&r);
+    assert_eq!(
+        (s.passed, s.total, s.verdict),
+        (3, 4, Verdict::Inconclusive)
+    );
+    // Le admits equality; a NaN side never passes.
+    let mut c = cond("eq", 1.0, 1.0, Verdict::Pass);
+    c.relation = Relation::Le;
+    assert_eq!(c.effective_verdict(), Verdict::Pass);
+    c.lhs = f64::NAN;
+    assert_eq!(c.effective_verdict(), Verdict::Inconclusive);
 }
