@@ -19,6 +19,8 @@
 //!   only at the level of rounding, and any disagreement between the solver and
 //!   the independent cross-check.
 
+#![warn(missing_docs)]
+
 use serde::Serialize;
 use std::fmt;
 

@@ -137,3 +137,281 @@ fn spr_with_feedthrough() {
     let r = certify_spr(&sys).unwrap();
     assert_eq!(r.verdict, Verdict::Fail, "{}", r.reason);
 }
+
+fn second_order(zeta: f64, w: f64) -> StateSpace {
+    StateSpace::from_transfer_function(&[1.0], &[1.0, 2.0 * zeta * w, w * w]).unwrap()
+}
+
+#[test]
+fn hinf_second_order_resonance() {
+    use armgen_reports::lmi::l2gain::certify_l2_gain;
+    for (zeta, w) in [
+        (0.05f64, 1.0f64),
+        (0.1, 10.0),
+        (0.3, 2.0),
+        (0.5, 0.5),
+        (0.7, 30.0),
+        (0.01, 5.0),
+    ] {
+        let truth = 1.0 / (2.0 * zeta * (1.0 - zeta * zeta).sqrt() * w * w);
+        let r = certify_l2_gain(&second_order(zeta, w)).unwrap();
+        println!(
+            "zeta={zeta} w={w}: truth {truth:.12e}, certified {:?}, sweep {:.12e}, {} stage-2 \
+             attempts; {}",
+            r.gamma_certified, r.sweep.lower_bound, r.stage2_attempts, r.reason
+        );
+        assert_eq!(r.verdict, Verdict::Pass, "{}", r.reason);
+        let g = r.gamma_certified.unwrap();
+        assert!(
+            g >= truth * (1.0 - 1e-6),
+            "certified {g} below truth {truth}"
+        );
+        assert!(
+            g <= truth * (1.0 + 1e-6),
+            "certified {g} not within 1e-6 of {truth}"
+        );
+        assert!(r.sweep.lower_bound <= truth * (1.0 + 1e-12));
+        assert!(
+            r.sweep.lower_bound >= truth * (1.0 - 1e-9),
+            "sweep {}",
+            r.sweep.lower_bound
+        );
+    }
+}
+
+#[test]
+fn hinf_bound_below_truth_is_not_pass() {
+    use armgen_reports::lmi::l2gain::certify_l2_gain_below;
+    let (zeta, w) = (0.1f64, 3.0f64);
+    let truth = 1.0 / (2.0 * zeta * (1.0 - zeta * zeta).sqrt() * w * w);
+    let sys = second_order(zeta, w);
+    let above = certify_l2_gain_below(&sys, truth * 1.01).unwrap();
+    assert_eq!(above.verdict, Verdict::Pass, "{}", above.reason);
+    for f in [0.99, 0.9, 0.5] {
+        let r = certify_l2_gain_below(&sys, truth * f).unwrap();
+        println!("gamma = {f} x truth: {} {}", r.verdict, r.reason);
+        assert_eq!(r.verdict, Verdict::Fail, "{}", r.reason);
+    }
+    // within rounding of the true norm: must not pass
+    let r = certify_l2_gain_below(&sys, truth).unwrap();
+    assert_ne!(r.verdict, Verdict::Pass, "{}", r.reason);
+    // unstable system: no finite gain certificate
+    let unstable = StateSpace::from_transfer_function(&[1.0], &[1.0, -0.5, 4.0]).unwrap();
+    let r = armgen_reports::lmi::l2gain::certify_l2_gain(&unstable).unwrap();
+    assert_ne!(r.verdict, Verdict::Pass);
+    let r = certify_l2_gain_below(&unstable, 100.0).unwrap();
+    assert_ne!(r.verdict, Verdict::Pass, "{}", r.reason);
+}
+
+#[test]
+fn linf_known_l1_norms() {
+    use armgen_reports::lmi::linf::linf_gain;
+    for w in [0.5, 1.0, 3.0, 20.0] {
+        // 1/(s+w)^2: h = t e^{-wt} >= 0, L1 = 1/w^2
+        let sys = StateSpace::from_transfer_function(&[1.0], &[1.0, 2.0 * w, w * w]).unwrap();
+        let r = linf_gain(&sys).unwrap();
+        let truth = 1.0 / (w * w);
+        println!(
+            "1/(s+{w})^2: [{:.15e}, {:.15e}] truth {truth:.15e} width {:.2e}, simple {:.4e}, \
+             leaves {}",
+            r.lower,
+            r.upper,
+            r.relative_width.unwrap(),
+            r.simple_upper_bound,
+            r.entries[0].leaves
+        );
+        assert!(r.lower <= truth && truth <= r.upper);
+        assert!(r.relative_width.unwrap() < 1e-6);
+        assert!(r.simple_upper_bound >= truth);
+
+        // s/(s+w)^2: h = (1 - wt) e^{-wt}, L1 = 2/(e w)
+        let sys = StateSpace::from_transfer_function(&[1.0, 0.0], &[1.0, 2.0 * w, w * w]).unwrap();
+        let r = linf_gain(&sys).unwrap();
+        let truth = 2.0 / (std::f64::consts::E * w);
+        println!(
+            "s/(s+{w})^2: [{:.15e}, {:.15e}] truth {truth:.15e} width {:.2e}, leaves {}, \
+             flagged {}",
+            r.lower,
+            r.upper,
+            r.relative_width.unwrap(),
+            r.entries[0].leaves,
+            r.entries[0].flagged_leaves
+        );
+        assert!(r.lower <= truth && truth <= r.upper);
+        assert!(r.relative_width.unwrap() < 1e-6);
+    }
+    // unstable: no certificate
+    let sys = StateSpace::from_transfer_function(&[1.0], &[1.0, -1.0]).unwrap();
+    assert!(linf_gain(&sys).is_err());
+}
+
+#[test]
+fn linf_oscillatory_and_feedthrough() {
+    use armgen_reports::lmi::linf::linf_gain;
+    // lightly damped: many sign changes; the L1 norm is at least the H∞ norm
+    let (zeta, w) = (0.05f64, 4.0f64);
+    let sys = second_order(zeta, w);
+    let r = linf_gain(&sys).unwrap();
+    let hinf = 1.0 / (2.0 * zeta * (1.0 - zeta * zeta).sqrt() * w * w);
+    println!(
+        "oscillator: [{:.12e}, {:.12e}], width {:.2e}, flagged leaves {}",
+        r.lower,
+        r.upper,
+        r.relative_width.unwrap(),
+        r.entries[0].flagged_leaves
+    );
+    assert!(r.lower >= hinf);
+    assert!(r.relative_width.unwrap() < 1e-6);
+    // 2 + 1/(s+1)^2: D adds |D| = 2
+    let sys = StateSpace::from_transfer_function(&[2.0, 4.0, 3.0], &[1.0, 2.0, 1.0]).unwrap();
+    let r = linf_gain(&sys).unwrap();
+    assert!(
+        r.lower <= 3.0 && 3.0 <= r.upper,
+        "[{}, {}]",
+        r.lower,
+        r.upper
+    );
+    let (v, _) = r.check_below(3.1);
+    assert_eq!(v, Verdict::Pass);
+    let (v, _) = r.check_below(2.9);
+    assert_eq!(v, Verdict::Fail);
+}
+
+/// A 14-state, 7-input, 7-output mechanical system `M q̈ + Kv q̇ + Kp q = u`,
+/// `y = q̇` or `y = q`, with a coupled (tridiagonal) inertia matrix — the
+/// size of a 7-DoF arm's linearisation.
+fn arm_like(n_dof: usize, siso: bool) -> StateSpace {
+    let mut m = DMatrix::<f64>::identity(n_dof, n_dof) * 2.0;
+    for i in 0..n_dof - 1 {
+        m[(i, i + 1)] = 0.4;
+        m[(i + 1, i)] = 0.4;
+    }
+    let minv = m.try_inverse().unwrap();
+    let kp = DMatrix::from_fn(n_dof, n_dof, |i, j| {
+        if i == j {
+            100.0 + 30.0 * i as f64
+        } else {
+            0.0
+        }
+    });
+    let kv = DMatrix::from_fn(n_dof, n_dof, |i, j| {
+        if i == j {
+            20.0 + 2.0 * i as f64
+        } else {
+            0.0
+        }
+    });
+    let n = 2 * n_dof;
+    let mut a = DMatrix::zeros(n, n);
+    a.view_mut((0, n_dof), (n_dof, n_dof))
+        .copy_from(&DMatrix::identity(n_dof, n_dof));
+    a.view_mut((n_dof, 0), (n_dof, n_dof))
+        .copy_from(&(-&minv * &kp));
+    a.view_mut((n_dof, n_dof), (n_dof, n_dof))
+        .copy_from(&(-&minv * &kv));
+    let mut b = DMatrix::zeros(n, n_dof);
+    b.view_mut((n_dof, 0), (n_dof, n_dof)).copy_from(&minv);
+    let mut c = DMatrix::zeros(n_dof, n);
+    c.view_mut((0, 0), (n_dof, n_dof))
+        .copy_from(&DMatrix::identity(n_dof, n_dof));
+    if siso {
+        let b1 = b.columns(0, 1).into_owned();
+        let c1 = c.rows(n_dof - 1, 1).into_owned();
+        return StateSpace::new(a, b1, c1, DMatrix::zeros(1, 1)).unwrap();
+    }
+    StateSpace::new(a, b, c, DMatrix::zeros(n_dof, n_dof)).unwrap()
+}
+
+/// Generous bound for one LMI solve, so that a loaded CI machine does not
+/// fail spuriously; the requirement (100 ms per 14-state LMI in release) is
+/// measured and printed by `cargo test --release -p armgen-reports`.
+const SOLVE_BOUND_S: f64 = if cfg!(debug_assertions) { 5.0 } else { 1.0 };
+
+#[test]
+fn timing_14_states() {
+    use armgen_reports::lmi::l2gain::certify_l2_gain;
+    let sys = arm_like(7, false);
+    let q = DMatrix::identity(14, 14);
+
+    let lyap = lyapunov_lmi(&sys.a, &q, &SolveOptions::default()).unwrap();
+    println!(
+        "14-state Lyapunov LMI: {} in {} iterations, clarabel {:.2} ms, total {:.2} ms",
+        lyap.solution.verdict,
+        lyap.solution.iterations,
+        lyap.solution.solve_time_s * 1e3,
+        lyap.solution.total_time_s * 1e3
+    );
+    assert_eq!(
+        lyap.solution.verdict,
+        Verdict::Pass,
+        "{}",
+        lyap.solution.verdict_reason
+    );
+    let direct = lyapunov_direct(&sys.a, &q).unwrap();
+    assert!(rel(&mat(&lyap.p), &mat(&direct.p)) < 1e-5);
+    assert!(lyap.solution.total_time_s < SOLVE_BOUND_S);
+
+    for (label, s) in [("SISO", arm_like(7, true)), ("7x7 MIMO", sys.clone())] {
+        let t0 = std::time::Instant::now();
+        let r = certify_l2_gain(&s).unwrap();
+        let wall = t0.elapsed().as_secs_f64();
+        let s1 = r.stage1.as_ref().unwrap();
+        let s2 = r.stage2.as_ref().unwrap();
+        println!(
+            "14-state BRL ({label}): {} gamma_cert {:?} sweep {:.10e}; stage 1 clarabel {:.2} ms \
+             / total {:.2} ms ({} it), stage 2 clarabel {:.2} ms / total {:.2} ms ({} it, {} \
+             attempts); whole certify_l2_gain incl. sweep {:.1} ms",
+            r.verdict,
+            r.gamma_certified,
+            r.sweep.lower_bound,
+            s1.solve_time_s * 1e3,
+            s1.total_time_s * 1e3,
+            s1.iterations,
+            s2.solve_time_s * 1e3,
+            s2.total_time_s * 1e3,
+            s2.iterations,
+            r.stage2_attempts,
+            wall * 1e3
+        );
+        assert_eq!(r.verdict, Verdict::Pass, "{}", r.reason);
+        assert!(s1.total_time_s < SOLVE_BOUND_S && s2.total_time_s < SOLVE_BOUND_S);
+    }
+}
+
+#[test]
+fn spr_and_linf_14_states() {
+    use armgen_reports::lmi::linf::linf_gain;
+    // velocity output with collocated input: (A, B, C = B'·[0 I]) is passive;
+    // the SISO collocated channel q̇₁/u₁ is PR but not SPR (zero at s = 0 from
+    // y = q̇: Re G(0) = 0), so it must not PASS.
+    let sys = arm_like(7, true);
+    let n_dof = 7;
+    let mut c = DMatrix::zeros(1, 14);
+    c[(0, n_dof)] = 1.0;
+    let vel = StateSpace::new(sys.a.clone(), sys.b.clone(), c, DMatrix::zeros(1, 1)).unwrap();
+    let r = certify_spr(&vel).unwrap();
+    println!("collocated velocity: {} {}", r.verdict, r.reason);
+    assert_ne!(r.verdict, Verdict::Pass);
+    // adding position feedback c = λ q₁ + q̇₁ with small λ gives an SPR candidate;
+    // whatever the verdict, it must agree with the frequency-domain check.
+    let mut c = DMatrix::zeros(1, 14);
+    c[(0, n_dof)] = 1.0;
+    c[(0, 0)] = 2.0;
+    let lead = StateSpace::new(sys.a.clone(), sys.b.clone(), c, DMatrix::zeros(1, 1)).unwrap();
+    let r = certify_spr(&lead).unwrap();
+    println!("lead: {} {}", r.verdict, r.reason);
+    if r.verdict == Verdict::Pass {
+        assert!(r.frequency.positive);
+    }
+    let t0 = std::time::Instant::now();
+    let l = linf_gain(&arm_like(7, true)).unwrap();
+    println!(
+        "14-state L-inf: [{:.12e}, {:.12e}] width {:.2e}, {} steps, {:.1} ms",
+        l.lower,
+        l.upper,
+        l.relative_width.unwrap(),
+        l.entries[0].steps,
+        t0.elapsed().as_secs_f64() * 1e3
+    );
+    assert!(l.relative_width.unwrap() < 1e-6);
+}

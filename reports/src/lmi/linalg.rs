@@ -218,6 +218,69 @@ pub fn expm_with_integral(a: &DMatrix<f64>, dt: f64) -> (DMatrix<f64>, DMatrix<f
     )
 }
 
+/// Diagonal power-of-two state scaling `T = diag(t)` that balances a
+/// realisation (Parlett–Reinsch iteration in the 2-norm on `[[A, B], [C, ·]]`,
+/// scaling only the `n` state coordinates): for each state `i` the norm of
+/// column `i` of `[A; C]` (off-diagonal part of `A`) is brought close to the
+/// norm of row `i` of `[A, B]`.
+///
+/// Powers of two make `T⁻¹AT`, `T⁻¹B`, `CT` *exact* in floating point, so a
+/// certificate for the balanced realisation is one for the original
+/// transfer function (and `P = T⁻ᵀP̃T⁻¹` is exact too). Returns the `n`
+/// diagonal entries of `T`.
+pub fn balance_states(a: &DMatrix<f64>, b: &DMatrix<f64>, c: &DMatrix<f64>) -> Vec<f64> {
+    let n = a.nrows();
+    let mut a = a.clone();
+    let mut b = b.clone();
+    let mut c = c.clone();
+    let mut t = vec![1.0f64; n];
+    for _sweep in 0..100 {
+        let mut changed = false;
+        for i in 0..n {
+            let col: f64 = (0..n)
+                .filter(|&k| k != i)
+                .map(|k| a[(k, i)] * a[(k, i)])
+                .sum::<f64>()
+                + c.column(i).norm_squared();
+            let row: f64 = (0..n)
+                .filter(|&k| k != i)
+                .map(|k| a[(i, k)] * a[(i, k)])
+                .sum::<f64>()
+                + b.row(i).norm_squared();
+            let (col, row) = (col.sqrt(), row.sqrt());
+            if col == 0.0 || row == 0.0 {
+                continue;
+            }
+            // f = 2^round(log2(sqrt(row/col))) equalises col·f and row/f.
+            let e = (0.5 * (row / col).log2()).round() as i32;
+            if e == 0 {
+                continue;
+            }
+            let f = 2f64.powi(e);
+            if col * f + row / f >= 0.95 * (col + row) {
+                continue;
+            }
+            changed = true;
+            t[i] *= f;
+            // T⁻¹AT: column i times f, row i divided by f; B row i / f; C column i · f.
+            for k in 0..n {
+                a[(k, i)] *= f;
+                a[(i, k)] /= f;
+            }
+            for k in 0..b.ncols() {
+                b[(i, k)] /= f;
+            }
+            for k in 0..c.nrows() {
+                c[(k, i)] *= f;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    t
+}
+
 /// Frobenius norm of a real matrix.
 pub fn fro(m: &DMatrix<f64>) -> f64 {
     m.norm()

@@ -19,6 +19,8 @@
 //! certificate re-checked outside the solver, FAIL only with positive
 //! evidence, INCONCLUSIVE otherwise.
 
+#![warn(missing_docs)]
+
 // clarabel's SDP code calls BLAS/LAPACK through Fortran symbols (`dsyevr_`,
 // `dgemm_`, …) that the workspace provides from the faer-based `lapack-shim`
 // crate. Nothing references that crate by name, so without this line the

@@ -267,6 +267,20 @@ impl AffineMat {
         self.map_all(|m| DMatrix::from_element(1, 1, m.trace()))
     }
 
+    /// `e · I_k` for a 1 × 1 expression `e` (e.g. `γ·I` from a scalar
+    /// variable plus constants).
+    ///
+    /// # Panics
+    /// If `self` is not 1 × 1.
+    pub fn times_identity(&self, k: usize) -> Self {
+        assert_eq!(
+            self.shape(),
+            (1, 1),
+            "times_identity needs a 1x1 expression"
+        );
+        self.map_all(|m| DMatrix::identity(k, k) * m[(0, 0)])
+    }
+
     /// Entry `(i, j)` as a 1 × 1 expression.
     pub fn entry(&self, i: usize, j: usize) -> Self {
         self.map_all(|m| DMatrix::from_element(1, 1, m[(i, j)]))
@@ -638,9 +652,9 @@ pub struct LmiSolution {
     pub dual_objective: Option<f64>,
     /// Interior-point iterations.
     pub iterations: u32,
-    /// clarabel's own solve time [s].
+    /// clarabel's own solve time (seconds).
     pub solve_time_s: f64,
-    /// Wall-clock time for assembly, setup, solve and re-check [s].
+    /// Wall-clock time for assembly, setup, solve and re-check (seconds).
     pub total_time_s: f64,
     /// The decision vector (`N` entries).
     pub x: Vec<f64>,

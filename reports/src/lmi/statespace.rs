@@ -4,7 +4,7 @@
 use nalgebra::{Complex, DMatrix};
 use serde::{Serialize, Serializer};
 
-use super::linalg::{eigenvalues, rows, spectral_abscissa};
+use super::linalg::{balance_states, eigenvalues, rows, spectral_abscissa};
 use super::LmiError;
 
 /// A continuous-time state-space realisation with `n` states, `m` inputs and
@@ -123,6 +123,28 @@ impl StateSpace {
         Self::new(a, b, c, DMatrix::from_element(1, 1, d))
     }
 
+    /// The balanced realisation `(T⁻¹AT, T⁻¹B, CT, D)` with the power-of-two
+    /// diagonal `T` of [`balance_states`], and `T`'s diagonal (`n`
+    /// entries). The transfer function is unchanged *exactly* (power-of-two
+    /// scaling is exact in floating point); LMIs on the balanced data are
+    /// far better conditioned for companion-form realisations.
+    pub fn balanced(&self) -> (StateSpace, Vec<f64>) {
+        let t = balance_states(&self.a, &self.b, &self.c);
+        let n = self.states();
+        let a = DMatrix::from_fn(n, n, |i, j| self.a[(i, j)] * t[j] / t[i]);
+        let b = DMatrix::from_fn(n, self.inputs(), |i, j| self.b[(i, j)] / t[i]);
+        let c = DMatrix::from_fn(self.outputs(), n, |i, j| self.c[(i, j)] * t[j]);
+        (
+            StateSpace {
+                a,
+                b,
+                c,
+                d: self.d.clone(),
+            },
+            t,
+        )
+    }
+
     /// Number of states `n`.
     pub fn states(&self) -> usize {
         self.a.nrows()
@@ -170,7 +192,7 @@ impl StateSpace {
         Some(cc * x + self.d.map(|v| Complex::new(v, 0.0)))
     }
 
-    /// Frequency response `G(jω)` (`p × m`) at angular frequency `ω` [rad/s].
+    /// Frequency response `G(jω)` (`p × m`) at angular frequency `ω` (rad/s).
     pub fn freq_response(&self, omega: f64) -> Option<DMatrix<Complex<f64>>> {
         self.eval(Complex::new(0.0, omega))
     }
@@ -215,7 +237,7 @@ impl StateSpace {
 /// refinement (see [`sweep_extremum`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SweepExtremum {
-    /// Frequency [rad/s] of the best value found.
+    /// Frequency (rad/s) of the best value found.
     pub omega: f64,
     /// Best (smallest or largest) value found.
     pub value: f64,
