@@ -415,3 +415,49 @@ fn spr_and_linf_14_states() {
     );
     assert!(l.relative_width.unwrap() < 1e-6);
 }
+
+#[test]
+fn spr_mimo() {
+    // diag((s+1)/(s^2+3s+2), (s+2)/(s^2+4s+5)): both entries SPR → PASS
+    let a = DMatrix::from_row_slice(
+        4,
+        4,
+        &[
+            0.0, 1.0, 0.0, 0.0, //
+            -2.0, -3.0, 0.0, 0.0, //
+            0.0, 0.0, 0.0, 1.0, //
+            0.0, 0.0, -5.0, -4.0,
+        ],
+    );
+    let b = DMatrix::from_row_slice(4, 2, &[0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
+    let c = DMatrix::from_row_slice(2, 4, &[1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 2.0, 1.0]);
+    let sys = StateSpace::new(a.clone(), b.clone(), c, DMatrix::zeros(2, 2)).unwrap();
+    let r = certify_spr(&sys).unwrap();
+    assert_eq!(r.verdict, Verdict::Pass, "{}", r.reason);
+    // CB not symmetric → no P with PB = C' → not SPR
+    let c = DMatrix::from_row_slice(2, 4, &[1.0, 1.0, 0.0, 0.5, 0.0, 0.0, 2.0, 1.0]);
+    let sys = StateSpace::new(a, b, c, DMatrix::zeros(2, 2)).unwrap();
+    let r = certify_spr(&sys).unwrap();
+    println!("asymmetric CB: {} {}", r.verdict, r.reason);
+    assert_ne!(r.verdict, Verdict::Pass, "{}", r.reason);
+}
+
+#[test]
+fn unstable_visible_and_hidden_modes() {
+    use armgen_reports::lmi::l2gain::certify_l2_gain;
+    // 1/(s - 1): visible unstable pole → no finite gain (FAIL)
+    let sys = StateSpace::from_transfer_function(&[1.0], &[1.0, -1.0]).unwrap();
+    assert!(sys.visible_unstable_pole().is_some());
+    let r = certify_l2_gain(&sys).unwrap();
+    assert_eq!(r.verdict, Verdict::Fail, "{}", r.reason);
+    assert_eq!(certify_spr(&sys).unwrap().verdict, Verdict::Fail);
+    // 1/(s+1) with an extra uncontrollable unstable state: G is fine, but
+    // this realisation admits no certificate → INCONCLUSIVE, never FAIL
+    let a = DMatrix::from_row_slice(2, 2, &[-1.0, 0.0, 0.0, 1.0]);
+    let b = DMatrix::from_row_slice(2, 1, &[1.0, 0.0]);
+    let c = DMatrix::from_row_slice(1, 2, &[1.0, 1.0]);
+    let hidden = StateSpace::new(a, b, c, DMatrix::zeros(1, 1)).unwrap();
+    assert!(hidden.visible_unstable_pole().is_none());
+    let r = certify_l2_gain(&hidden).unwrap();
+    assert_eq!(r.verdict, Verdict::Inconclusive, "{}", r.reason);
+}

@@ -117,7 +117,7 @@ pub struct L2GainReport {
     /// Whether the LMIs were solved for the dual realisation
     /// `(Aᵀ, Cᵀ, Bᵀ, Dᵀ)` (fewer inputs than outputs); `p` then belongs to it.
     pub dual_realisation: bool,
-    /// Verdict on "‖G‖∞ < gamma_certified".
+    /// Verdict on "the L2 gain is finite and below `gamma_certified`".
     pub verdict: Verdict,
     /// Why that verdict.
     pub reason: String,
@@ -301,9 +301,11 @@ fn certified(sol: &LmiSolution) -> bool {
 /// docs) and brackets it with the frequency-sweep lower bound.
 ///
 /// PASS: some `γ_c` re-checked and the sweep lower bound does not exceed it.
-/// INCONCLUSIVE otherwise (e.g. `A` not Hurwitz, solver failure, or a
-/// contradiction). Never FAIL: there is no threshold to fail against — use
-/// [`certify_l2_gain_below`] for that.
+/// FAIL: only when there is no finite gain — `G` has a closed right
+/// half-plane pole ([`StateSpace::visible_unstable_pole`]). INCONCLUSIVE
+/// otherwise (e.g. `A` not Hurwitz with possibly hidden modes, solver
+/// failure, or a contradiction). For a given threshold use
+/// [`certify_l2_gain_below`].
 pub fn certify_l2_gain(sys: &StateSpace) -> Result<L2GainReport, LmiError> {
     certify_l2_gain_with(sys, &SolveOptions::default())
 }
@@ -337,10 +339,19 @@ pub fn certify_l2_gain_with(
         reason: String::new(),
     };
     if abscissa >= 0.0 {
-        report.reason = format!(
-            "A is not Hurwitz (max Re eig = {abscissa:.3e}): no bounded-real certificate \
-             exists for this realisation"
-        );
+        if let Some(z) = sys.visible_unstable_pole() {
+            report.verdict = Verdict::Fail;
+            report.reason = format!(
+                "G has the pole {:.6e} {:+.6e}j with Re >= 0 (controllable and observable by \
+                 the PBH test): the L2 gain is infinite",
+                z[0], z[1]
+            );
+        } else {
+            report.reason = format!(
+                "A is not Hurwitz (max Re eig = {abscissa:.3e}): no bounded-real certificate \
+                 exists for this realisation, and the unstable modes may be hidden"
+            );
+        }
         return Ok(report);
     }
 
@@ -446,8 +457,8 @@ pub fn certify_l2_gain_with(
 /// PASS: the strict BRL at `γ` re-checks (and the sweep lower bound does not
 /// contradict). FAIL: the optimal BRL margin at `γ` is clearly negative (dual
 /// bound below `−1e−6` × data scale) **and** the sweep found a frequency with
-/// `σ_max(G(jω)) ≥ γ(1 + 1e−10)`, or `A` is not Hurwitz with the solver
-/// agreeing. INCONCLUSIVE otherwise (e.g. `γ` within rounding of `‖G‖∞`).
+/// `σ_max(G(jω)) ≥ γ(1 + 1e−10)`, or `G` has a visible closed right
+/// half-plane pole ([`StateSpace::visible_unstable_pole`]). INCONCLUSIVE otherwise (e.g. `γ` within rounding of `‖G‖∞`).
 pub fn certify_l2_gain_below(sys: &StateSpace, gamma: f64) -> Result<L2BoundReport, LmiError> {
     if !(gamma > 0.0 && gamma.is_finite()) {
         return Err(LmiError::Dimension(format!(
@@ -475,7 +486,7 @@ pub fn certify_l2_gain_below(sys: &StateSpace, gamma: f64) -> Result<L2BoundRepo
         && sol.dual_objective.is_some_and(|u| u < -1e-6 * scale)
         && sol.objective.is_some_and(|o| o < -1e-6 * scale);
     let witness = sweep.lower_bound >= gamma * (1.0 + SWEEP_REL_TOL);
-    let abscissa = spectral_abscissa(&sys.a);
+    let unstable_pole = sys.visible_unstable_pole();
     let (verdict, reason) = if certified(&sol) && !witness {
         (
             Verdict::Pass,
@@ -494,7 +505,7 @@ pub fn certify_l2_gain_below(sys: &StateSpace, gamma: f64) -> Result<L2BoundRepo
                 sweep.lower_bound
             ),
         )
-    } else if negative && (witness || abscissa >= 0.0) {
+    } else if negative && (witness || unstable_pole.is_some()) {
         (
             Verdict::Fail,
             format!(
@@ -510,7 +521,12 @@ pub fn certify_l2_gain_below(sys: &StateSpace, gamma: f64) -> Result<L2BoundRepo
                             .map_or("inf".to_string(), |w| format!("{w:.6e} rad/s"))
                     )
                 } else {
-                    format!("A is not Hurwitz (max Re eig = {abscissa:.3e})")
+                    let z = unstable_pole.unwrap_or([f64::NAN; 2]);
+                    format!(
+                        "G has the pole {:.6e} {:+.6e}j with Re >= 0 (controllable and \
+                         observable by the PBH test)",
+                        z[0], z[1]
+                    )
                 }
             ),
         )

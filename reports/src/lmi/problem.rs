@@ -1187,6 +1187,90 @@ mod tests {
     }
 
     #[test]
+    fn solve_small_problems() {
+        // max t s.t. [[1, t], [t, 1]] ⪰ 0  →  t = 1 (boundary: non-strict)
+        let mut p = LmiProblem::new();
+        let t = p.scalar_var("t");
+        let e = AffineMat::block(&[
+            vec![AffineMat::identity(1), t.expr()],
+            vec![t.expr(), AffineMat::identity(1)],
+        ]);
+        p.add_lmi(Lmi::nonstrict("[[1,t],[t,1]] >= 0", e)).unwrap();
+        p.maximize(t.expr()).unwrap();
+        let s = p.solve().unwrap();
+        assert_eq!(s.status, SolverStatus::Solved);
+        assert!((s.scalar_value(&t) - 1.0).abs() < 1e-6);
+        assert_eq!(s.verdict, Verdict::Pass, "{}", s.verdict_reason);
+
+        // strict version at the same optimum cannot re-check → INCONCLUSIVE
+        let mut p = LmiProblem::new();
+        let t = p.scalar_var("t");
+        let e = AffineMat::block(&[
+            vec![AffineMat::identity(1), t.expr()],
+            vec![t.expr(), AffineMat::identity(1)],
+        ]);
+        p.add_lmi(Lmi::strict("[[1,t],[t,1]] > 0", e, 0.0)).unwrap();
+        p.maximize(t.expr()).unwrap();
+        let s = p.solve().unwrap();
+        assert_eq!(s.verdict, Verdict::Inconclusive, "{}", s.verdict_reason);
+
+        // X ⪰ I, tr X = 3 with X 2x2, X12 = 0.5 fixed by an equality;
+        // minimise X11 → X11 = 1 + 0.25/(X22 - 1) ... with X22 = 3 - X11.
+        let mut p = LmiProblem::new();
+        let x = p.sym_var("X", 2);
+        let xe = x.expr();
+        p.add_lmi(Lmi::strict("X > 0", xe.clone(), 1.0)).unwrap();
+        p.add_equality(
+            "tr X = 3",
+            xe.trace() - AffineMat::constant(DMatrix::from_element(1, 1, 3.0)),
+        )
+        .unwrap();
+        p.add_equality(
+            "X12 = 0.5",
+            xe.entry(0, 1) - AffineMat::constant(DMatrix::from_element(1, 1, 0.5)),
+        )
+        .unwrap();
+        p.minimize(xe.entry(0, 0)).unwrap();
+        let s = p.solve().unwrap();
+        let xv = s.sym_value(&x);
+        // (x11 - 1)(2 - x11) = 0.25  →  x11 = 1.5 - sqrt(0.25 - 0.25) ... = 1.5
+        assert!((xv[(0, 0)] - 1.5).abs() < 1e-4, "{xv}");
+        assert!((xv[(0, 1)] - 0.5).abs() < 1e-7);
+        assert_eq!(s.verdict, Verdict::Pass, "{}", s.verdict_reason);
+        let json = serde_json::to_value(&s).unwrap();
+        assert_eq!(json["verdict"], "PASS");
+        assert_eq!(
+            json["variables"][0]["value"][0].as_array().unwrap().len(),
+            2
+        );
+
+        // infeasible: X ⪰ I and X ⪯ 0.5 I
+        let mut p = LmiProblem::new();
+        let x = p.sym_var("X", 2);
+        p.add_lmi(Lmi::strict("X > 0", x.expr(), 1.0)).unwrap();
+        p.add_lmi(Lmi::nonstrict(
+            "0.5 I - X >= 0",
+            AffineMat::identity(2) * 0.5 - x.expr(),
+        ))
+        .unwrap();
+        let s = p.solve().unwrap();
+        assert_eq!(s.status, SolverStatus::PrimalInfeasible);
+        assert_eq!(s.verdict, Verdict::Fail, "{}", s.verdict_reason);
+        assert!(s.infeasibility.as_ref().unwrap().valid);
+    }
+
+    #[test]
+    fn rejects_asymmetric_lmi() {
+        let mut p = LmiProblem::new();
+        let t = p.scalar_var("t");
+        let e = t.times(&DMatrix::from_row_slice(2, 2, &[1.0, 1.0, 0.0, 1.0]));
+        assert!(matches!(
+            p.add_lmi(Lmi::nonstrict("bad", e)),
+            Err(LmiError::NotSymmetric { .. })
+        ));
+    }
+
+    #[test]
     fn block_assembly() {
         let mut p = LmiProblem::new();
         let t = p.scalar_var("t");

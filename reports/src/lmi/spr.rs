@@ -44,15 +44,20 @@
 //! [`StateSpace::frequency_grid`]) plus `ω = 0`, with golden-section
 //! refinement of the lowest local minima; the limit at infinity (`λ_min(D +
 //! Dᵀ)`, or for `D = 0` the symmetry of `CB` and `λ_min(−(CAB + (CAB)ᵀ))`);
-//! and the eigenvalues of `A`. `|g| ≤ 1e−11` and limits within rounding of 0
-//! count as *boundary* — neither confirming nor refuting.
+//! the eigenvalues of `A`; and whether `G` has a closed right half-plane pole
+//! that the PBH test shows to be controllable and observable
+//! ([`StateSpace::visible_unstable_pole`]). `|g| ≤ 1e−11` and limits within
+//! rounding of 0 count as *boundary* — neither confirming nor refuting.
+//! Sampling cannot prove positivity on the whole axis, which is why the
+//! sweep only confirms or refutes the certificate.
 //!
 //! # Verdict
 //!
 //! PASS: certificate re-checked **and** the sweep, the limit at infinity and
 //! the eigenvalues agree. FAIL: no certificate (negative margin, or the
 //! structural obstruction above) **and** a frequency-domain witness (a
-//! sampled `ω` with `g(ω) < −1e−11`, or a violated limit at infinity).
+//! sampled `ω` with `g(ω) < −1e−11`, a violated limit at infinity, or a
+//! visible unstable pole).
 //! INCONCLUSIVE: everything else, including all boundary cases.
 
 use nalgebra::{Complex, DMatrix};
@@ -108,10 +113,14 @@ pub struct SprFrequencyCheck {
     pub cb_symmetric: Option<bool>,
     /// For `D = 0`: `λ_min((CB + (CB)ᵀ)/2)`.
     pub cb_min_eig: Option<f64>,
+    /// A closed right half-plane pole of `G` (see
+    /// [`StateSpace::visible_unstable_pole`]), which rules out SPR.
+    pub visible_unstable_pole: Option<[f64; 2]>,
     /// All sampled `g > FREQ_REL_TOL`, the limit at infinity positive and
     /// `CB` symmetric positive definite (D = 0).
     pub positive: bool,
-    /// A sampled frequency or the limit at infinity clearly violates SPR.
+    /// A sampled frequency, the limit at infinity or a visible unstable pole
+    /// clearly violates SPR.
     pub violation: bool,
     /// Human-readable summary.
     pub summary: String,
@@ -210,12 +219,14 @@ pub fn spr_frequency_check(sys: &StateSpace) -> SprFrequencyCheck {
         && min_norm.value > FREQ_REL_TOL
         && infinity_value > infinity_tol
         && cb_ok;
+    let visible_unstable_pole = sys.visible_unstable_pole();
     let violation = min_norm.value < -FREQ_REL_TOL
         || infinity_value < -infinity_tol
-        || cb_symmetric == Some(false);
+        || cb_symmetric == Some(false)
+        || visible_unstable_pole.is_some();
     let summary = format!(
         "min over {} frequencies of lambda_min(G+G*)/(2|G|) = {:.4e} at w = {:.4e} rad/s; \
-         limit at infinity {} = {:.4e} (zero within {:.1e}){}",
+         limit at infinity {} = {:.4e} (zero within {:.1e}){}{}",
         min_norm.evaluations,
         min_norm.value,
         min_norm.omega,
@@ -229,7 +240,11 @@ pub fn spr_frequency_check(sys: &StateSpace) -> SprFrequencyCheck {
         match (cb_symmetric, cb_min_eig) {
             (Some(s), Some(e)) => format!("; CB symmetric: {s}, lambda_min(CB) = {e:.4e}"),
             _ => String::new(),
-        }
+        },
+        visible_unstable_pole.map_or(String::new(), |z| format!(
+            "; G has the pole {:.4e} {:+.4e}j with Re >= 0 (PBH: controllable and observable)",
+            z[0], z[1]
+        ))
     );
     SprFrequencyCheck {
         min_normalized: min_norm,
@@ -238,6 +253,7 @@ pub fn spr_frequency_check(sys: &StateSpace) -> SprFrequencyCheck {
         infinity_tol,
         cb_symmetric,
         cb_min_eig,
+        visible_unstable_pole,
         positive,
         violation,
         summary,
@@ -311,6 +327,13 @@ pub fn certify_spr_with(sys: &StateSpace, opts: &SolveOptions) -> Result<SprRepo
     let kyp_expr: AffineMat;
     if d_zero {
         report.form = KypForm::Lky;
+        if m > n {
+            report.reason = format!(
+                "B has more columns than rows: the LKY parametrisation needs full column rank; {}",
+                report.frequency.summary
+            );
+            return Ok(report);
+        }
         // Eliminate PB = Cᵀ (see module docs).
         let mut bi = DMatrix::<f64>::zeros(n, m + n);
         bi.view_mut((0, 0), (n, m)).copy_from(b);
@@ -321,7 +344,7 @@ pub fn certify_spr_with(sys: &StateSpace, opts: &SolveOptions) -> Result<SprRepo
         let r = qr.r();
         let r11 = r.view((0, 0), (m, m)).into_owned();
         let rank_ok = (0..m).all(|i| r11[(i, i)].abs() > 1e-12 * b.norm());
-        if !rank_ok || m > n {
+        if !rank_ok {
             report.reason = format!(
                 "B does not have full column rank: the LKY parametrisation needs it; {}",
                 report.frequency.summary

@@ -175,6 +175,56 @@ impl StateSpace {
         spectral_abscissa(&self.a)
     }
 
+    /// An eigenvalue `λ` of `A` with `Re λ ≥ 0` that is, by the PBH test,
+    /// clearly both controllable and observable — hence a pole of `G(s)` in
+    /// the closed right half-plane (the transfer function is then unstable:
+    /// infinite L2/L∞ gain, not SPR). "Clearly": the smallest singular values
+    /// of `[A − λI, B]` and `[A − λI; C]` exceed `1e−6` times the norm of
+    /// those matrices. `None` if `A` is Hurwitz or every such mode might be
+    /// hidden (then nothing is claimed).
+    pub fn visible_unstable_pole(&self) -> Option<[f64; 2]> {
+        let n = self.states();
+        let ac = self.a.map(|v| Complex::new(v, 0.0));
+        let bc = self.b.map(|v| Complex::new(v, 0.0));
+        let cc = self.c.map(|v| Complex::new(v, 0.0));
+        let smin_rel = |m: DMatrix<Complex<f64>>| -> f64 {
+            let sv = m.svd(false, false).singular_values;
+            let max = sv.iter().copied().fold(0.0, f64::max);
+            let min = sv.iter().copied().fold(f64::INFINITY, f64::min);
+            if max > 0.0 {
+                min / max
+            } else {
+                0.0
+            }
+        };
+        self.poles().into_iter().find(|z| {
+            if z[0] < 0.0 {
+                return false;
+            }
+            let lam = Complex::new(z[0], z[1]);
+            let mut shifted = ac.clone();
+            for i in 0..n {
+                shifted[(i, i)] -= lam;
+            }
+            // [A − λI, B] (n × (n+m)) and [A − λI; C] ((n+p) × n).
+            let ctrb = DMatrix::from_fn(n, n + self.inputs(), |i, j| {
+                if j < n {
+                    shifted[(i, j)]
+                } else {
+                    bc[(i, j - n)]
+                }
+            });
+            let obsv = DMatrix::from_fn(n + self.outputs(), n, |i, j| {
+                if i < n {
+                    shifted[(i, j)]
+                } else {
+                    cc[(i - n, j)]
+                }
+            });
+            smin_rel(ctrb) > 1e-6 && smin_rel(obsv) > 1e-6
+        })
+    }
+
     /// `G(s) = C (sI − A)⁻¹ B + D` at a complex `s` (`p × m`); `None` if
     /// `sI − A` is singular to working precision.
     pub fn eval(&self, s: Complex<f64>) -> Option<DMatrix<Complex<f64>>> {
