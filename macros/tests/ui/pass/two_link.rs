@@ -17,8 +17,16 @@ fn main() {
     // Lewis, Dawson, Abdallah, Example 3.2.2.
     let m11 = (m1 + m2) * a1 * a1 + m2 * a2 * a2 + 2.0 * m2 * a1 * a2 * q2.cos();
     let m12 = m2 * a2 * a2 + m2 * a1 * a2 * q2.cos();
-    assert!((m[(0, 0)] - m11).abs() < 1e-12, "M11 = {} != {m11}", m[(0, 0)]);
-    assert!((m[(0, 1)] - m12).abs() < 1e-12, "M12 = {} != {m12}", m[(0, 1)]);
+    assert!(
+        (m[(0, 0)] - m11).abs() < 1e-12,
+        "M11 = {} != {m11}",
+        m[(0, 0)]
+    );
+    assert!(
+        (m[(0, 1)] - m12).abs() < 1e-12,
+        "M12 = {} != {m12}",
+        m[(0, 1)]
+    );
     assert!((m[(1, 1)] - m2 * a2 * a2).abs() < 1e-12);
     assert_eq!(two_link::JOINT_NAMES, ["joint1", "joint2"]);
 }
