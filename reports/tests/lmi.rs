@@ -327,54 +327,145 @@ fn arm_like(n_dof: usize, siso: bool) -> StateSpace {
 /// measured and printed by `cargo test --release -p armgen-reports`.
 const SOLVE_BOUND_S: f64 = if cfg!(debug_assertions) { 5.0 } else { 1.0 };
 
+/// Repetitions per timed solve; the minimum is reported because the test
+/// machine is shared (the minimum approximates an unloaded run, the maximum
+/// shows the contention).
+const TIMING_REPS: usize = 3;
+
+/// CPU time of the calling thread in seconds (Linux `CLOCK_THREAD_CPUTIME_ID`;
+/// NaN elsewhere). Unlike wall time it is insensitive to other processes
+/// competing for the (shared, 2-core) test machine.
+fn thread_cpu_s() -> f64 {
+    #[cfg(target_os = "linux")]
+    {
+        #[repr(C)]
+        struct Timespec {
+            tv_sec: i64,
+            tv_nsec: i64,
+        }
+        extern "C" {
+            fn clock_gettime(clk: i32, tp: *mut Timespec) -> i32;
+        }
+        const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
+        let mut t = Timespec {
+            tv_sec: 0,
+            tv_nsec: 0,
+        };
+        // SAFETY: glibc's clock_gettime writes one timespec to a valid pointer.
+        if unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut t) } == 0 {
+            return t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9;
+        }
+    }
+    f64::NAN
+}
+
+fn min_max(v: &[f64]) -> (f64, f64) {
+    (
+        v.iter().copied().fold(f64::INFINITY, f64::min),
+        v.iter().copied().fold(0.0, f64::max),
+    )
+}
+
 #[test]
 fn timing_14_states() {
     use armgen_reports::lmi::l2gain::certify_l2_gain;
     let sys = arm_like(7, false);
     let q = DMatrix::identity(14, 14);
 
-    let lyap = lyapunov_lmi(&sys.a, &q, &SolveOptions::default()).unwrap();
+    let mut times = Vec::new();
+    let mut cpu = Vec::new();
+    for _ in 0..TIMING_REPS {
+        let c0 = thread_cpu_s();
+        let lyap = lyapunov_lmi(&sys.a, &q, &SolveOptions::default()).unwrap();
+        cpu.push(thread_cpu_s() - c0);
+        assert_eq!(
+            lyap.solution.verdict,
+            Verdict::Pass,
+            "{}",
+            lyap.solution.verdict_reason
+        );
+        let direct = lyapunov_direct(&sys.a, &q).unwrap();
+        assert!(rel(&mat(&lyap.p), &mat(&direct.p)) < 1e-5);
+        times.push(lyap.solution.total_time_s);
+        if times.len() == 1 {
+            println!(
+                "14-state Lyapunov LMI: {} in {} iterations",
+                lyap.solution.verdict, lyap.solution.iterations
+            );
+        }
+    }
+    let (lo, hi) = min_max(&times);
     println!(
-        "14-state Lyapunov LMI: {} in {} iterations, clarabel {:.2} ms, total {:.2} ms",
-        lyap.solution.verdict,
-        lyap.solution.iterations,
-        lyap.solution.solve_time_s * 1e3,
-        lyap.solution.total_time_s * 1e3
+        "14-state Lyapunov LMI solve: wall min {:.1} ms, max {:.1} ms over {TIMING_REPS} runs; \
+         thread CPU min {:.1} ms",
+        lo * 1e3,
+        hi * 1e3,
+        min_max(&cpu).0 * 1e3
     );
-    assert_eq!(
-        lyap.solution.verdict,
-        Verdict::Pass,
-        "{}",
-        lyap.solution.verdict_reason
-    );
-    let direct = lyapunov_direct(&sys.a, &q).unwrap();
-    assert!(rel(&mat(&lyap.p), &mat(&direct.p)) < 1e-5);
-    assert!(lyap.solution.total_time_s < SOLVE_BOUND_S);
+    assert!(lo < SOLVE_BOUND_S);
 
     for (label, s) in [("SISO", arm_like(7, true)), ("7x7 MIMO", sys.clone())] {
-        let t0 = std::time::Instant::now();
-        let r = certify_l2_gain(&s).unwrap();
-        let wall = t0.elapsed().as_secs_f64();
-        let s1 = r.stage1.as_ref().unwrap();
-        let s2 = r.stage2.as_ref().unwrap();
+        let mut t1 = Vec::new();
+        let mut t2 = Vec::new();
+        let mut stage2_solves = 0;
+        let mut wall = Vec::new();
+        let mut cpu = Vec::new();
+        for rep in 0..TIMING_REPS {
+            let t0 = std::time::Instant::now();
+            let c0 = thread_cpu_s();
+            let r = certify_l2_gain(&s).unwrap();
+            cpu.push(thread_cpu_s() - c0);
+            wall.push(t0.elapsed().as_secs_f64());
+            assert_eq!(r.verdict, Verdict::Pass, "{}", r.reason);
+            let s1 = r.stage1.as_ref().unwrap();
+            let s2 = r.stage2.as_ref().unwrap();
+            t1.push(s1.total_time_s);
+            t2.push(s2.total_time_s);
+            stage2_solves = r.stage2_attempts;
+            if rep == 0 {
+                println!(
+                    "14-state BRL ({label}): {} gamma_cert {:?}, sweep lower bound {:.10e}; \
+                     stage 1 {} it, stage 2 {} it, {} stage-2 solves",
+                    r.verdict,
+                    r.gamma_certified,
+                    r.sweep.lower_bound,
+                    s1.iterations,
+                    s2.iterations,
+                    r.stage2_attempts
+                );
+            }
+        }
+        let ((a1, b1), (a2, b2), (aw, bw)) = (min_max(&t1), min_max(&t2), min_max(&wall));
         println!(
-            "14-state BRL ({label}): {} gamma_cert {:?} sweep {:.10e}; stage 1 clarabel {:.2} ms \
-             / total {:.2} ms ({} it), stage 2 clarabel {:.2} ms / total {:.2} ms ({} it, {} \
-             attempts); whole certify_l2_gain incl. sweep {:.1} ms",
-            r.verdict,
-            r.gamma_certified,
-            r.sweep.lower_bound,
-            s1.solve_time_s * 1e3,
-            s1.total_time_s * 1e3,
-            s1.iterations,
-            s2.solve_time_s * 1e3,
-            s2.total_time_s * 1e3,
-            s2.iterations,
-            r.stage2_attempts,
-            wall * 1e3
+            "14-state BRL ({label}) solve times: stage 1 min {:.1} / max {:.1} ms, stage 2 min \
+             {:.1} / max {:.1} ms; whole certify_l2_gain incl. sweep ({} LMI solves) wall min \
+             {:.1} / max {:.1} ms, thread CPU min {:.1} ms",
+            a1 * 1e3,
+            b1 * 1e3,
+            a2 * 1e3,
+            b2 * 1e3,
+            1 + stage2_solves,
+            aw * 1e3,
+            bw * 1e3,
+            min_max(&cpu).0 * 1e3
         );
-        assert_eq!(r.verdict, Verdict::Pass, "{}", r.reason);
-        assert!(s1.total_time_s < SOLVE_BOUND_S && s2.total_time_s < SOLVE_BOUND_S);
+        assert!(a1 < SOLVE_BOUND_S && a2 < SOLVE_BOUND_S);
+
+        // one BRL solve on its own (the threshold check is a single LMI)
+        let mut cpu1 = Vec::new();
+        let mut wall1 = Vec::new();
+        for _ in 0..TIMING_REPS {
+            let c0 = thread_cpu_s();
+            let r = armgen_reports::lmi::l2gain::certify_l2_gain_below(&s, 1.0).unwrap();
+            cpu1.push(thread_cpu_s() - c0);
+            wall1.push(r.lmi.total_time_s);
+        }
+        println!(
+            "14-state BRL ({label}) single LMI solve (certify_l2_gain_below, incl. its sweep): \
+             solve wall min {:.1} ms, thread CPU min {:.1} ms",
+            min_max(&wall1).0 * 1e3,
+            min_max(&cpu1).0 * 1e3
+        );
     }
 }
 

@@ -17,7 +17,8 @@
 //! 1. *Optimise* (not a certificate): `min g s.t. P ⪰ 0, M(P, g) ⪯ 0` with
 //!    `g = γ²`, giving `γ₁ = √g ≈ ‖G‖∞`. At the optimum the LMI is
 //!    singular, so this point cannot be re-checked as strict.
-//! 2. *Certify*: for `γ_c = γ_b(1 + δ)`, `γ_b = max(γ₁, sweep lower bound)`,
+//! 2. *Certify*: for `γ_c = γ_b(1 + δ)`, `γ_b = γ₁` (or the sweep lower
+//!    bound if `γ₁` is missing or below it by more than 1e−6 relative),
 //!    starting from `δ = 1e−7`, solve `max t s.t. P ⪰ tI, −M(P, γ_c²) ⪰ tI`
 //!    (bounded by the `−γ²I` block) and re-check `P ≻ 0`, `M ≺ 0` by
 //!    eigenvalues. If the re-check fails, the achieved margin (about linear
@@ -58,6 +59,9 @@ use crate::verdict::Verdict;
 pub const CERTIFY_FIRST_STEP: f64 = 1e-7;
 /// Largest relative excess tried before giving up.
 pub const CERTIFY_MAX_STEP: f64 = 1e-2;
+/// Relative tolerance within which the stage-1 optimum may lie below the
+/// sweep lower bound (solver accuracy) and still count as consistent.
+pub const STAGE1_REL_TOL: f64 = 1e-6;
 /// Maximal number of certification solves.
 pub const CERTIFY_MAX_ATTEMPTS: usize = 8;
 
@@ -89,6 +93,10 @@ pub struct L2GainReport {
     pub spectral_abscissa: f64,
     /// Stage-1 optimum `γ₁` (not a certificate).
     pub gamma_optimal: Option<f64>,
+    /// Whether `γ₁ ≥ sweep lower bound · (1 − STAGE1_REL_TOL)`; if not, the
+    /// optimiser was inaccurate and certification started from the sweep
+    /// value instead (the certificate is re-checked either way).
+    pub stage1_consistent: bool,
     /// Certified upper bound `γ_c` with `‖G‖∞ < γ_c` (re-checked).
     pub gamma_certified: Option<f64>,
     /// Relative excess `δ` used for `gamma_certified`.
@@ -323,6 +331,7 @@ pub fn certify_l2_gain_with(
         system: sys.clone(),
         spectral_abscissa: abscissa,
         gamma_optimal: None,
+        stage1_consistent: false,
         gamma_certified: None,
         certified_rel_excess: None,
         p: None,
@@ -374,9 +383,17 @@ pub fn certify_l2_gain_with(
 
     // Stage 2: certify slightly above.
     let lower = report.sweep.lower_bound;
-    let base = g1.unwrap_or(0.0).max(lower);
+    // Certify just above the LMI optimum, so that comparing the certified
+    // bound with the (independent) sweep lower bound is a real check. Only
+    // if stage 1 failed or lies below an attained gain (it should be ≥
+    // ‖G‖∞ up to solver tolerance) is the sweep value used as the base.
+    report.stage1_consistent = g1.is_some_and(|g| g >= lower * (1.0 - STAGE1_REL_TOL));
+    let base = match g1 {
+        Some(g) if report.stage1_consistent => g,
+        _ => g1.unwrap_or(0.0).max(lower),
+    };
     if base <= 0.0 {
-        // G ≡ 0 to working precision; any positive γ works, certify a tiny one.
+        // G ≡ 0 to working precision: nothing to certify.
         report.reason = "sweep and optimisation found zero gain; nothing to certify".into();
         return Ok(report);
     }
@@ -421,8 +438,13 @@ pub fn certify_l2_gain_with(
             report.verdict = Verdict::Pass;
             report.reason = format!(
                 "L2 gain certified: ||G||_inf < {gc:.10e} (strict BRL re-checked at gamma = \
-                 gamma_base x (1 + {:.0e})); sweep lower bound {lower:.10e} at w = {}; \
+                 {} x (1 + {:.0e})); sweep lower bound {lower:.10e} at w = {}; \
                  relative gap {:.2e}",
+                if report.stage1_consistent {
+                    "LMI optimum"
+                } else {
+                    "sweep lower bound (LMI optimum inconsistent)"
+                },
                 report.certified_rel_excess.unwrap_or(f64::NAN),
                 report
                     .sweep

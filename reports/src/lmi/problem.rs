@@ -492,6 +492,16 @@ pub struct SolveOptions {
     pub tol: f64,
     /// Print clarabel's iteration log.
     pub verbose: bool,
+    /// Let clarabel split PSD cones along a chordal sparsity pattern. Off by
+    /// default: the LMIs here are small and dense, and patterns such as a
+    /// diagonal `−γ²I` block would split an `(n+m)`-cone into `m`
+    /// overlapping `(n+1)`-cones, which is slower.
+    pub chordal_decomposition: bool,
+    /// Threads for clarabel's faer LDL factorisation (0 = all cores). Default
+    /// 1: sequential runs are bit-for-bit reproducible (parallel reductions
+    /// may reorder floating-point sums), and the KKT systems here are too
+    /// small to gain from threads.
+    pub max_threads: u32,
 }
 
 impl Default for SolveOptions {
@@ -501,6 +511,8 @@ impl Default for SolveOptions {
             time_limit_s: f64::INFINITY,
             tol: 1e-8,
             verbose: false,
+            chordal_decomposition: false,
+            max_threads: 1,
         }
     }
 }
@@ -900,6 +912,8 @@ impl LmiProblem {
             tol_gap_abs: opts.tol,
             tol_gap_rel: opts.tol,
             tol_feas: opts.tol,
+            chordal_decomposition_enable: opts.chordal_decomposition,
+            max_threads: opts.max_threads,
             ..DefaultSettings::default()
         };
         let mut solver = DefaultSolver::new(&pmat, &q, &a, &b, &cones, settings)
