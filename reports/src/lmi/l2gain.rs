@@ -97,7 +97,8 @@ pub struct L2GainReport {
     /// optimiser was inaccurate and certification started from the sweep
     /// value instead (the certificate is re-checked either way).
     pub stage1_consistent: bool,
-    /// Certified upper bound `γ_c` with `‖G‖∞ < γ_c` (re-checked).
+    /// Certified upper bound `γ_c` with `‖G‖∞ < γ_c` (re-checked; `None`
+    /// unless the verdict is PASS).
     pub gamma_certified: Option<f64>,
     /// Relative excess `δ` used for `gamma_certified`.
     pub certified_rel_excess: Option<f64>,
@@ -454,9 +455,12 @@ pub fn certify_l2_gain_with(
             );
         }
         Some(gc) => {
+            // Withdrawn: a re-checked bound below an attained gain means
+            // something is wrong (data or software); claim nothing.
+            report.gamma_certified = None;
             report.reason = format!(
-                "contradiction: certified bound {gc:.10e} is below the sweep lower bound \
-                 {lower:.10e}"
+                "contradiction: the re-checked BRL bound {gc:.10e} is below the sweep lower \
+                 bound {lower:.10e}; bound withdrawn"
             );
         }
         None => {

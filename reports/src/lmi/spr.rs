@@ -29,7 +29,9 @@
 //!   reported; PASS requires it below `1e−9·(‖P‖‖B‖ + ‖C‖)`.
 //! * `D + Dᵀ` with a negative eigenvalue: not SPR (`G(jω) + G(jω)*` is
 //!   indefinite for large `ω`) — FAIL without a solver.
-//! * `D + Dᵀ ⪰ 0` singular but `D ≠ 0`: not supported → INCONCLUSIVE.
+//! * `D + Dᵀ ⪰ 0` singular but `D ≠ 0`, or `B` (for `D = 0`) without full
+//!   column rank: not supported → INCONCLUSIVE, unless the frequency check
+//!   alone refutes SPR (FAIL).
 //!
 //! The LMIs are solved for the largest common margin `t`
 //! (`P ⪰ tI`, `−K(P) ⪰ tI`, maximise `t`), which is bounded above by the
@@ -312,7 +314,16 @@ pub fn certify_spr_with(sys: &StateSpace, opts: &SolveOptions) -> Result<SprRepo
         );
         return Ok(report);
     }
+    // Unsupported structures can still be refuted by a frequency-domain
+    // witness (a sampled ω with λ_min(G + G*) < 0 beyond rounding, or a
+    // visible unstable pole): that alone disproves SPR.
+    let witness_verdict = if report.frequency.violation {
+        Verdict::Fail
+    } else {
+        Verdict::Inconclusive
+    };
     if !d_zero && dd_min <= report.frequency.infinity_tol {
+        report.verdict = witness_verdict;
         report.reason = format!(
             "D + D' is singular but D != 0 (lambda_min = {dd_min:.3e}): this case of the KYP \
              lemma is not implemented; {}",
@@ -328,6 +339,7 @@ pub fn certify_spr_with(sys: &StateSpace, opts: &SolveOptions) -> Result<SprRepo
     if d_zero {
         report.form = KypForm::Lky;
         if m > n {
+            report.verdict = witness_verdict;
             report.reason = format!(
                 "B has more columns than rows: the LKY parametrisation needs full column rank; {}",
                 report.frequency.summary
@@ -345,6 +357,7 @@ pub fn certify_spr_with(sys: &StateSpace, opts: &SolveOptions) -> Result<SprRepo
         let r11 = r.view((0, 0), (m, m)).into_owned();
         let rank_ok = (0..m).all(|i| r11[(i, i)].abs() > 1e-12 * b.norm());
         if !rank_ok {
+            report.verdict = witness_verdict;
             report.reason = format!(
                 "B does not have full column rank: the LKY parametrisation needs it; {}",
                 report.frequency.summary
