@@ -17,24 +17,35 @@
 // The recursions walk several per-body arrays in step; indices read better than zipped iterators.
 #![allow(clippy::needless_range_loop)]
 
-use nalgebra::{DMatrix, Vector3};
+use nalgebra::{DMatrix, Matrix3, Vector3};
 
 use armgen_gen::model::{Arm, JointKind, Pose};
 
-use crate::spatial::{Force, Motion, RigidInertia, Xform};
+use crate::spatial::{skew, Force, Motion, RigidInertia, Xform};
 
 /// An arm with θ folded in: constant transforms, motion subspaces and spatial inertias, plus the
 /// per-body scratch of the recursions.
+///
+/// The recursions run in the *joint frames* `Jᵢ = parent body frame · pre · motion(q)`, i.e. the
+/// body frames before their constant `post` transform: `post` of a body is folded into the tree
+/// transforms of its children and into its own inertia, which saves one transform per body and
+/// leaves the joint torques (frame-invariant powers) unchanged.
 #[derive(Clone, Debug)]
 pub struct NumericModel {
     parent: Vec<Option<usize>>,
     kind: Vec<JointKind>,
-    pre: Vec<Xform>,
+    /// Parent joint frame → this joint's frame before its motion: `X(pre) · X(post of parent)`.
+    tree: Vec<Xform>,
+    /// Joint frame → body frame (for forward kinematics only).
     post: Vec<Xform>,
     axis: Vec<Vector3<f64>>,
+    /// `[u]×` and `u uᵀ` of the unit axis, for Rodrigues' formula.
+    axis_skew: Vec<Matrix3<f64>>,
+    axis_outer: Vec<Matrix3<f64>>,
     offset: Vec<f64>,
-    /// Motion subspace of each joint in its body's coordinates (constant).
+    /// Motion subspace of each joint in its joint frame (constant): `[u; 0]` or `[0; u]`.
     s: Vec<Motion>,
+    /// Spatial inertia of each body about its joint-frame origin, joint-frame coordinates.
     inertia: Vec<RigidInertia>,
     viscous: Vec<f64>,
     coulomb: Vec<f64>,
@@ -63,9 +74,11 @@ impl NumericModel {
         let mut m = NumericModel {
             parent: Vec::with_capacity(n),
             kind: Vec::with_capacity(n),
-            pre: Vec::with_capacity(n),
+            tree: Vec::with_capacity(n),
             post: Vec::with_capacity(n),
             axis: Vec::with_capacity(n),
+            axis_skew: Vec::with_capacity(n),
+            axis_outer: Vec::with_capacity(n),
             offset: Vec::with_capacity(n),
             s: Vec::with_capacity(n),
             inertia: Vec::with_capacity(n),
@@ -85,9 +98,10 @@ impl NumericModel {
             let u = Vector3::new(b.axis[0], b.axis[1], b.axis[2]);
             let u = u / u.norm();
             let post = Xform::from_pose(&b.post);
-            let s_joint = match b.kind {
-                JointKind::Revolute => Motion::new(u, Vector3::zeros()),
-                JointKind::Prismatic => Motion::new(Vector3::zeros(), u),
+            let pre = Xform::from_pose(&b.pre);
+            let tree = match b.parent {
+                Some(p) => pre.compose(&m.post[p]),
+                None => pre,
             };
             let mut p10 = [0.0; 10];
             for (k, a) in b.inertia.iter().enumerate() {
@@ -95,12 +109,18 @@ impl NumericModel {
             }
             m.parent.push(b.parent);
             m.kind.push(b.kind);
-            m.pre.push(Xform::from_pose(&b.pre));
+            m.tree.push(tree);
             m.post.push(post);
             m.axis.push(u);
+            m.axis_skew.push(skew(&u));
+            m.axis_outer.push(u * u.transpose());
             m.offset.push(b.offset);
-            m.s.push(post.apply_motion(&s_joint));
-            m.inertia.push(RigidInertia::from_params(&p10));
+            m.s.push(match b.kind {
+                JointKind::Revolute => Motion::new(u, Vector3::zeros()),
+                JointKind::Prismatic => Motion::new(Vector3::zeros(), u),
+            });
+            m.inertia
+                .push(RigidInertia::from_params(&p10).to_parent(&post));
             m.viscous.push(b.viscous.eval(theta));
             m.coulomb.push(b.coulomb.eval(theta));
         }
@@ -122,24 +142,36 @@ impl NumericModel {
         self.gravity = Vector3::new(g[0], g[1], g[2]);
     }
 
-    /// Spatial inertia of body `i` about its origin, body coordinates.
+    /// Spatial inertia of body `i` about the origin of its joint frame, joint-frame coordinates.
     pub fn body_inertia(&self, i: usize) -> &RigidInertia {
         &self.inertia[i]
     }
 
-    /// Motion subspace of joint `i` in body `i` coordinates.
+    /// Motion subspace of joint `i` in its joint frame.
     pub fn motion_subspace(&self, i: usize) -> &Motion {
         &self.s[i]
     }
 
-    /// `ⁱX_λ(i)(q_i)`: parent coordinates → body coordinates.
+    /// `ⁱX_λ(i)(q_i)`: parent joint-frame coordinates → joint-frame coordinates of body `i`.
     pub fn joint_xform(&self, i: usize, qi: f64) -> Xform {
         let x = qi + self.offset[i];
-        let motion = match self.kind[i] {
-            JointKind::Revolute => Xform::rotation(&self.axis[i], x),
-            JointKind::Prismatic => Xform::translation(&self.axis[i], x),
-        };
-        self.post[i].compose(&motion.compose(&self.pre[i]))
+        let tree = &self.tree[i];
+        match self.kind[i] {
+            JointKind::Revolute => {
+                // E = Rᵀ with Rodrigues' R = c 1 + s [u]× + (1 − c) u uᵀ.
+                let (s, c) = x.sin_cos();
+                let e = Matrix3::identity() * c - self.axis_skew[i] * s
+                    + self.axis_outer[i] * (1.0 - c);
+                Xform {
+                    e: e * tree.e,
+                    r: tree.r,
+                }
+            }
+            JointKind::Prismatic => Xform {
+                e: tree.e,
+                r: tree.r + tree.e.transpose() * (self.axis[i] * x),
+            },
+        }
     }
 
     fn update_xup(&mut self, q: &[f64]) {
@@ -281,8 +313,8 @@ impl NumericModel {
         }
     }
 
-    /// `ⁱX_0`: base coordinates → body `i` coordinates, for every body.
-    pub fn world_xforms(&self, q: &[f64]) -> Vec<Xform> {
+    /// `ⁱX_0` of every joint frame: base coordinates → joint frame `i` coordinates.
+    fn joint_frame_xforms(&self, q: &[f64]) -> Vec<Xform> {
         let n = self.dof();
         let mut out: Vec<Xform> = Vec::with_capacity(n);
         for i in 0..n {
@@ -292,6 +324,15 @@ impl NumericModel {
                 None => x,
             };
             out.push(x0);
+        }
+        out
+    }
+
+    /// `ⁱX_0` of every body frame: base coordinates → body `i` coordinates.
+    pub fn world_xforms(&self, q: &[f64]) -> Vec<Xform> {
+        let mut out = self.joint_frame_xforms(q);
+        for (x, post) in out.iter_mut().zip(&self.post) {
+            *x = post.compose(x);
         }
         out
     }
@@ -315,7 +356,7 @@ impl NumericModel {
     /// Potential energy `V = −Σ gᵀ (mᵢ pᵢ + Rᵢ hᵢ)` (zero at the base origin).
     pub fn potential_energy(&self, q: &[f64]) -> f64 {
         let mut v = 0.0;
-        for (i, x) in self.world_xforms(q).iter().enumerate() {
+        for (i, x) in self.joint_frame_xforms(q).iter().enumerate() {
             let b = &self.inertia[i];
             let moment = x.r * b.m + x.e.transpose() * b.h;
             v -= self.gravity.dot(&moment);
@@ -332,7 +373,7 @@ impl NumericModel {
     /// Nonlinear Dyn. 2021). Allocates; O(n³) for chains. Not a hot path.
     pub fn coriolis_matrix(&self, q: &[f64], qd: &[f64]) -> DMatrix<f64> {
         let n = self.dof();
-        let x0 = self.world_xforms(q);
+        let x0 = self.joint_frame_xforms(q);
         // Axes, velocities and inertias in base coordinates.
         let mut s0 = Vec::with_capacity(n);
         let mut v0: Vec<Motion> = Vec::with_capacity(n);

@@ -324,12 +324,17 @@ impl RigidInertia {
         let p = x.r;
         let hr = rot * self.h;
         let ir = rot * self.i * x.e;
-        let sp = skew(&p);
-        let sh = skew(&hr);
+        // Parallel axes with the first moment: −m[p]×² − [p]×[h]× − [h]×[p]×, written with
+        // [a]×[b]× = b aᵀ − (a·b) 1.
+        let ph = p.dot(&hr);
+        let shift = Matrix3::identity() * (self.m * p.norm_squared() + 2.0 * ph)
+            - p * p.transpose() * self.m
+            - hr * p.transpose()
+            - p * hr.transpose();
         RigidInertia {
             m: self.m,
             h: hr + p * self.m,
-            i: ir - sp * sp * self.m - sp * sh - sh * sp,
+            i: ir + shift,
         }
     }
 
