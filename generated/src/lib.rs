@@ -17,3 +17,11 @@ pub mod rled_one_link;
 /// One-link arm with an elastic joint (RLFJ).
 #[rustfmt::skip]
 pub mod rlfj_one_link;
+
+/// The PUMA 560, 6 DOF (Armstrong, Khatib & Burdick 1986 data, standard DH).
+#[rustfmt::skip]
+pub mod puma560;
+
+/// The Franka Emika Panda, 7 DOF, from a URDF written from published data (Gaz et al. 2019).
+#[rustfmt::skip]
+pub mod panda;

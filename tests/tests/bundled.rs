@@ -251,11 +251,18 @@ macro_rules! bundled_arm_tests {
             #[test]
             fn energy_balance() {
                 let model = arm_mod::Model::default();
-                let tau_of = |t: f64| V::from_fn(|i, _| 0.3 * ((1.0 + i as f64) * t).sin());
+                // Accelerations of order 1 rad/s² whatever the inertia scale (wrists are light).
+                let push = |t: f64| V::from_fn(|i, _| 0.5 * ((1.0 + i as f64) * t).sin());
                 let deriv = |t: f64, x: &DVector<f64>| -> DVector<f64> {
                     let q = V::from_fn(|i, _| x[i]);
                     let qd = V::from_fn(|i, _| x[N + i]);
-                    let tau = tau_of(t) + model.gravity(&q) * 0.5;
+                    // A computed-torque input (q̈ = push, whatever the inertia scale and the
+                    // friction of the geared joints, which make the free motion stiff); the
+                    // balance still tests M, C, G, F, T and V against each other.
+                    let tau = model.mass_matrix(&q) * push(t)
+                        + model.coriolis_matrix(&q, &qd) * qd
+                        + model.gravity(&q)
+                        + model.friction(&qd);
                     let qdd = model.forward_dynamics(&q, &qd, &tau).expect("M ≻ 0");
                     let power = qd.dot(&(tau - model.friction(&qd)));
                     let mut out = DVector::zeros(2 * N + 1);
@@ -306,3 +313,5 @@ macro_rules! bundled_arm_tests {
 bundled_arm_tests!(two_link, "two_link/arm.toml");
 bundled_arm_tests!(rled_one_link, "rled_one_link/arm.toml");
 bundled_arm_tests!(rlfj_one_link, "rlfj_one_link/arm.toml");
+bundled_arm_tests!(puma560, "puma560/arm.toml");
+bundled_arm_tests!(panda, "panda/arm.urdf");

@@ -120,56 +120,53 @@ pub fn derive(arm: &Arm) -> Dynamics {
         }
     }
 
-    // ∂M/∂q_k for the Christoffel symbols and Ṁ.
-    let dm: Vec<Vec<Ex>> = (0..n)
-        .map(|k| alg.g.diff_all(&mass_matrix, Var::Q(k as u16)))
-        .collect();
-    let mut coriolis = vec![alg.g.zero(); n * n];
-    let mut mass_matrix_dot = vec![alg.g.zero(); n * n];
+    // The Coriolis vector h(q, x) = C(q, x) x = RNEA(q, x, 0) without gravity. The Christoffel
+    // symbols Γ_ijk are symmetric in j, k, so h is the quadratic form of the bilinear map
+    // (x, y) ↦ C(q, x) y, hence C(q, q̇) = ½ ∂h/∂q̇ and C(q, q̇) v = ½ D_q̇h[v]: O(n²) and O(n)
+    // expressions, instead of differentiating M with respect to q (O(n³)).
+    let h = rnea::rnea(&mut alg, arm, &links, &inertia, &qd, &zeros, [0.0; 3]);
     let half = alg.c(0.5);
+    let mut coriolis = vec![alg.g.zero(); n * n];
+    for (j, _) in qd.iter().enumerate() {
+        let col = alg.g.diff_all(&h, Var::Qd(j as u16));
+        for i in 0..n {
+            coriolis[at(n, i, j)] = alg.g.mul(half, col[i]);
+        }
+    }
+    // Ṁ = C + Cᵀ for the Christoffel C.
+    let mut mass_matrix_dot = vec![alg.g.zero(); n * n];
     for i in 0..n {
         for j in 0..n {
-            // c_ij = Σ_k ½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i) q̇_k
-            let mut terms = Vec::with_capacity(n);
-            let mut dot_terms = Vec::with_capacity(n);
-            for (k, &qdk) in qd.iter().enumerate() {
-                let s = alg.g.add(dm[k][at(n, i, j)], dm[j][at(n, i, k)]);
-                let s = alg.g.sub(s, dm[i][at(n, j, k)]);
-                let s = alg.g.mul(half, s);
-                terms.push(alg.g.mul(s, qdk));
-                dot_terms.push(alg.g.mul(dm[k][at(n, i, j)], qdk));
-            }
-            coriolis[at(n, i, j)] = alg.g.sum(terms);
-            mass_matrix_dot[at(n, i, j)] = alg.g.sum(dot_terms);
+            mass_matrix_dot[at(n, i, j)] = alg.g.add(coriolis[at(n, i, j)], coriolis[at(n, j, i)]);
         }
     }
 
-    // Slotine-Li: M a + C v + G + F.
+    // Slotine-Li: M a + C(q, q̇) v + G + F, with C v = ½ d/dε h(q̇ + ε v) at ε = 0. The scratch
+    // variable ε is `Qdd(0)`: q̈ does not appear in h, and ε is substituted away before use.
+    let eps = alg.g.var(Var::Qdd(0));
+    let shifted: Vec<Ex> = (0..n)
+        .map(|i| {
+            let ev = alg.g.mul(eps, v[i]);
+            alg.g.add(qd[i], ev)
+        })
+        .collect();
+    let h_shift = rnea::rnea(&mut alg, arm, &links, &inertia, &shifted, &zeros, [0.0; 3]);
+    let dh = alg.g.diff_all(&h_shift, Var::Qdd(0));
+    let eps_zero = std::collections::HashMap::from([(Var::Qdd(0), alg.g.zero())]);
+    let cv = alg.g.substitute(&dh, &eps_zero);
+    let ma = rnea::rnea(&mut alg, arm, &links, &inertia, &zeros, &a, [0.0; 3]);
     let sl: Vec<Ex> = (0..n)
         .map(|i| {
-            let ma: Vec<Ex> = (0..n)
-                .map(|j| alg.g.mul(mass_matrix[at(n, i, j)], a[j]))
-                .collect();
-            let cv: Vec<Ex> = (0..n)
-                .map(|j| alg.g.mul(coriolis[at(n, i, j)], v[j]))
-                .collect();
-            let s = alg.g.sum(ma.into_iter().chain(cv));
+            let half_cv = alg.g.mul(half, cv[i]);
+            let s = alg.g.add(ma[i], half_cv);
             let s = alg.g.add(s, gravity[i]);
             alg.g.add(s, friction[i])
         })
         .collect();
 
-    // f = C q̇ + G + F (Campion-Bastin's f).
-    let bias: Vec<Ex> = (0..n)
-        .map(|i| {
-            let cq: Vec<Ex> = (0..n)
-                .map(|j| alg.g.mul(coriolis[at(n, i, j)], qd[j]))
-                .collect();
-            let s = alg.g.sum(cq);
-            let s = alg.g.add(s, gravity[i]);
-            alg.g.add(s, friction[i])
-        })
-        .collect();
+    // f = C q̇ + G + F (Campion-Bastin's f) = RNEA(q, q̇, 0) + F.
+    let rnea_bias = rnea::rnea(&mut alg, arm, &links, &inertia, &qd, &zeros, arm.gravity);
+    let bias: Vec<Ex> = (0..n).map(|i| alg.g.add(rnea_bias[i], friction[i])).collect();
 
     // Linear-in-θ splits: ∂/∂θⱼ, and the θ = 0 remainder.
     let theta_zero: std::collections::HashMap<Var, Ex> = (0..p)

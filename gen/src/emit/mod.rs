@@ -12,6 +12,9 @@ use crate::sym::{Ex, Graph, Node, Var};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 
+/// Functions with more temporaries than this use a scratch array instead of `let`s.
+const MAX_LETS: usize = 400;
+
 /// Which input vectors a generated function takes.
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Input {
@@ -93,6 +96,15 @@ fn body(g: &Graph, spec: &FnSpec, n: usize, p: usize) -> Body {
     let mut trig = std::collections::BTreeMap::<u16, (bool, bool)>::new();
     let mut stmts = Vec::new();
     let mut temp = 0usize;
+    let temps = order
+        .iter()
+        .filter(|&&e| matches!(g.node(e), Node::Add(..) | Node::Mul(..) | Node::Sign(_)))
+        .count();
+    // Every `let` opens a lexical scope nested in the previous one, and LLVM's DWARF writer
+    // recurses once per scope: thousands of lets overflow rustc's stack when building with
+    // debug info. Big functions keep their temporaries in one local array instead (constant
+    // indices, so no bounds checks survive and SROA still promotes them to registers).
+    let scratch = temps > MAX_LETS;
     // Operands: atoms by name, negations inline (free), others by their temporary.
     let operand = |names: &[Option<TokenStream>], e: Ex| -> TokenStream {
         names[e.index()]
@@ -152,10 +164,17 @@ fn body(g: &Graph, spec: &FnSpec, n: usize, p: usize) -> Body {
                     }
                     _ => unreachable!("atoms handled above"),
                 };
-                let id = format_ident!("x{}", temp);
+                let k = temp;
                 temp += 1;
-                stmts.push(quote!(let #id = #rhs;));
-                quote!(#id)
+                if scratch {
+                    let k = Literal::usize_unsuffixed(k);
+                    stmts.push(quote!(x[#k] = #rhs;));
+                    quote!(x[#k])
+                } else {
+                    let id = format_ident!("x{}", k);
+                    stmts.push(quote!(let #id = #rhs;));
+                    quote!(#id)
+                }
             }
         };
         names[e.index()] = Some(tokens);
@@ -203,6 +222,10 @@ fn body(g: &Graph, spec: &FnSpec, n: usize, p: usize) -> Body {
             format_ident!("_")
         };
         prelude.push(quote!(let (#sn, #cn) = armgen::math::sin_cos(#q);));
+    }
+    if scratch {
+        let k = Literal::usize_unsuffixed(temps);
+        prelude.push(quote!(let mut x = [0.0_f64; #k];));
     }
     prelude.extend(stmts);
     let outputs = spec.outputs.iter().map(|&e| operand(&names, e)).collect();

@@ -68,22 +68,24 @@ pub fn coriolis_matrix(
     let [[qd0, qd1]] = qd.data.0;
     let [[_, th1]] = theta.data.0;
     let (s1, c1) = armgen::math::sin_cos(q1);
-    let x0 = s1 * th1;
-    let x1 = c1 * th1;
-    let x2 = th1 + x1;
-    let x3 = c1 * x0;
-    let x4 = s1 * x1;
-    let x5 = x3 + x4;
-    let x6 = s1 * x2;
-    let x7 = (-x6) - x3;
-    let x8 = x5 + x7;
-    let x9 = x8 - x0;
-    let x10 = 0.5 * x9;
-    let x11 = qd1 * x10;
-    let x12 = qd0 * x10;
-    let x13 = qd1 * x0;
-    let x14 = x12 - x13;
-    SMatrix::from_array_storage(ArrayStorage([[x11, (-x12)], [x14, 0.0]]))
+    let x0 = qd0 + qd1;
+    let x1 = th1 * x0;
+    let x2 = 2.0 * qd0;
+    let x3 = s1 * x2;
+    let x4 = th1 * x3;
+    let x5 = 2.0 * x1;
+    let x6 = c1 * x2;
+    let x7 = th1 * x6;
+    let x8 = (-x5) - x7;
+    let x9 = s1 * x8;
+    let x10 = c1 * x4;
+    let x11 = x9 + x10;
+    let x12 = x4 + x11;
+    let x13 = 0.5 * x12;
+    let x14 = 0.5 * x4;
+    let x15 = s1 * x5;
+    let x16 = 0.5 * x15;
+    SMatrix::from_array_storage(ArrayStorage([[x13, x14], [(-x16), 0.0]]))
 }
 /// Gravity torque G(q) (N·m / N).
 #[inline]
@@ -221,47 +223,45 @@ pub fn regressor_sl(
     let (s1, c1) = armgen::math::sin_cos(q1);
     let x0 = 9.8 * s0;
     let x1 = 9.8 * c0;
-    let x2 = c1 * x0;
-    let x3 = s1 * x1;
-    let x4 = x2 + x3;
-    let x5 = s1 * x0;
-    let x6 = c1 * x1;
-    let x7 = x6 - x5;
-    let x8 = a0 + x1;
-    let x9 = s1 * x4;
-    let x10 = c1 * x7;
-    let x11 = x9 + x10;
-    let x12 = x7 + x11;
-    let x13 = s1 * c1;
-    let x14 = 2.0 * x13;
-    let x15 = 1.0 + c1;
-    let x16 = s1 * x15;
-    let x17 = (-x16) - x13;
-    let x18 = x14 + x17;
-    let x19 = x18 - s1;
-    let x20 = 0.5 * x19;
-    let x21 = qd0 * x20;
-    let x22 = qd1 * s1;
-    let x23 = x21 - x22;
-    let x24 = v1 * x23;
-    let x25 = qd1 * x20;
-    let x26 = v0 * x25;
-    let x27 = s1 * s1;
-    let x28 = c1 * x15;
-    let x29 = x27 + x28;
-    let x30 = x15 + x29;
-    let x31 = a0 * x30;
-    let x32 = a1 * x15;
-    let x33 = x31 + x32;
-    let x34 = x26 + x33;
-    let x35 = x24 + x34;
-    let x36 = x12 + x35;
-    let x37 = v0 * x21;
-    let x38 = a0 * x15;
-    let x39 = a1 + x38;
-    let x40 = x39 - x37;
-    let x41 = x7 + x40;
-    SMatrix::from_array_storage(ArrayStorage([[x8, 0.0], [x36, x41]]))
+    let x2 = qd0 + qd1;
+    let x3 = c1 * x0;
+    let x4 = s1 * x1;
+    let x5 = x3 + x4;
+    let x6 = s1 * x0;
+    let x7 = c1 * x1;
+    let x8 = x7 - x6;
+    let x9 = v0 + v1;
+    let x10 = qd0 * v0;
+    let x11 = 2.0 * x10;
+    let x12 = s1 * x11;
+    let x13 = c1 * x11;
+    let x14 = a0 * s1;
+    let x15 = a0 * c1;
+    let x16 = a0 + a1;
+    let x17 = a0 + x1;
+    let x18 = s1 * x5;
+    let x19 = c1 * x8;
+    let x20 = x18 + x19;
+    let x21 = x8 + x20;
+    let x22 = s1 * x14;
+    let x23 = x15 + x16;
+    let x24 = c1 * x23;
+    let x25 = x22 + x24;
+    let x26 = x23 + x25;
+    let x27 = x2 * x9;
+    let x28 = 2.0 * x27;
+    let x29 = (-x13) - x28;
+    let x30 = s1 * x29;
+    let x31 = c1 * x12;
+    let x32 = x30 + x31;
+    let x33 = x12 + x32;
+    let x34 = 0.5 * x33;
+    let x35 = x26 + x34;
+    let x36 = x21 + x35;
+    let x37 = 0.5 * x12;
+    let x38 = x23 + x37;
+    let x39 = x8 + x38;
+    SMatrix::from_array_storage(ArrayStorage([[x17, 0.0], [x36, x39]]))
 }
 /// The part of M a + C v + G + F that does not depend on θ.
 #[inline]
@@ -315,22 +315,27 @@ pub fn mass_matrix_dot(
     theta: &SVector<f64, PARAMS>,
 ) -> SMatrix<f64, 2, 2> {
     let [[_, q1]] = q.data.0;
-    let [[_, qd1]] = qd.data.0;
+    let [[qd0, qd1]] = qd.data.0;
     let [[_, th1]] = theta.data.0;
     let (s1, c1) = armgen::math::sin_cos(q1);
-    let x0 = s1 * th1;
-    let x1 = c1 * th1;
-    let x2 = th1 + x1;
-    let x3 = c1 * x0;
-    let x4 = s1 * x1;
-    let x5 = x3 + x4;
-    let x6 = s1 * x2;
-    let x7 = (-x6) - x3;
-    let x8 = x5 + x7;
-    let x9 = x8 - x0;
-    let x10 = qd1 * x9;
-    let x11 = qd1 * x0;
-    SMatrix::from_array_storage(ArrayStorage([[x10, (-x11)], [(-x11), 0.0]]))
+    let x0 = qd0 + qd1;
+    let x1 = th1 * x0;
+    let x2 = 2.0 * qd0;
+    let x3 = s1 * x2;
+    let x4 = th1 * x3;
+    let x5 = 2.0 * x1;
+    let x6 = c1 * x2;
+    let x7 = th1 * x6;
+    let x8 = (-x5) - x7;
+    let x9 = s1 * x8;
+    let x10 = c1 * x4;
+    let x11 = x9 + x10;
+    let x12 = x4 + x11;
+    let x13 = 0.5 * x4;
+    let x14 = s1 * x5;
+    let x15 = 0.5 * x14;
+    let x16 = x13 - x15;
+    SMatrix::from_array_storage(ArrayStorage([[x12, x16], [x16, 0.0]]))
 }
 /// M₀(q): the θ-independent part of M = M₀ + Σ θᵢ Mᵢ (Campion-Bastin (11)).
 #[inline]
@@ -397,13 +402,13 @@ pub fn potential_energy(q: &SVector<f64, DOF>, theta: &SVector<f64, PARAMS>) -> 
 pub fn mass_matrix_parts(q: &SVector<f64, DOF>) -> SMatrix<f64, 2, 4> {
     let [[_, q1]] = q.data.0;
     let (s1, c1) = armgen::math::sin_cos(q1);
-    let x0 = 1.0 + c1;
-    let x1 = s1 * s1;
-    let x2 = c1 * x0;
-    let x3 = x1 + x2;
-    let x4 = x0 + x3;
+    let x0 = s1 * s1;
+    let x1 = 1.0 + c1;
+    let x2 = c1 * x1;
+    let x3 = x0 + x2;
+    let x4 = x1 + x3;
     SMatrix::from_array_storage(
-        ArrayStorage([[1.0, 0.0], [0.0, 0.0], [x4, x0], [x0, 1.0]]),
+        ArrayStorage([[1.0, 0.0], [0.0, 0.0], [x4, x1], [x1, 1.0]]),
     )
 }
 /// The fᵢ(q, q̇) = ∂f/∂θᵢ as columns (DOF×PARAMS).
@@ -415,35 +420,22 @@ pub fn bias_parts(q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>) -> SMatrix<f64,
     let (s1, c1) = armgen::math::sin_cos(q1);
     let x0 = 9.8 * s0;
     let x1 = 9.8 * c0;
-    let x2 = c1 * x0;
-    let x3 = s1 * x1;
-    let x4 = x2 + x3;
-    let x5 = s1 * x0;
-    let x6 = c1 * x1;
-    let x7 = x6 - x5;
-    let x8 = s1 * x4;
-    let x9 = c1 * x7;
-    let x10 = x8 + x9;
-    let x11 = x7 + x10;
-    let x12 = s1 * c1;
-    let x13 = 2.0 * x12;
-    let x14 = 1.0 + c1;
-    let x15 = s1 * x14;
-    let x16 = (-x15) - x12;
-    let x17 = x13 + x16;
-    let x18 = x17 - s1;
-    let x19 = 0.5 * x18;
-    let x20 = qd0 * x19;
-    let x21 = qd1 * s1;
-    let x22 = x20 - x21;
-    let x23 = qd1 * x19;
-    let x24 = qd0 * x23;
-    let x25 = qd1 * x22;
-    let x26 = x24 + x25;
-    let x27 = x11 + x26;
-    let x28 = qd0 * x20;
-    let x29 = x7 - x28;
-    SMatrix::from_array_storage(ArrayStorage([[x1, 0.0], [x27, x29]]))
+    let x2 = qd0 * qd0;
+    let x3 = x0 - x2;
+    let x4 = c1 * x3;
+    let x5 = s1 * x3;
+    let x6 = qd0 + qd1;
+    let x7 = s1 * x1;
+    let x8 = c1 * x1;
+    let x9 = x4 + x7;
+    let x10 = x8 - x5;
+    let x11 = x6 * x6;
+    let x12 = x9 - x11;
+    let x13 = s1 * x12;
+    let x14 = c1 * x10;
+    let x15 = x13 + x14;
+    let x16 = x10 + x15;
+    SMatrix::from_array_storage(ArrayStorage([[x1, 0.0], [x16, x10]]))
 }
 /// The arm with a given parameter vector, as an `armgen::Dynamics` implementation.
 #[derive(Clone, Copy, Debug, PartialEq)]
