@@ -52,7 +52,7 @@ impl Pose {
 
     /// Rotation by `angle` (rad) about the x axis.
     pub fn rot_x(angle: f64) -> Pose {
-        let (s, c) = angle.sin_cos();
+        let (s, c) = snapped_sin_cos(angle);
         Pose {
             rot: [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]],
             trans: [0.0; 3],
@@ -61,7 +61,7 @@ impl Pose {
 
     /// Rotation by `angle` (rad) about the z axis.
     pub fn rot_z(angle: f64) -> Pose {
-        let (s, c) = angle.sin_cos();
+        let (s, c) = snapped_sin_cos(angle);
         Pose {
             rot: [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]],
             trans: [0.0; 3],
@@ -70,9 +70,9 @@ impl Pose {
 
     /// URDF `origin`: translation `xyz` and fixed-axis roll-pitch-yaw `rpy`, R = Rz(y)·Ry(p)·Rx(r).
     pub fn from_xyz_rpy(xyz: [f64; 3], rpy: [f64; 3]) -> Pose {
-        let (sr, cr) = rpy[0].sin_cos();
-        let (sp, cp) = rpy[1].sin_cos();
-        let (sy, cy) = rpy[2].sin_cos();
+        let (sr, cr) = snapped_sin_cos(rpy[0]);
+        let (sp, cp) = snapped_sin_cos(rpy[1]);
+        let (sy, cy) = snapped_sin_cos(rpy[2]);
         Pose {
             rot: [
                 [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
@@ -82,6 +82,22 @@ impl Pose {
             trans: xyz,
         }
     }
+}
+
+/// sin and cos with values within 1e-15 of 0 or ±1 made exact, so that the quarter turns of
+/// DH tables and URDF origins (cos(π/2) = 6.1e-17 in floating point) fold away in the generated
+/// code instead of leaving terms like `6.1e-17 * s2`.
+pub(crate) fn snapped_sin_cos(angle: f64) -> (f64, f64) {
+    let snap = |v: f64| {
+        for exact in [0.0, 1.0, -1.0] {
+            if (v - exact).abs() < 1e-15 {
+                return exact;
+            }
+        }
+        v
+    };
+    let (s, c) = angle.sin_cos();
+    (snap(s), snap(c))
 }
 
 /// The kind of an actuated joint.

@@ -235,7 +235,7 @@ pub(crate) fn links(alg: &mut Alg, arm: &Arm, frames: &JointFrames) -> Vec<Link>
             match b.kind {
                 JointKind::Revolute => {
                     // cos(q + off), sin(q + off) expanded on the atoms.
-                    let (so, co) = b.offset.sin_cos();
+                    let (so, co) = crate::model::snapped_sin_cos(b.offset);
                     let (s, c) = (alg.g.sin_q(i as u16), alg.g.cos_q(i as u16));
                     let (cco, sso, sco, cso) = (alg.c(co), alg.c(so), alg.c(co), alg.c(so));
                     let cc = alg.g.mul(c, cco);
