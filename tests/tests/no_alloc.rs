@@ -131,7 +131,13 @@ fn every_bundled_module_is_checked() {
         .filter_map(|l| l.trim().strip_prefix("pub mod "))
         .map(|m| m.trim_end_matches(';').trim())
         .collect();
-    let checked = ["two_link", "rled_one_link", "rlfj_one_link", "puma560", "panda"];
+    let checked = [
+        "two_link",
+        "rled_one_link",
+        "rlfj_one_link",
+        "puma560",
+        "panda",
+    ];
     let missing: Vec<_> = declared.iter().filter(|m| !checked.contains(m)).collect();
     assert!(
         missing.is_empty(),

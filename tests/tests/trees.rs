@@ -20,7 +20,11 @@ fn random_chains_and_trees_match_the_oracle() {
                 env.qd[i] = rng.random_range(-2.0..2.0);
                 env.qdd[i] = rng.random_range(-3.0..3.0);
             }
-            env.theta = arm.params.iter().map(|p| rng.random_range(p.min..=p.max)).collect();
+            env.theta = arm
+                .params
+                .iter()
+                .map(|p| rng.random_range(p.min..=p.max))
+                .collect();
             let tau = d.graph.eval_all(&d.inverse_dynamics, &env);
             let m = d.graph.eval_all(&d.mass_matrix, &env);
             let mut oracle = NumericModel::new(&arm, &env.theta);
@@ -33,9 +37,16 @@ fn random_chains_and_trees_match_the_oracle() {
             let scale = 1.0 + t_or.iter().fold(0.0f64, |a, x| a.max(x.abs()));
             for i in 0..n {
                 let want = t_or[i] + f_or[i];
-                assert!((tau[i] - want).abs() < 1e-10 * scale, "seed {seed} τ[{i}]: {} vs {want}", tau[i]);
+                assert!(
+                    (tau[i] - want).abs() < 1e-10 * scale,
+                    "seed {seed} τ[{i}]: {} vs {want}",
+                    tau[i]
+                );
                 for j in 0..n {
-                    assert!((m[i * n + j] - m_or[(i, j)]).abs() < 1e-10 * scale, "seed {seed} M[{i},{j}]");
+                    assert!(
+                        (m[i * n + j] - m_or[(i, j)]).abs() < 1e-10 * scale,
+                        "seed {seed} M[{i},{j}]"
+                    );
                 }
             }
             // Y θ + τ₀ = τ with random θ inside the ranges.

@@ -166,7 +166,9 @@ pub fn derive(arm: &Arm) -> Dynamics {
 
     // f = C q̇ + G + F (Campion-Bastin's f) = RNEA(q, q̇, 0) + F.
     let rnea_bias = rnea::rnea(&mut alg, arm, &links, &inertia, &qd, &zeros, arm.gravity);
-    let bias: Vec<Ex> = (0..n).map(|i| alg.g.add(rnea_bias[i], friction[i])).collect();
+    let bias: Vec<Ex> = (0..n)
+        .map(|i| alg.g.add(rnea_bias[i], friction[i]))
+        .collect();
 
     // Linear-in-θ splits: ∂/∂θⱼ, and the θ = 0 remainder.
     let theta_zero: std::collections::HashMap<Var, Ex> = (0..p)
