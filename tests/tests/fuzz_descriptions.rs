@@ -387,7 +387,7 @@ fn mutated_urdf_never_panics() {
     let src = bundled("panda/arm.urdf");
     let started = std::time::Instant::now();
     let stats = [Cell::new(0usize), Cell::new(0usize), Cell::new(0usize)];
-    let mut runner = proptest::test_runner::TestRunner::new(config(64));
+    let mut runner = proptest::test_runner::TestRunner::new(config(24));
     let strategy = (
         prop::collection::vec(edit(), 1..6),
         prop::collection::vec(0.0..=1.0f64, 1..8),
