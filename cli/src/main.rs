@@ -61,14 +61,14 @@ enum Command {
 
 /// A failure: bad input (exit 2) or anything else (exit 1).
 enum Failure {
-    Input(Diagnostic, Option<String>),
+    Input(Box<Diagnostic>, Option<String>),
     Other(String),
 }
 
 fn load(file: &Path) -> Result<(armgen_gen::model::Arm, String), Failure> {
     armgen_gen::describe::load(file).map_err(|d| {
         let src = std::fs::read_to_string(file).ok();
-        Failure::Input(d, src)
+        Failure::Input(Box::new(d), src)
     })
 }
 
@@ -115,7 +115,9 @@ fn run(cli: Cli) -> Result<(), Failure> {
         }) => {
             let (arm, _) = load(&file)?;
             let json = eval::eval(&arm, &q, qd.as_deref(), qdd.as_deref(), theta.as_deref())
-                .map_err(|msg| Failure::Input(Diagnostic::file("<command line>", msg), None))?;
+                .map_err(|msg| {
+                    Failure::Input(Box::new(Diagnostic::file("<command line>", msg)), None)
+                })?;
             println!("{json}");
             Ok(())
         }
