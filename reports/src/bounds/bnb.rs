@@ -4,11 +4,16 @@
 //! Everything is phrased as a minimisation; a maximisation minimises `−f` (the callers negate).
 //! The algorithm keeps a priority queue of sub-boxes keyed by their lower bound. The box with the
 //! worst (smallest) lower bound is taken out, its midpoint sampled, and it is bisected — along the
-//! dimension the objective says matters most (its width weighted by the sensitivity of g), or the
-//! widest one. Children whose lower bound exceeds the best certified point value cannot hold the
-//! infimum and are dropped. The loop stops when the relative gap between the smallest lower bound
-//! and the best point value is reached, or on the box/time budget; at any stop,
-//! `[smallest lower bound in the queue, best point value]` is a valid enclosure of `inf g`.
+//! dimension the objective says matters most (its width weighted by the sensitivity of g), or,
+//! when that choice stopped raising the bound, the dimension widest relative to the root box.
+//! Children whose lower bound exceeds the best certified point value cannot hold the infimum and
+//! are dropped. The loop stops when the relative gap between the smallest lower bound and the
+//! best point value is reached, or on the box/time budget; at any stop,
+//! `[smallest lower bound over all leaves, best point value]` is a valid enclosure of `inf g`.
+//!
+//! [`minimise_corners`] splits a problem into the corners of the dimensions the objective is
+//! concave in (θ for λ_min of M = M₀ + Σ θⱼMⱼ), which turns a search in q × θ into 2^p searches
+//! in q whose expressions have θ folded in.
 
 use super::interval::Interval;
 use super::Options;
@@ -20,7 +25,7 @@ use std::time::Instant;
 
 /// A certified lower bound of the objective on one sub-box.
 #[derive(Clone, Debug)]
-pub(crate) struct BoxBound {
+pub struct BoxBound {
     /// `lower ≤ g(x)` for every x in the box (−∞ when nothing is known).
     pub lower: f64,
     /// The dimension to bisect next, if the objective has an opinion.
@@ -29,7 +34,7 @@ pub(crate) struct BoxBound {
 
 /// The objective at one point.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct PointValue {
+pub struct PointValue {
     /// g(x) in floating point: a sampled estimate, not a bound.
     pub value: f64,
     /// A certified upper bound of g(x) (so of `inf g` over any box holding x).
@@ -37,7 +42,7 @@ pub(crate) struct PointValue {
 }
 
 /// What branch and bound needs from an objective g (to be minimised).
-pub(crate) trait Objective {
+pub trait Objective {
     /// Certified lower bound of g on `b`. `target` is the caller's current best upper bound of
     /// `inf g` (+∞ at first), so that the objective can size inner tolerances.
     fn lower_bound(&mut self, b: &[Interval], target: f64) -> BoxBound;
@@ -47,7 +52,7 @@ pub(crate) trait Objective {
 
 /// The outcome of a minimisation.
 #[derive(Clone, Debug)]
-pub(crate) struct Outcome {
+pub struct Outcome {
     /// Certified: `lower ≤ inf g`.
     pub lower: f64,
     /// Certified: `inf g ≤ upper` (a certified point value).
@@ -60,12 +65,17 @@ pub(crate) struct Outcome {
     pub boxes: usize,
     /// Whether the requested gap was reached (rather than the budget).
     pub converged: bool,
+    /// The unfinished sub-box with the smallest lower bound (where the enclosure is weakest).
+    pub worst: Vec<Interval>,
 }
 
 struct Node {
     lower: f64,
     split: Option<usize>,
     b: Vec<Interval>,
+    /// Consecutive splits that did not raise the bound: then the objective's choice of
+    /// dimension is not working and the box is cut along its relatively widest one instead.
+    stall: u32,
 }
 
 impl PartialEq for Node {
@@ -101,20 +111,36 @@ fn bisect(b: &[Interval], k: usize) -> (Vec<Interval>, Vec<Interval>) {
     (l, r)
 }
 
-/// The widest dimension (ties: lowest index), `None` when every width is 0.
-fn widest(b: &[Interval]) -> Option<usize> {
+/// The dimension widest relative to the root box (ties: lowest index), `None` when every
+/// width is 0.
+fn relatively_widest(b: &[Interval], root: &[Interval]) -> Option<usize> {
     let mut best: Option<(usize, f64)> = None;
-    for (k, iv) in b.iter().enumerate() {
+    for (k, (iv, r)) in b.iter().zip(root).enumerate() {
         let w = iv.width();
-        if w > 0.0 && best.is_none_or(|(_, bw)| w > bw) {
-            best = Some((k, w));
+        if w > 0.0 {
+            let rel = w / r.width();
+            if best.is_none_or(|(_, bw)| rel > bw) {
+                best = Some((k, rel));
+            }
         }
     }
     best.map(|(k, _)| k)
 }
 
 /// Minimises `obj` over `root` (see the module docs).
-pub(crate) fn minimise(obj: &mut dyn Objective, root: &[Interval], opts: &Options) -> Outcome {
+pub fn minimise(obj: &mut dyn Objective, root: &[Interval], opts: &Options) -> Outcome {
+    minimise_from(obj, root, opts, f64::INFINITY)
+}
+
+/// [`minimise`] knowing a certified upper bound `incumbent` of the infimum of a larger problem
+/// this one is part of: boxes whose bound exceeds it are dropped, and the search stops when the
+/// gap to `min(incumbent, own best)` is reached. The returned `upper` is this problem's own.
+pub fn minimise_from(
+    obj: &mut dyn Objective,
+    root: &[Interval],
+    opts: &Options,
+    incumbent: f64,
+) -> Outcome {
     let start = Instant::now();
     let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
     let mut upper = f64::INFINITY;
@@ -136,11 +162,15 @@ pub(crate) fn minimise(obj: &mut dyn Objective, root: &[Interval], opts: &Option
     let centre = argmin.clone();
     let pv = obj.at_point(&centre);
     record(&centre, pv, &mut upper, &mut argmin);
-    for _ in 0..opts.samples {
+    // Every fourth sample is a random corner: extrema of functions concave or convex in some
+    // variables (λ_min and norms are, in the affine parameters θ) sit at corners.
+    for i in 0..opts.samples {
+        let corner = i % 4 == 3;
         let x: Vec<f64> = root
             .iter()
             .map(|iv| {
                 let t: f64 = rng.random();
+                let t = if corner { t.round() } else { t };
                 (iv.lo() + t * (iv.hi() - iv.lo())).clamp(iv.lo(), iv.hi())
             })
             .collect();
@@ -160,11 +190,12 @@ pub(crate) fn minimise(obj: &mut dyn Objective, root: &[Interval], opts: &Option
         lower: bb.lower.min(upper),
         split: bb.split,
         b: root.to_vec(),
+        stall: 0,
     });
     let mut converged = false;
     while let Some(node) = heap.pop() {
         let lower = node.lower.min(final_lower);
-        if gap_reached(lower, upper, opts) {
+        if gap_reached(lower, upper.min(incumbent), opts) {
             converged = true;
             heap.push(node);
             break;
@@ -177,11 +208,12 @@ pub(crate) fn minimise(obj: &mut dyn Objective, root: &[Interval], opts: &Option
         let mid: Vec<f64> = node.b.iter().map(|iv| iv.mid()).collect();
         let pv = obj.at_point(&mid);
         record(&mid, pv, &mut upper, &mut argmin);
-        let k = match node
-            .split
-            .filter(|&k| node.b[k].width() > 0.0)
-            .or_else(|| widest(&node.b))
-        {
+        let chosen = if node.stall > 0 {
+            None
+        } else {
+            node.split.filter(|&k| node.b[k].width() > 0.0)
+        };
+        let k = match chosen.or_else(|| relatively_widest(&node.b, root)) {
             Some(k) => k,
             None => {
                 final_lower = final_lower.min(node.lower);
@@ -194,23 +226,33 @@ pub(crate) fn minimise(obj: &mut dyn Objective, root: &[Interval], opts: &Option
             boxes += 1;
             // A sub-box inherits its parent's bound: the infimum over a subset is not smaller.
             let lower = bb.lower.max(node.lower);
-            if lower > upper {
+            if lower > upper.min(incumbent) {
                 // inf over this child > upper ≥ inf g: the infimum is elsewhere.
                 pruned_lower = pruned_lower.min(lower);
                 continue;
             }
+            let stall = if bb.lower > node.lower {
+                0
+            } else {
+                node.stall + 1
+            };
             heap.push(Node {
                 lower,
                 split: bb.split,
                 b: child,
+                stall,
             });
         }
     }
     let queue_lower = heap.iter().map(|n| n.lower).fold(f64::INFINITY, f64::min);
+    let worst = heap.peek().map_or_else(|| root.to_vec(), |n| n.b.clone());
     let lower = queue_lower.min(final_lower).min(pruned_lower);
-    debug_assert!(lower <= upper, "certified bounds cross: {lower} > {upper}");
+    debug_assert!(
+        lower <= upper || incumbent < upper,
+        "certified bounds cross: {lower} > {upper}"
+    );
     if !converged {
-        converged = gap_reached(lower, upper, opts);
+        converged = gap_reached(lower, upper.min(incumbent), opts);
     }
     Outcome {
         lower,
@@ -219,7 +261,104 @@ pub(crate) fn minimise(obj: &mut dyn Objective, root: &[Interval], opts: &Option
         argmin,
         boxes,
         converged,
+        worst,
     }
+}
+
+/// Most affine dimensions whose corners [`minimise_corners`] enumerates (2^k sub-problems).
+pub const MAX_CORNER_DIMS: usize = 6;
+
+/// Minimisation of an objective that is **concave** along the dimensions `corner_dims` (for
+/// every value of the others): then its infimum over the box is attained where each of those
+/// dimensions is at an end of its interval, and the box splits into 2^k sub-problems with those
+/// dimensions fixed. λ_min(M) with M affine in θ is such an objective (a minimum of affine
+/// functions of θ), and so are −λ_max(M), −‖A‖₂ (norms are convex) and ±f for f affine in θ.
+/// The sub-problems share the incumbent, best-looking corner first, so corners that cannot hold
+/// the infimum finish after a few boxes. `make` builds the objective for a corner's box (so that
+/// it can specialise its expressions to the fixed values).
+///
+/// Falls back to one [`minimise`] over the whole box when there are no such dimensions of
+/// positive width or more than [`MAX_CORNER_DIMS`].
+pub fn minimise_corners<O: Objective>(
+    root: &[Interval],
+    corner_dims: &[usize],
+    opts: &Options,
+    mut make: impl FnMut(&[Interval]) -> O,
+) -> Outcome {
+    let dims: Vec<usize> = corner_dims
+        .iter()
+        .copied()
+        .filter(|&k| root[k].width() > 0.0)
+        .collect();
+    if dims.is_empty() || dims.len() > MAX_CORNER_DIMS {
+        let mut obj = make(root);
+        return minimise(&mut obj, root, opts);
+    }
+    let start = Instant::now();
+    let mut corners: Vec<(f64, Vec<Interval>, O)> = (0..1usize << dims.len())
+        .map(|c| {
+            let mut b = root.to_vec();
+            for (i, &k) in dims.iter().enumerate() {
+                let v = if c >> i & 1 == 1 {
+                    root[k].hi()
+                } else {
+                    root[k].lo()
+                };
+                b[k] = Interval::point(v);
+            }
+            let mut obj = make(&b);
+            let centre: Vec<f64> = b.iter().map(|iv| iv.mid()).collect();
+            let v = obj.at_point(&centre).upper;
+            (v, b, obj)
+        })
+        .collect();
+    corners.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let n_corners = corners.len();
+    let mut merged: Option<Outcome> = None;
+    let mut boxes = 0usize;
+    for (i, (_, b, obj)) in corners.iter_mut().enumerate() {
+        let sub = Options {
+            samples: (opts.samples / n_corners).max(8),
+            // An equal share of what is left: a corner that needs less passes the rest on, and no
+            // corner is left with nothing (its bound would stay at the first box's).
+            max_boxes: (opts.max_boxes.saturating_sub(boxes) / (n_corners - i)).max(1),
+            time_limit: opts
+                .time_limit
+                .map(|t| t.saturating_sub(start.elapsed()) / (n_corners - i) as u32),
+            seed: opts.seed.wrapping_add(i as u64),
+            ..opts.clone()
+        };
+        let incumbent = merged.as_ref().map_or(f64::INFINITY, |m| m.upper);
+        let out = minimise_from(obj, b, &sub, incumbent);
+        boxes += out.boxes;
+        merged = Some(match merged {
+            None => out,
+            Some(m) => Outcome {
+                lower: m.lower.min(out.lower),
+                upper: m.upper.min(out.upper),
+                sampled: [
+                    m.sampled[0].min(out.sampled[0]),
+                    m.sampled[1].max(out.sampled[1]),
+                ],
+                argmin: if out.upper < m.upper {
+                    out.argmin
+                } else {
+                    m.argmin
+                },
+                boxes,
+                converged: false,
+                worst: if out.lower < m.lower {
+                    out.worst
+                } else {
+                    m.worst
+                },
+            },
+        });
+    }
+    let mut out = merged.expect("at least one corner");
+    out.boxes = boxes;
+    out.converged = gap_reached(out.lower, out.upper, opts);
+    out
 }
 
 #[cfg(test)]

@@ -15,6 +15,7 @@
 //! (its derivative enclosure is the entire line); where the argument keeps one sign the node is a
 //! constant and is exact.
 
+use super::fourier::Forms;
 use super::interval::Interval;
 use super::BoundsError;
 use armgen_gen::sym::{Ex, Graph, Node, Var};
@@ -84,7 +85,7 @@ enum Op {
 }
 
 /// Most dimensions a tape tracks derivatives for (one bit each in a dependency mask).
-pub(crate) const MAX_GRAD_DIMS: usize = 64;
+pub const MAX_GRAD_DIMS: usize = 64;
 
 /// A compiled expression set (see the module docs).
 #[derive(Clone, Debug)]
@@ -94,12 +95,15 @@ pub struct Tape {
     deps: Vec<u64>,
     outputs: Vec<u32>,
     dims: Vec<Var>,
+    /// Canonical trigonometric forms of the outputs, where they exist ([`super::fourier`]).
+    forms: Option<Forms>,
 }
 
 /// Enclosures of a tape's outputs over one box.
 #[derive(Clone, Debug)]
 pub struct Enclosure {
-    /// Natural interval extension over the box.
+    /// Natural interval extension over the box, intersected with the canonical form's
+    /// enclosure where there is one (the form alone when every output has one).
     pub naive: Vec<Interval>,
     /// Outputs at the box centre `c` (enclosed: the centre is a float point, its sin/cos are not).
     pub at_centre: Vec<Interval>,
@@ -170,13 +174,50 @@ impl Tape {
             ops.push(op);
             deps.push(dep);
         }
+        let forms = Forms::new(graph, outputs, &dims);
+        let forms = forms.any().then_some(forms);
         let outputs = outputs.iter().map(|e| slot[e]).collect();
         Tape {
             ops,
             deps,
             outputs,
             dims,
+            forms,
         }
+    }
+
+    /// The same expressions without the canonical forms (natural and mean-value forms only).
+    pub fn without_forms(mut self) -> Tape {
+        self.forms = None;
+        self
+    }
+
+    /// The tape for sub-boxes of `root`: canonical forms specialised to it (see
+    /// [`Forms::specialize`]); enclosures on boxes outside `root` are then invalid.
+    pub fn specialize(&self, root: &[Interval]) -> Tape {
+        Tape {
+            forms: self.forms.as_ref().map(|f| f.specialize(root)),
+            ..self.clone()
+        }
+    }
+
+    /// Dimensions in which all outputs are jointly affine (see [`Forms::affine_dims`]); empty
+    /// when some output has no canonical form.
+    pub fn affine_dims(&self) -> Vec<usize> {
+        match &self.forms {
+            Some(f) if (0..self.outputs.len()).all(|i| f.has(i)) => f.affine_dims(),
+            _ => Vec::new(),
+        }
+    }
+
+    /// Total terms and distinct harmonics of the canonical forms.
+    pub fn form_size(&self) -> (usize, usize) {
+        self.forms.as_ref().map_or((0, 0), |f| f.size())
+    }
+
+    /// Number of terms of the canonical form of output `i` (0 when it has none).
+    pub fn form_terms(&self, i: usize) -> usize {
+        self.forms.as_ref().map_or(0, |f| f.terms(i))
     }
 
     /// The box dimensions, sorted.
@@ -286,23 +327,35 @@ impl Tape {
         let mut val: Vec<Interval> = Vec::with_capacity(n);
         let mut grad = vec![Interval::ZERO; n * d];
         let mut smooth = vec![true; n];
+        // Derivatives along dimensions of zero width are never used (their radius is 0).
+        let active = x
+            .iter()
+            .enumerate()
+            .filter(|(_, iv)| iv.width() > 0.0)
+            .fold(0u64, |m, (k, _)| m | 1 << k);
         for (s, op) in self.ops.iter().enumerate() {
-            let mask = self.deps[s];
+            let mask = self.deps[s] & active;
             let (done, rest) = grad.split_at_mut(s * d);
             let g = &mut rest[..d];
             let ks = BitIter(mask);
             let v = match *op {
                 Op::Const(c) => Interval::point(c),
                 Op::Var(k) => {
-                    g[k as usize] = Interval::ONE;
+                    if mask != 0 {
+                        g[k as usize] = Interval::ONE;
+                    }
                     x[k as usize]
                 }
                 Op::Sin(k) => {
-                    g[k as usize] = x[k as usize].cos();
+                    if mask != 0 {
+                        g[k as usize] = x[k as usize].cos();
+                    }
                     x[k as usize].sin()
                 }
                 Op::Cos(k) => {
-                    g[k as usize] = -x[k as usize].sin();
+                    if mask != 0 {
+                        g[k as usize] = -x[k as usize].sin();
+                    }
                     x[k as usize].cos()
                 }
                 Op::Add(a, b) => {
@@ -359,13 +412,47 @@ impl Tape {
         Some((values, grads))
     }
 
-    /// Naive, centre and mean-value enclosures of every output over box `x`.
+    /// Naive, centre and mean-value enclosures of every output over box `x` (the natural
+    /// extension and the derivatives intersected with the canonical forms' where those exist).
     pub fn enclose(&self, x: &[Interval]) -> Enclosure {
         let centre: Vec<f64> = x.iter().map(|iv| iv.mid()).collect();
         let radius: Vec<f64> = x.iter().map(|iv| iv.rad()).collect();
         let at_centre = self.eval_point(&centre);
-        match self.eval_grad(x) {
-            Some((naive, grad)) => {
+        let forms = self.forms.as_ref().map(|f| f.enclose(x));
+        // When every output has a canonical form, its values and derivatives are used alone:
+        // on wide boxes they are far tighter, and on small ones the mean-value form below
+        // (centre value from the tape) is what decides; this halves the cost per box.
+        let all_forms = self
+            .forms
+            .as_ref()
+            .is_some_and(|f| (0..self.outputs.len()).all(|i| f.has(i)));
+        let tape_grad = if all_forms && self.dims.len() <= MAX_GRAD_DIMS {
+            let fe = forms.as_ref().expect("forms");
+            let d = self.dims.len();
+            let values: Vec<Interval> = fe.values.iter().map(|v| v.expect("form")).collect();
+            let mut grad = Vec::with_capacity(values.len() * d);
+            for g in &fe.grads {
+                grad.extend_from_slice(g.as_ref().expect("form"));
+            }
+            Some((values, grad))
+        } else {
+            self.eval_grad(x)
+        };
+        match tape_grad {
+            Some((mut naive, mut grad)) => {
+                if let Some(fe) = &forms {
+                    let d = self.dims.len();
+                    for i in 0..naive.len() {
+                        if let Some(v) = fe.values[i] {
+                            naive[i] = naive[i].meet(v);
+                        }
+                        if let Some(g) = &fe.grads[i] {
+                            for k in 0..d {
+                                grad[i * d + k] = grad[i * d + k].meet(g[k]);
+                            }
+                        }
+                    }
+                }
                 let d = self.dims.len();
                 let best = (0..naive.len())
                     .map(|i| {
@@ -388,7 +475,14 @@ impl Tape {
                 }
             }
             None => {
-                let naive = self.eval(x);
+                let mut naive = self.eval(x);
+                if let Some(fe) = &forms {
+                    for (v, f) in naive.iter_mut().zip(&fe.values) {
+                        if let Some(f) = f {
+                            *v = v.meet(*f);
+                        }
+                    }
+                }
                 let best = naive.clone();
                 Enclosure {
                     naive,

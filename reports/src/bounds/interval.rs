@@ -320,7 +320,8 @@ impl Interval {
         }
     }
 
-    /// `{sin x : x ∈ self}`, enclosed (see [`Interval::trig`] and the libm assumption above).
+    /// `{sin x : x ∈ self}`, enclosed (extrema located with a safety margin; libm results widened
+    /// as the module docs describe).
     pub fn sin(self) -> Interval {
         self.trig(f64::sin, 0.5)
     }

@@ -13,18 +13,23 @@
 //! **λ_min ≥ t** is certified by running the Cholesky factorisation of `[S] − tI` in interval
 //! arithmetic ([`cholesky_pd`]). If every pivot interval is strictly positive then, by inclusion
 //! isotonicity, the real Cholesky factorisation of every symmetric `S ∈ [S]` has positive pivots,
-//! so `S − tI` is positive definite and `λ_min(S) > t`. The best `t` is searched for below a
-//! floating-point estimate of λ_min (nalgebra's symmetric eigensolver, or a first-order
-//! estimate; only a starting point, never trusted). Gershgorin's theorem gives a bound that needs
-//! no factorisation and is the fallback. Unlike Weyl's `λ_min(S_c) − ‖R‖₂`, the Cholesky test is
-//! invariant under diagonal scaling, so it stays tight for the badly scaled mass matrices of real
-//! arms (shoulder inertias of kg·m² next to wrist inertias of 10⁻⁴ kg·m²).
+//! so `S − tI` is positive definite and `λ_min(S) > t`. The test is run twice: on `[S] − tI`
+//! itself, and on the congruent pencil `Vᵀ[S]V − t·[VᵀV]` in the approximate eigenbasis V of the
+//! midpoint ([`Basis`]; congruence preserves definiteness, and success proves V nonsingular).
+//! In the eigenbasis the matrix is nearly diagonal, so the test compares the perturbation of each
+//! eigen-direction with the eigenvalue gaps: that is what certifies λ_min ≈ 4·10⁻⁵ kg·m² of a PUMA
+//! 560 next to entries of 4 kg·m² on small boxes; on wide boxes the rotation smears the big
+//! entries' radii into every direction and the unrotated test wins. The best `t` is searched for
+//! (gallop, then bisection) below a floating-point estimate of λ_min (nalgebra's symmetric
+//! eigensolver or a first-order estimate: only a starting point, never trusted). Gershgorin's
+//! theorem needs no factorisation and is the floor. Unlike Weyl's `λ_min(S_c) − ‖R‖₂`, both tests
+//! are invariant under diagonal scaling, which matters for badly scaled mass matrices.
 //!
 //! **λ_min ≤ u** at a point is certified by the Rayleigh quotient `vᵀSv / vᵀv` of any vector v
 //! (taken as nalgebra's eigenvector), evaluated in interval arithmetic.
 //!
 //! λ_max uses `λ_max(S) = −λ_min(−S)`. The spectral norm uses `‖A‖₂² = λ_max(AᵀA)` with the
-//! product formed in interval arithmetic (so it contains AᵀA for every A ∈ [A]), capped by the
+//! product formed in interval arithmetic (so it contains AᵀA for every A ∈ `[A]`), capped by the
 //! Frobenius norm; at a point, `‖A‖₂ ≥ ‖Au‖/‖u‖` for any u.
 //!
 //! # Over a box: first-order vertex enumeration
@@ -38,7 +43,9 @@
 //! by the Cholesky test. The excess of this bound over the true infimum is O(r²) (R is), where the
 //! plain interval matrix loses O(r) to the correlation between entries. λ_max and the spectral norm
 //! (convex in δ: maximum at a vertex, plus ‖E‖₂ ≤ ‖R‖_F) are handled the same way. S is the set
-//! of up to `vertex_dims` dimensions with the largest `‖Aₖ‖_F·rₖ`.
+//! of up to `vertex_dims` dimensions that matter most: for eigenvalues, measured in the eigenbasis
+//! relative to the eigenvalue gaps (see `EigObjective::scaled_scores`; the same score picks the
+//! dimension to bisect), for norms by `‖Aₖ‖_F·rₖ`.
 
 use super::bnb::{BoxBound, Objective, PointValue};
 use super::eval::{Enclosure, Tape};
@@ -123,29 +130,110 @@ pub fn sym_eigen(a: &[f64], n: usize) -> Vec<(f64, Vec<f64>)> {
     out
 }
 
-/// Certified lower bound of λ_min over the symmetric matrices in `[S]` (symmetrised by the
-/// caller), searched to absolute tolerance `tol` below `estimate` (nalgebra's λ_min of the
-/// midpoint when `None`). Never worse than Gershgorin.
-pub fn lambda_min_lower(s: &[Interval], n: usize, estimate: Option<f64>, tol: f64) -> f64 {
-    let g = gershgorin_lower(s, n);
-    if s.iter().any(|x| !x.is_bounded()) {
-        return g;
+/// An approximately orthonormal eigenbasis V of a symmetric matrix (floating point) and its
+/// eigenvalue estimates, for the congruence test: `S − tI ≻ 0 ⟺ Vᵀ(S − tI)V ≻ 0` for any
+/// nonsingular V, and a success of the Cholesky test on `Vᵀ[S]V − t·VᵀV` proves V nonsingular too
+/// (a positive definite `VᵀAV` needs V of full rank). In the eigenbasis the interval matrix is
+/// nearly diagonal, so the test measures the perturbation of each eigen-direction against the
+/// eigenvalue gaps instead of against the raw entries: this keeps λ_min certifiable for badly
+/// conditioned matrices (a PUMA wrist's 4·10⁻⁵ kg·m² beside a shoulder's 4 kg·m²).
+pub struct Basis {
+    n: usize,
+    /// `v[i·n + k]`: component i of eigenvector k.
+    v: Vec<f64>,
+    /// `[VᵀV]`, enclosed.
+    w: Vec<Interval>,
+    /// Eigenvalue estimates, ascending (eigenvector k belongs to `lam[k]`).
+    pub lam: Vec<f64>,
+}
+
+impl Basis {
+    /// The eigenbasis of the symmetric part of `mid` (n×n row-major).
+    pub fn of(mid: &[f64], n: usize) -> Basis {
+        let eig = sym_eigen(mid, n);
+        let mut v = vec![0.0; n * n];
+        for (k, (_, vec)) in eig.iter().enumerate() {
+            for i in 0..n {
+                v[i * n + k] = vec[i];
+            }
+        }
+        let id: Vec<Interval> = (0..n * n)
+            .map(|e| {
+                if e / n == e % n {
+                    Interval::ONE
+                } else {
+                    Interval::ZERO
+                }
+            })
+            .collect();
+        let mut b = Basis {
+            n,
+            v,
+            w: Vec::new(),
+            lam: eig.iter().map(|e| e.0).collect(),
+        };
+        b.w = b.rotate(&id);
+        b
     }
-    let lam = estimate.unwrap_or_else(|| sym_eigen(&mid_matrix(s), n)[0].0);
-    if !lam.is_finite() || lam <= g {
-        return g;
+
+    /// `Vᵀ[S]V` in interval arithmetic, symmetrised.
+    pub fn rotate(&self, s: &[Interval]) -> Vec<Interval> {
+        let n = self.n;
+        let mut t = vec![Interval::ZERO; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                let mut acc = Interval::ZERO;
+                for k in 0..n {
+                    acc += s[i * n + k] * Interval::point(self.v[k * n + j]);
+                }
+                t[i * n + j] = acc;
+            }
+        }
+        let mut y = vec![Interval::ZERO; n * n];
+        for i in 0..n {
+            for j in 0..=i {
+                let mut acc = Interval::ZERO;
+                for k in 0..n {
+                    acc += Interval::point(self.v[k * n + i]) * t[k * n + j];
+                }
+                y[i * n + j] = acc;
+            }
+        }
+        for i in 0..n {
+            for j in 0..i {
+                y[j * n + i] = y[i * n + j];
+            }
+        }
+        y
+    }
+
+    /// Whether every symmetric S with `VᵀSV ∈ [Y]` has `S − tI ≻ 0` (interval Cholesky of
+    /// `[Y] − t[VᵀV]`).
+    pub fn pencil_pd(&self, y: &[Interval], t: f64) -> bool {
+        let n = self.n;
+        let t = Interval::point(t);
+        let shifted: Vec<Interval> = y.iter().zip(&self.w).map(|(&a, &b)| a - t * b).collect();
+        cholesky_pd(&shifted, n, 0.0)
+    }
+}
+
+/// The largest `t` in `(floor, lam)` for which `test(t)` succeeds, to absolute tolerance `tol`:
+/// gallop down from `lam`, then bisect between the last failure and the first success. Returns
+/// `floor` when no trial succeeds. Every returned value other than `floor` passed `test`.
+fn search_below(mut test: impl FnMut(f64) -> bool, lam: f64, floor: f64, tol: f64) -> f64 {
+    if !lam.is_finite() || lam <= floor {
+        return floor;
     }
     let tol = tol.max(lam.abs() * 1e-14).max(1e-300);
-    let mut best = g;
+    let mut best = floor;
     let mut bad = f64::INFINITY;
-    // Gallop down from the estimate, then bisect between the last failure and the first success.
     let mut delta = tol;
     for _ in 0..200 {
         let t = lam - delta;
         if t <= best {
             break;
         }
-        if cholesky_pd(s, n, t) {
+        if test(t) {
             best = t;
             break;
         }
@@ -160,7 +248,7 @@ pub fn lambda_min_lower(s: &[Interval], n: usize, estimate: Option<f64>, tol: f6
             break;
         }
         let t = 0.5 * (best + bad);
-        if cholesky_pd(s, n, t) {
+        if test(t) {
             best = t;
         } else {
             bad = t;
@@ -169,10 +257,25 @@ pub fn lambda_min_lower(s: &[Interval], n: usize, estimate: Option<f64>, tol: f6
     best
 }
 
+/// Certified lower bound of λ_min over the symmetric matrices in `[S]` (symmetrised by the
+/// caller), searched to absolute tolerance `tol` by the congruence test in the eigenbasis of the
+/// midpoint. Never worse than Gershgorin.
+pub fn lambda_min_lower(s: &[Interval], n: usize, tol: f64) -> f64 {
+    let g = gershgorin_lower(s, n);
+    if s.iter().any(|x| !x.is_bounded()) {
+        return g;
+    }
+    let basis = Basis::of(&mid_matrix(s), n);
+    let y = basis.rotate(s);
+    let rotated = search_below(|t| basis.pencil_pd(&y, t), basis.lam[0], g, tol);
+    // On wide interval matrices the unrotated test can be the better one.
+    search_below(|t| cholesky_pd(s, n, t), basis.lam[0], rotated, tol)
+}
+
 /// Certified upper bound of λ_max over the symmetric matrices in `[S]` (symmetrised).
-pub fn lambda_max_upper(s: &[Interval], n: usize, estimate: Option<f64>, tol: f64) -> f64 {
+pub fn lambda_max_upper(s: &[Interval], n: usize, tol: f64) -> f64 {
     let neg: Vec<Interval> = s.iter().map(|&x| -x).collect();
-    -lambda_min_lower(&neg, n, estimate.map(|e| -e), tol)
+    -lambda_min_lower(&neg, n, tol)
 }
 
 /// The Rayleigh quotient `vᵀSv / vᵀv` enclosed for every S in `[S]` (entire for v = 0).
@@ -235,7 +338,7 @@ pub fn spectral_norm_upper(a: &[Interval], rows: usize, cols: usize, rel_tol: f6
         gram(&transpose(a, rows, cols), cols, rows)
     };
     let k = rows.min(cols);
-    let lmax = lambda_max_upper(&g, k, None, rel_tol * fro * fro).max(0.0);
+    let lmax = lambda_max_upper(&g, k, rel_tol * fro * fro).max(0.0);
     fro.min(Interval::point(lmax).sqrt().hi())
 }
 
@@ -315,7 +418,7 @@ pub(crate) fn split_by_sensitivity(
 }
 
 /// The linearisation of a matrix-valued output block over a box (see the module docs).
-struct Linearisation {
+pub(crate) struct Linearisation {
     /// `mid [M](c)`.
     centre: Vec<f64>,
     /// `(mid [∂M/∂xₖ], rₖ)` for the vertex dimensions S.
@@ -332,6 +435,7 @@ fn linearise(
     sign: f64,
     sym_n: Option<usize>,
     vertex_dims: usize,
+    scores: Option<&[f64]>,
 ) -> Option<Linearisation> {
     let d = enc.radius.len();
     if enc.grad.is_empty() {
@@ -365,14 +469,17 @@ fn linearise(
         .iter()
         .enumerate()
         .map(|(idx, (k, m))| {
-            (
-                frobenius_upper(
-                    &m.iter()
-                        .map(|x| Interval::point(x.mid()))
-                        .collect::<Vec<_>>(),
-                ) * enc.radius[*k],
-                idx,
-            )
+            let score = match scores {
+                Some(sc) => sc[*k],
+                None => {
+                    frobenius_upper(
+                        &m.iter()
+                            .map(|x| Interval::point(x.mid()))
+                            .collect::<Vec<_>>(),
+                    ) * enc.radius[*k]
+                }
+            };
+            (score, idx)
         })
         .collect();
     scored.sort_by(|a, b| b.0.total_cmp(&a.0));
@@ -417,38 +524,78 @@ impl Linearisation {
         }
         m
     }
-
-    /// First-order estimate of λ_min at vertex v: λ_c + Σ vₖ rₖ uᵀAₖu.
-    fn estimate(&self, v: usize, lam: f64, u: &[f64], n: usize) -> f64 {
-        let mut e = lam;
-        for (i, (a, r)) in self.vertex.iter().enumerate() {
-            let s = if v >> i & 1 == 1 { *r } else { -*r };
-            let mut q = 0.0;
-            for p in 0..n {
-                for j in 0..n {
-                    q += u[p] * a[p * n + j] * u[j];
-                }
-            }
-            e += s * q;
-        }
-        e
-    }
 }
 
 /// g(x) = λ_min(±M(x)) for a symmetric matrix expression M (n×n): minimising it gives μ1 (sign
 /// +1) or −μ2 (sign −1, since λ_min(−M) = −λ_max(M)).
-pub(crate) struct EigObjective {
+pub struct EigObjective {
+    /// The n² entries of M, row-major (specialised to the search box).
     pub tape: Tape,
+    /// Matrix size.
     pub n: usize,
+    /// +1 for λ_min(M), −1 for λ_min(−M) = −λ_max(M).
     pub sign: f64,
     /// Tolerance of the λ search relative to the current incumbent.
     pub rel_tol: f64,
     /// Absolute floor of that tolerance.
     pub abs_tol: f64,
+    /// Most dimensions of the first-order vertex bound (see the module docs).
     pub vertex_dims: usize,
 }
 
 impl EigObjective {
+    /// How much each dimension threatens the certificate: `rₖ · maxᵢⱼ (|V|ᵀ|[∂M/∂xₖ]||V|)ᵢⱼ /
+    /// √(σᵢσⱼ)` with `σᵢ = λᵢ − λ₀ + δ`, the perturbation of the pencil `Vᵀ(M − tI)V` along
+    /// dimension k relative to its diagonal for t just below λ₀ (δ of the order of the requested
+    /// precision). Unlike raw entry sensitivities this weighs a wrist joint that moves the smallest
+    /// eigenvalue above a parameter that moves only the large entries. Zero for dimensions of
+    /// zero width; empty derivatives give all zeros.
+    fn scaled_scores(&self, enc: &Enclosure, basis: &Basis, tol: f64) -> Vec<f64> {
+        let n = self.n;
+        let d = enc.radius.len();
+        let mut out = vec![0.0; d];
+        if enc.grad.is_empty() {
+            return out;
+        }
+        let delta = (tol * 50.0).max(1e-300);
+        let sigma: Vec<f64> = basis
+            .lam
+            .iter()
+            .map(|&l| (l - basis.lam[0]).max(0.0) + delta)
+            .collect();
+        let av: Vec<f64> = basis.v.iter().map(|x| x.abs()).collect();
+        for (k, o) in out.iter_mut().enumerate() {
+            if enc.radius[k] <= 0.0 {
+                continue;
+            }
+            let g: Vec<f64> = (0..n * n)
+                .map(|e| {
+                    let (i, j) = (e / n, e % n);
+                    enc.grad[(i * n + j) * d + k]
+                        .mag()
+                        .max(enc.grad[(j * n + i) * d + k].mag())
+                })
+                .collect();
+            // (|V|ᵀ G |V|)ᵢⱼ scaled by the pencil's diagonal.
+            let mut best = 0.0f64;
+            for i in 0..n {
+                for j in 0..=i {
+                    let mut acc = 0.0;
+                    for p in 0..n {
+                        let mut row = 0.0;
+                        for q in 0..n {
+                            row += g[p * n + q] * av[q * n + j];
+                        }
+                        acc += av[p * n + i] * row;
+                    }
+                    best = best.max(acc / (sigma[i] * sigma[j]).sqrt());
+                }
+            }
+            *o = best * enc.radius[k];
+        }
+        out
+    }
+
     fn signed(&self, m: Vec<Interval>) -> Vec<Interval> {
         let m = if self.sign < 0.0 {
             m.into_iter().map(|x| -x).collect()
@@ -466,26 +613,104 @@ impl Objective for EigObjective {
         let split = split_by_sensitivity(&enc, 0..n * n);
         let s = self.signed(enc.best.clone());
         let centre = self.signed(enc.at_centre.clone());
-        let eig = sym_eigen(&mid_matrix(&centre), n);
-        let (lam, u) = (eig[0].0, eig[0].1.clone());
+        if s.iter().any(|x| !x.is_bounded()) {
+            return BoxBound {
+                lower: gershgorin_lower(&s, n),
+                split,
+            };
+        }
+        // One eigenbasis, of the matrix at the box centre, serves every test on this box.
+        let basis = Basis::of(&mid_matrix(&centre), n);
+        let lam = basis.lam[0];
         let scale = if target.is_finite() {
             target.abs()
         } else {
             lam.abs()
         };
         let tol = (self.rel_tol * scale).max(self.abs_tol);
-        let mut lower = lambda_min_lower(&s, n, Some(lam), tol);
+        let scores = self.scaled_scores(&enc, &basis, tol);
+        let split = scores
+            .iter()
+            .enumerate()
+            .filter(|(_, &sc)| sc > 0.0 && sc.is_finite())
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .map(|(k, _)| k)
+            .or(split);
+        let y = basis.rotate(&s);
+        let mut lower = search_below(
+            |t| basis.pencil_pd(&y, t),
+            lam,
+            gershgorin_lower(&s, n),
+            tol,
+        );
+        // On wide boxes the rotation spreads the large radii of the big entries into every
+        // eigen-direction, and the unrotated test is the better one: try it too.
+        lower = search_below(|t| cholesky_pd(&s, n, t), lam, lower, tol);
         if self.vertex_dims > 0 {
-            if let Some(lin) = linearise(&enc, 0..n * n, self.sign, Some(n), self.vertex_dims) {
-                // Vertices with the lowest first-order estimate first: they decide the minimum,
-                // and once one falls below the plain bound the rest cannot help.
+            if let Some(lin) = linearise(
+                &enc,
+                0..n * n,
+                self.sign,
+                Some(n),
+                self.vertex_dims,
+                Some(&scores),
+            ) {
+                let base: Vec<Interval> = lin
+                    .centre
+                    .iter()
+                    .zip(&lin.rest)
+                    .map(|(&c, &r)| Interval::point(c) + Interval::symmetric(r))
+                    .collect();
+                let yc = basis.rotate(&base);
+                let yk: Vec<Vec<Interval>> = lin
+                    .vertex
+                    .iter()
+                    .map(|(a, _)| {
+                        basis.rotate(&a.iter().map(|&x| Interval::point(x)).collect::<Vec<_>>())
+                    })
+                    .collect();
+                // First-order estimate of λ_min at each vertex: λ_c + Σ sₖ (VᵀAₖV)₀₀. Lowest first:
+                // they decide the minimum, and once one cannot beat the plain bound the rest
+                // cannot help.
+                let signs = |v: usize| {
+                    lin.vertex
+                        .iter()
+                        .enumerate()
+                        .map(move |(i, (_, r))| if v >> i & 1 == 1 { *r } else { -*r })
+                };
                 let mut order: Vec<(f64, usize)> = (0..1usize << lin.vertex.len())
-                    .map(|v| (lin.estimate(v, lam, &u, n), v))
+                    .map(|v| {
+                        (
+                            lam + signs(v)
+                                .zip(&yk)
+                                .map(|(sk, y)| sk * y[0].mid())
+                                .sum::<f64>(),
+                            v,
+                        )
+                    })
                     .collect();
                 order.sort_by(|a, b| a.0.total_cmp(&b.0));
                 let mut vmin = f64::INFINITY;
                 for (est, v) in order {
-                    let lv = lambda_min_lower(&lin.at_vertex(v), n, Some(est), tol);
+                    let mut yv = yc.clone();
+                    for (sk, y) in signs(v).zip(&yk) {
+                        let sk = Interval::point(sk);
+                        for (a, &b) in yv.iter_mut().zip(y) {
+                            *a += sk * b;
+                        }
+                    }
+                    // Only the minimum over the vertices counts: a vertex that passes the test
+                    // at the current minimum cannot lower it (one factorisation); otherwise search
+                    // below it, and never below the plain bound (a vertex must beat it to matter).
+                    if vmin.is_finite() && basis.pencil_pd(&yv, vmin) {
+                        continue;
+                    }
+                    let start = if vmin.is_finite() {
+                        vmin.min(est.max(lam))
+                    } else {
+                        est.max(lam)
+                    };
+                    let lv = search_below(|t| basis.pencil_pd(&yv, t), start, lower, tol);
                     vmin = vmin.min(lv);
                     if vmin <= lower {
                         break;
@@ -512,11 +737,14 @@ impl Objective for EigObjective {
 /// with several blocks A₁…A_m it is −√(Σₖ ‖Aₖ(x)‖₂²) (the Coriolis constant's φ). Minimising it
 /// gives the supremum of the (combined) norm.
 pub(crate) struct NormObjective {
+    /// `blocks` matrices of rows×cols entries each, row-major, one after the other.
     pub tape: Tape,
     pub rows: usize,
     pub cols: usize,
     pub blocks: usize,
+    /// Relative tolerance of the inner λ searches.
     pub rel_tol: f64,
+    /// Most dimensions of the first-order vertex bound.
     pub vertex_dims: usize,
 }
 
@@ -528,7 +756,7 @@ impl NormObjective {
         let a = &enc.best[range.clone()];
         let mut upper = spectral_norm_upper(a, self.rows, self.cols, self.rel_tol);
         if self.vertex_dims > 0 {
-            if let Some(lin) = linearise(enc, range, 1.0, None, self.vertex_dims) {
+            if let Some(lin) = linearise(enc, range, 1.0, None, self.vertex_dims, None) {
                 // ‖·‖₂ is convex: over the δ-box its maximum is at a vertex; E adds ‖R‖_F at most.
                 let r_norm = frobenius_upper(
                     &lin.rest
@@ -685,8 +913,8 @@ mod tests {
             let s = pt(&a);
             let eig = sym_eigen(&a, n);
             let (lmin, lmax) = (eig[0].0, eig[n - 1].0);
-            let lo = lambda_min_lower(&s, n, None, 1e-12);
-            let hi = lambda_max_upper(&s, n, None, 1e-12);
+            let lo = lambda_min_lower(&s, n, 1e-12);
+            let hi = lambda_max_upper(&s, n, 1e-12);
             let tol = 1e-12 * lmax.abs();
             prop_assert!(lo <= lmin + tol && lmax <= hi + tol, "{} {} {} {}", lo, lmin, lmax, hi);
             prop_assert!(lmin - lo <= 1e-9 * lmax.abs() + 2e-12, "{} vs {}", lo, lmin);
@@ -713,8 +941,8 @@ mod tests {
                     member[j * n + i] = x;
                 }
             }
-            let lo = lambda_min_lower(&s, n, None, 1e-10);
-            let hi = lambda_max_upper(&s, n, None, 1e-10);
+            let lo = lambda_min_lower(&s, n, 1e-10);
+            let hi = lambda_max_upper(&s, n, 1e-10);
             let eig = sym_eigen(&member, n);
             prop_assert!(lo <= eig[0].0 + 1e-12 && eig[n - 1].0 <= hi + 1e-12);
             let rect: Vec<Interval> = s[..6].to_vec();
@@ -731,7 +959,7 @@ mod tests {
         assert!(!cholesky_pd(&s, 2, 2.0));
         let g = gershgorin_lower(&s, 2);
         assert!(g <= 2.0 && g > 2.0 - 1e-15);
-        let lo = lambda_min_lower(&s, 2, None, 1e-12);
+        let lo = lambda_min_lower(&s, 2, 1e-12);
         assert!(lo <= 2.0 && lo > 2.0 - 1e-11);
     }
 

@@ -9,19 +9,35 @@
 //!
 //! Layers:
 //! * [`interval`]: the f64 interval type (outward rounding via `next_down`/`next_up`);
-//! * [`eval`]: compiled interval evaluation of expression sets over a [`VarBox`], natural and
-//!   mean-value forms;
-//! * `bnb`: generic branch and bound (priority queue on the lower bound, bisection);
-//! * [`matrix`]: certified eigenvalue / norm bounds of interval matrices (interval Cholesky,
-//!   Rayleigh quotients, first-order vertex enumeration) and the matrix objectives;
+//! * [`eval`]: compiled interval evaluation of expression sets over a [`VarBox`]: natural
+//!   extension, forward-mode derivative enclosures and the mean-value form;
+//! * [`fourier`]: canonical trigonometric-polynomial forms of the expressions (product-to-sum
+//!   reduced, so identities cancel exactly), which stay tight on boxes a radian wide where the
+//!   natural extension of RNEA-nested expressions explodes, and give tight derivatives;
+//! * [`bnb`]: generic branch and bound (priority queue on the lower bound, bisection along the
+//!   dimension the objective finds most harmful, relatively widest when that stalls), and the
+//!   corner decomposition for variables the objective is concave in;
+//! * [`matrix`]: certified eigenvalue / norm bounds of interval matrices (interval Cholesky, in
+//!   the eigenbasis and unrotated; Rayleigh quotients; first-order vertex enumeration) and the
+//!   matrix objectives;
 //! * [`arm`]: the arm-level [`ModelBounds`].
 //!
 //! Entry points: [`bound_expr`], [`bound_eigs_sym`], [`bound_matrix_norm`], [`bound_coriolis`],
-//! [`inverse_norm`], [`arm::model_bounds`].
+//! [`inverse_norm`], [`arm::model_bounds`], [`arm::arm_bounds`].
+//!
+//! What is assumed: IEEE 754 binary64 with round-to-nearest (the Rust default) and a platform
+//! libm whose `sin`/`cos` err by less than one ulp (widened by four, see [`interval`]). What is
+//! bounded: the exact real-valued functions defined by the expression graph (its f64 constants
+//! taken as exact), not the rounding of the generated code.
+//!
+//! Measured (this machine class, 2 cores; `cargo test --release -p armgen-reports bounds`): the
+//! two-link arm's μ1, μ2 to 0.5 % in milliseconds; the PUMA 560's μ1, μ2 to 5 % in 0.1 s for the
+//! nominal masses and 1.5-3 s for masses in their ±20 % ranges (32 θ corners).
 
 pub mod arm;
-mod bnb;
+pub mod bnb;
 pub mod eval;
+pub mod fourier;
 pub mod interval;
 pub mod matrix;
 #[cfg(test)]
@@ -34,7 +50,7 @@ pub use eval::{Tape, VarBox};
 pub use interval::Interval;
 
 use armgen_gen::sym::{Ex, Graph, Node, Var};
-use bnb::{minimise, BoxBound, Objective, Outcome, PointValue};
+use bnb::{minimise_corners, BoxBound, Objective, Outcome, PointValue, MAX_CORNER_DIMS};
 use matrix::{EigObjective, NormObjective};
 use serde::Serialize;
 use std::collections::HashMap;
@@ -87,7 +103,7 @@ impl Default for Options {
 
 impl Options {
     /// Relative tolerance of inner searches (λ bisection), small against the requested gap.
-    fn inner_tol(&self) -> f64 {
+    pub(crate) fn inner_tol(&self) -> f64 {
         (self.gap * 0.02).clamp(1e-12, 1e-3)
     }
 }
@@ -213,7 +229,8 @@ impl std::error::Error for BoundsError {}
 
 /// Shared description of the enclosure machinery, for `Bound::method`.
 const ENCLOSURE: &str = "branch and bound over the region (bisection, priority on the worst bound) on interval \
-enclosures with outward rounding of the generated expressions (natural extension ∩ mean-value form)";
+enclosures with outward rounding of the generated expressions (natural extension ∩ canonical trigonometric form \
+∩ mean-value form)";
 
 /// g = ±f for a scalar expression.
 struct ExprObjective {
@@ -262,10 +279,16 @@ pub fn bound_expr(
     let root = tape.root_box(region)?;
     let dims = tape.dims().to_vec();
     let sign = if sense == Sense::Min { 1.0 } else { -1.0 };
-    let mut obj = ExprObjective { tape, sign };
-    let out = minimise(&mut obj, &root, opts);
-    let method =
-        format!("{ENCLOSURE}; the other end is a certified point value at the best sample");
+    // ±f is affine, so concave, in the affine dimensions: their corners suffice.
+    let corners = tape.affine_dims();
+    let out = minimise_corners(&root, &corners, opts, |b| ExprObjective {
+        tape: tape.specialize(b),
+        sign,
+    });
+    let method = format!(
+        "{ENCLOSURE}{}; the other end is a certified point value at the best sample",
+        corner_note(&root, &corners, &dims)
+    );
     Ok(Bound::from_outcome(out, sense, method, &dims))
 }
 
@@ -293,28 +316,30 @@ pub fn bound_eigs_sym(
     let tape = Tape::new(graph, matrix);
     let root = tape.root_box(region)?;
     let dims = tape.dims().to_vec();
+    // λ_min(±M) is a minimum of affine functions of the affine dimensions (θ), so concave.
+    let corners = tape.affine_dims();
     let run = |sign: f64| {
-        let mut obj = EigObjective {
-            tape: tape.clone(),
+        minimise_corners(&root, &corners, opts, |b| EigObjective {
+            tape: tape.specialize(b),
             n,
             sign,
             rel_tol: opts.inner_tol(),
             abs_tol: opts.abs_tol * 0.01,
             vertex_dims: opts.vertex_dims,
-        };
-        minimise(&mut obj, &root, opts)
+        })
     };
     let (lo, hi) = std::thread::scope(|s| {
         let h = s.spawn(|| run(-1.0));
         let lo = run(1.0);
         (lo, h.join().expect("λ_max search panicked"))
     });
+    let note = corner_note(&root, &corners, &dims);
     let m_min = format!(
-        "inf of λ_min: {ENCLOSURE}; per box λ_min ≥ t certified by interval Cholesky of [M] − tI and of the \
+        "inf of λ_min: {ENCLOSURE}{note}; per box λ_min ≥ t certified by interval Cholesky of [M] − tI and of the \
          first-order vertex matrices; upper end: interval Rayleigh quotient at the best sample"
     );
     let m_max = format!(
-        "sup of λ_max: {ENCLOSURE}; per box λ_max ≤ t certified by interval Cholesky of tI − [M] and of the \
+        "sup of λ_max: {ENCLOSURE}{note}; per box λ_max ≤ t certified by interval Cholesky of tI − [M] and of the \
          first-order vertex matrices; lower end: interval Rayleigh quotient at the best sample"
     );
     Ok((
@@ -342,20 +367,39 @@ pub fn bound_matrix_norm(
     let tape = Tape::new(graph, matrix);
     let root = tape.root_box(region)?;
     let dims = tape.dims().to_vec();
-    let mut obj = NormObjective {
-        tape,
+    // −‖A‖₂ is concave in the dimensions A is affine in.
+    let corners = tape.affine_dims();
+    let out = minimise_corners(&root, &corners, opts, |b| NormObjective {
+        tape: tape.specialize(b),
         rows,
         cols,
         blocks: 1,
         rel_tol: opts.inner_tol(),
         vertex_dims: opts.vertex_dims,
-    };
-    let out = minimise(&mut obj, &root, opts);
+    });
     let method = format!(
-        "sup of the spectral norm: {ENCLOSURE}; per box ‖A‖₂ ≤ min(‖[A]‖_F, √λ_max([A]ᵀ[A]) by interval Cholesky, \
-         first-order vertex bound); lower end: ‖[A]u‖/‖u‖ at the best sample"
+        "sup of the spectral norm: {ENCLOSURE}{}; per box ‖A‖₂ ≤ min(‖[A]‖_F, √λ_max([A]ᵀ[A]) by interval Cholesky, \
+         first-order vertex bound); lower end: ‖[A]u‖/‖u‖ at the best sample",
+        corner_note(&root, &corners, &dims)
     );
     Ok(Bound::from_outcome(out, Sense::Max, method, &dims))
+}
+
+/// The method note for a corner decomposition, empty when none was made.
+fn corner_note(root: &[Interval], corners: &[usize], dims: &[Var]) -> String {
+    let used: Vec<String> = corners
+        .iter()
+        .filter(|&&k| root[k].width() > 0.0)
+        .map(|&k| var_name(dims[k]))
+        .collect();
+    if used.is_empty() || used.len() > MAX_CORNER_DIMS {
+        return String::new();
+    }
+    format!(
+        " (the expressions are affine in {}, so the extremum is attained at one of the {} corners of their box; each corner is searched, sharing the incumbent)",
+        used.join(", "),
+        1usize << used.len()
+    )
 }
 
 /// Whether expression `e` depends on any `Qd` variable.
@@ -417,15 +461,16 @@ pub fn bound_coriolis(
     let tape = Tape::new(&g, &flat);
     let root = tape.root_box(region)?;
     let dims = tape.dims().to_vec();
-    let mut obj = NormObjective {
-        tape: tape.clone(),
+    // −√(Σₖ ‖Cₖ‖₂²) is concave where the Cₖ are affine (a norm of norms of affine maps).
+    let corners = tape.affine_dims();
+    let out = minimise_corners(&root, &corners, opts, |b| NormObjective {
+        tape: tape.specialize(b),
         rows: n,
         cols: n,
         blocks: n,
         rel_tol: opts.inner_tol(),
         vertex_dims: opts.vertex_dims,
-    };
-    let out = minimise(&mut obj, &root, opts);
+    });
     let phi_upper = -out.lower;
 
     // The best constant at sampled q: the argmax of φ, then random points.

@@ -376,3 +376,112 @@ fn two_link_through_the_dynamics() {
         (mu.mu1, mu.mu2)
     );
 }
+
+/// λ_min and λ_max of M at random points of the region, evaluated independently of the tapes
+/// (the graph's own f64 evaluator and nalgebra's eigensolver).
+fn sampled_eigs(d: &armgen_gen::dynamics::Dynamics, region: &VarBox, count: usize) -> (f64, f64) {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(77);
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    let pick = |rng: &mut rand_chacha::ChaCha8Rng, iv: &Interval| {
+        iv.lo() + rng.random::<f64>() * (iv.hi() - iv.lo())
+    };
+    for _ in 0..count {
+        let mut env = armgen_gen::sym::eval::Env::zeros(d.n, d.p);
+        env.q = region.q.iter().map(|iv| pick(&mut rng, iv)).collect();
+        env.theta = region
+            .theta
+            .iter()
+            .map(|iv| {
+                if rng.random::<bool>() {
+                    iv.lo()
+                } else {
+                    iv.hi()
+                }
+            })
+            .collect();
+        let m = d.graph.eval_all(&d.mass_matrix, &env);
+        let e = nalgebra::DMatrix::from_row_slice(d.n, d.n, &m).symmetric_eigenvalues();
+        lo = lo.min(e.min());
+        hi = hi.max(e.max());
+    }
+    (lo, hi)
+}
+
+/// The bundled PUMA 560 (6 DOF, badly conditioned: μ1 ≈ 4·10⁻⁵ kg·m² from the last link's
+/// inertia beside μ2 ≈ 4-5 kg·m²): μ1 and μ2 certified to a 5 % gap, for the nominal masses and
+/// for every mass in its ±20 % range, in under 10 s each in release (`cargo test --release`;
+/// the dev profile gets a generous allowance).
+#[test]
+fn puma560_mass_matrix_bounds_to_five_percent() {
+    let (arm, _) = armgen_gen::describe::load(&bundled("puma560")).unwrap();
+    let d = armgen_gen::dynamics::derive(&arm);
+    let budget = if cfg!(debug_assertions) { 300.0 } else { 10.0 };
+    for theta in [ThetaRange::Nominal, ThetaRange::Uncertain] {
+        let region = region_box(&arm.region, &arm.params, theta);
+        let opts = Options {
+            gap: 0.05,
+            ..Options::default()
+        };
+        let t = std::time::Instant::now();
+        let (mu1, mu2) = bound_eigs_sym(&d.graph, &d.mass_matrix, &region, &opts).unwrap();
+        let elapsed = t.elapsed().as_secs_f64();
+        println!(
+            "PUMA 560 {theta:?}: {elapsed:.2} s; mu1 {:?} gap {:.2e} ({} boxes); mu2 {:?} gap {:.2e} ({} boxes)",
+            mu1.certified, mu1.gap, mu1.boxes_explored, mu2.certified, mu2.gap, mu2.boxes_explored
+        );
+        assert!(mu1.converged && mu2.converged);
+        assert!(mu1.gap <= 0.05 && mu2.gap <= 0.05);
+        assert!(
+            mu1.certified[0] > 0.0,
+            "M certified positive definite on the region"
+        );
+        assert!(elapsed < budget, "{elapsed} s");
+        // Independent samples lie inside the certified bounds.
+        let (lo, hi) = sampled_eigs(&d, &region, 2000);
+        assert!(
+            mu1.certified[0] <= lo && hi <= mu2.certified[1],
+            "{lo} {hi}"
+        );
+        assert!(mu1.certified[1] >= mu1.certified[0] && mu2.certified[0] <= mu2.certified[1]);
+    }
+}
+
+/// All model bounds of the PUMA 560 through the arm-level entry point.
+#[test]
+fn puma560_model_bounds() {
+    let (arm, _) = armgen_gen::describe::load(&bundled("puma560")).unwrap();
+    let d = armgen_gen::dynamics::derive(&arm);
+    let opts = ModelBoundsOptions {
+        bounds: Options {
+            gap: 0.05,
+            ..Options::default()
+        },
+        theta: ThetaRange::Uncertain,
+    };
+    let t = std::time::Instant::now();
+    let mb = arm_bounds(&d, &arm, &opts).unwrap();
+    println!("PUMA 560 model bounds in {:?}", t.elapsed());
+    for (name, b) in [
+        ("mu1", &mb.mu1),
+        ("mu2", &mb.mu2),
+        ("minv_norm", &mb.minv_norm),
+        ("zeta_c", &mb.zeta_c),
+        ("g_max", &mb.g_max),
+        ("f_max", &mb.f_max),
+    ] {
+        println!(
+            "  {name}: certified {:?} gap {:.3e} sampled {:?} boxes {}",
+            b.certified, b.gap, b.sampled, b.boxes_explored
+        );
+        assert!(b.certified[0] <= b.certified[1], "{name}");
+        assert!(b.certified[1].is_finite(), "{name}");
+    }
+    // The sampled estimates sit inside the certified enclosures' side that matters.
+    assert!(mb.mu1.estimate() >= mb.mu1.certified[0] && mb.mu2.estimate() <= mb.mu2.certified[1]);
+    assert!(
+        mb.zeta_c.sampled[1] <= mb.zeta_c.certified[1]
+            && mb.g_max.sampled[1] <= mb.g_max.certified[1]
+    );
+    assert!(mb.g_max.gap <= 0.05 && mb.minv_norm.certified[1] < 1.0 / 3.0e-5);
+}
