@@ -83,7 +83,9 @@ pub struct ModelBounds {
     pub mu2: Bound,
     /// sup ‖M⁻¹(q, θ)‖₂ = 1/μ1, 1/(kg·m²).
     pub minv_norm: Bound,
-    /// ζ_c with ‖C(q, x)y‖ ≤ ζ_c‖x‖‖y‖, kg·m² (per rad): `certified[1]`.
+    /// ζ_c with ‖C(q, x)y‖ ≤ ζ_c‖x‖‖y‖, kg·m² (per rad): `certified[1]` is a valid ζ_c,
+    /// `certified[0]` a certified lower bound of the best one, so `gap` includes the slack of the
+    /// Cauchy–Schwarz step (see [`bound_coriolis`]).
     pub zeta_c: Bound,
     /// sup ‖G(q, θ)‖₂, N·m.
     pub g_max: Bound,

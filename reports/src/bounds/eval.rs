@@ -84,6 +84,14 @@ enum Op {
     Sign(u32),
 }
 
+/// Boxes with a side wider than this (rad, or the variable's unit) count as wide: there the
+/// canonical forms are always evaluated.
+const WIDE_BOX: f64 = 0.1;
+
+/// On narrower boxes the forms are evaluated only if they have at most this many terms per tape
+/// operation.
+const FORM_COST_RATIO: usize = 3;
+
 /// Most dimensions a tape tracks derivatives for (one bit each in a dependency mask).
 pub const MAX_GRAD_DIMS: usize = 64;
 
@@ -418,14 +426,27 @@ impl Tape {
         let centre: Vec<f64> = x.iter().map(|iv| iv.mid()).collect();
         let radius: Vec<f64> = x.iter().map(|iv| iv.rad()).collect();
         let at_centre = self.eval_point(&centre);
-        let forms = self.forms.as_ref().map(|f| f.enclose(x));
+        // Forms that cost much more than the tape (7-DOF arms: tens of thousands of terms) are
+        // only worth it on wide boxes, where the natural extension has exploded; on small boxes
+        // the tape's mean-value form is as tight.
+        let wide = x.iter().any(|iv| iv.width() > WIDE_BOX);
+        let use_forms = self
+            .forms
+            .as_ref()
+            .is_some_and(|f| wide || f.size().0 <= FORM_COST_RATIO * self.ops.len());
+        let forms = if use_forms {
+            self.forms.as_ref().map(|f| f.enclose(x))
+        } else {
+            None
+        };
         // When every output has a canonical form, its values and derivatives are used alone:
         // on wide boxes they are far tighter, and on small ones the mean-value form below
         // (centre value from the tape) is what decides; this halves the cost per box.
-        let all_forms = self
-            .forms
-            .as_ref()
-            .is_some_and(|f| (0..self.outputs.len()).all(|i| f.has(i)));
+        let all_forms = use_forms
+            && self
+                .forms
+                .as_ref()
+                .is_some_and(|f| (0..self.outputs.len()).all(|i| f.has(i)));
         let tape_grad = if all_forms && self.dims.len() <= MAX_GRAD_DIMS {
             let fe = forms.as_ref().expect("forms");
             let d = self.dims.len();

@@ -74,7 +74,11 @@ pub struct Options {
     pub gap: f64,
     /// … or when `hi − lo ≤ abs_tol` (in the units of the bounded quantity), for extrema at 0.
     pub abs_tol: f64,
-    /// Budget: sub-boxes evaluated. Reaching it still returns a valid (wider) enclosure.
+    /// Budget: sub-boxes evaluated. Reaching it still returns a valid (wider) enclosure, but
+    /// best-first search raises the lower end only late, so a budget-stopped bound is usually far
+    /// from the requested gap (`converged` says which). Default 50 000: the PUMA 560's μ1 with
+    /// uncertain masses needs ~31 000 at a 1 % gap; a box costs ~0.1-0.3 ms for 6-DOF matrices and
+    /// ~2 ms on wide boxes of a 7-DOF arm (whose μ1 is out of reach at any practical budget).
     pub max_boxes: usize,
     /// Budget: wall time (`None`: boxes only, which keeps results deterministic).
     pub time_limit: Option<Duration>,
@@ -92,7 +96,7 @@ impl Default for Options {
         Options {
             gap: 0.01,
             abs_tol: 1e-12,
-            max_boxes: 200_000,
+            max_boxes: 50_000,
             time_limit: None,
             samples: 256,
             seed: 0x5eed,
