@@ -4,6 +4,7 @@
 //! failure (e.g. an I/O error while writing).
 
 mod eval;
+mod report;
 
 use armgen_gen::diag::Diagnostic;
 use clap::{Parser, Subcommand};
@@ -36,6 +37,32 @@ enum Command {
         /// Output directory (created if missing; files are replaced atomically, only if changed).
         #[arg(short, long)]
         out: PathBuf,
+    },
+    /// Verify controllers for an arm and write their reports (Markdown, JSON, SVG) and an index.
+    ///
+    /// Checks every condition of the controller's theorem with certified model bounds and LMIs,
+    /// simulates the closed loop of the generated plant and controller code (bundled arms), and
+    /// writes `<out>/<arm>/<controller>.md|json|svg`. Exits 0 when the reports were written,
+    /// whatever the verdicts, unless `--deny-fail` is given.
+    #[command(
+        after_help = "Examples:\n  armgen report generated/src/two_link/arm.toml --controller slotine-li -o reports/out\n  armgen report generated/src/two_link/arm.toml --controller computed-torque --gains kp=100,kv=[20,30] -o /tmp/r\n  armgen report generated/src/two_link/arm.toml --controller all -o reports/out --deny-fail"
+    )]
+    Report {
+        /// The description file.
+        file: PathBuf,
+        /// Controller slug (see `armgen list`), or `all`.
+        #[arg(long)]
+        controller: String,
+        /// Gains: `k=v,...` (values are numbers, `[a,b]` lists or `[[..],[..]]` matrices) or a TOML
+        /// gain file; default: the controller's example gains.
+        #[arg(long)]
+        gains: Option<String>,
+        /// Output directory; reports go to `<out>/<arm>/`.
+        #[arg(short, long)]
+        out: PathBuf,
+        /// Exit 1 when any verdict is not PASS.
+        #[arg(long)]
+        deny_fail: bool,
     },
     /// Evaluate M, C, G, F, τ and Y at one state from the symbolic model; prints one JSON object.
     #[command(
@@ -106,6 +133,13 @@ fn run(cli: Cli) -> Result<(), Failure> {
             );
             Ok(())
         }
+        Some(Command::Report {
+            file,
+            controller,
+            gains,
+            out,
+            deny_fail,
+        }) => report_cmd(&file, &controller, gains.as_deref(), &out, deny_fail),
         Some(Command::Eval {
             file,
             q,
@@ -124,24 +158,61 @@ fn run(cli: Cli) -> Result<(), Failure> {
     }
 }
 
+/// `armgen report`.
+fn report_cmd(
+    file: &Path,
+    controller: &str,
+    gains: Option<&str>,
+    out: &Path,
+    deny_fail: bool,
+) -> Result<(), Failure> {
+    let (arm, text) = load(file)?;
+    let prep = armgen_reports::suite::Prepared::new(arm, &file.display().to_string(), &text);
+    let slugs: Vec<&str> = if controller == "all" {
+        armgen_gen::controllers::CATALOGUE
+            .iter()
+            .filter(|c| c.applies_to(&prep.arm))
+            .map(|c| c.slug)
+            .collect()
+    } else {
+        vec![controller]
+    };
+    let g = match gains {
+        Some(g) => report::GainsArg::Given(g),
+        None => report::GainsArg::Default,
+    };
+    let reports = report::run(&prep, &slugs, g, out)?;
+    if deny_fail && !report::all_pass(&reports) {
+        return Err(Failure::Other("a verdict is not PASS (--deny-fail)".into()));
+    }
+    Ok(())
+}
+
 /// The default run: the book's two-link arm.
 fn demo() -> Result<(), Failure> {
-    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("../generated/src/two_link/arm.toml");
-    let (arm, _) = load(&file)?;
-    let g = armgen_gen::generate::generate(&arm, "armgen demo");
+    let started = std::time::Instant::now();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let bundled = armgen_reports::suite::BundledArm::find("two_link")
+        .ok_or_else(|| Failure::Other("the bundled two-link arm is missing".into()))?;
+    let prep = armgen_reports::suite::Prepared::bundled(bundled);
     println!(
-        "armgen demo: `{}` ({} DOF, {} uncertain parameters)",
-        arm.name,
-        arm.dof(),
-        arm.params.len()
+        "armgen demo: the book's two-link arm `{}` ({} DOF, {} uncertain parameters), every catalogue controller",
+        prep.arm.name,
+        prep.arm.dof(),
+        prep.arm.params.len()
     );
-    println!(
-        "{:<22} {:>6} {:>6} {:>5}",
-        "generated function", "add", "mul", "trig"
-    );
-    for (name, c) in armgen_gen::emit::op_counts(&g.dynamics) {
-        println!("{name:<22} {:>6} {:>6} {:>5}", c.add, c.mul, c.trig);
-    }
+    let slugs: Vec<&str> = armgen_gen::controllers::CATALOGUE
+        .iter()
+        .filter(|c| c.applies_to(&prep.arm))
+        .map(|c| c.slug)
+        .collect();
+    report::run(
+        &prep,
+        &slugs,
+        report::GainsArg::Default,
+        &root.join("reports/out"),
+    )?;
+    println!("demo finished in {:.1} s", started.elapsed().as_secs_f64());
     Ok(())
 }
 

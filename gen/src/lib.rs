@@ -2,9 +2,11 @@
 //!
 //! Stages, one module each: [`describe`] (TOML / DH / URDF with source spans) → [`model`]
 //! (validated kinematic tree, affine inertial parameters) → [`sym`] (hash-consed expression DAG)
-//! → [`dynamics`] (RNEA, Christoffel, regressors, base parameters) → [`emit`] (Rust source).
+//! → [`dynamics`] (RNEA, Christoffel, regressors, base parameters) → [`emit`] (Rust source);
+//! [`controllers`]: the controller catalogue, gain checks and templates.
 //! Generation is pure: functions return file contents; only [`write`] touches the file system.
 
+pub mod controllers;
 pub mod describe;
 pub mod diag;
 pub mod dynamics;

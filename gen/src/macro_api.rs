@@ -106,7 +106,9 @@ pub fn arm_module(manifest_dir: Option<&str>, path: &str) -> Result<String, Macr
             "error in `{path}`: the path is not valid UTF-8 (help: rename the file or its folders)"
         ))
     })?;
-    Ok(module_body(code, path, absolute))
+    let mut body = module_body(code, path, absolute);
+    body.push_str(&crate::controllers::inline_controllers(&arm));
+    Ok(body)
 }
 
 /// Rearranges a generated `dynamics.rs` into a module body (see [`arm_module`]).
@@ -179,7 +181,14 @@ mod tests {
         let body = arm_module(Some(TWO_LINK), "arm.toml").unwrap();
         let checked_in = std::fs::read_to_string(Path::new(TWO_LINK).join("dynamics.rs")).unwrap();
         let from = checked_in.find("\nuse ").unwrap();
-        assert!(body.ends_with(&checked_in[from + 1..]));
+        let controllers = body.find("/// Controllers for this arm").unwrap();
+        assert!(body[..controllers].ends_with(&checked_in[from + 1..]));
+        // Each controller module is the checked-in file without its header line.
+        let ct =
+            std::fs::read_to_string(Path::new(TWO_LINK).join("controllers/computed_torque.rs"))
+                .unwrap();
+        let ct_body = ct.split_once('\n').unwrap().1;
+        assert!(body[controllers..].contains(ct_body));
     }
 
     #[test]

@@ -1,0 +1,133 @@
+//! `armgen report` and the demo: verification reports written under an output directory
+//! (`<out>/<arm>/<controller>.md|json|svg` and `<out>/<arm>/index.md`), and a summary table.
+
+use crate::Failure;
+use armgen_gen::controllers::{self, GainError, GainInput};
+use armgen_gen::diag::Diagnostic;
+use armgen_gen::write::{write_all, OutFile};
+use armgen_reports::render::{index_file, report_files, Report, ReportSummary};
+use armgen_reports::suite::{self, Prepared, SuiteError};
+use armgen_reports::theory::Context;
+use armgen_reports::verdict::Verdict;
+use std::path::Path;
+use std::time::Instant;
+
+/// Where the gains come from.
+pub enum GainsArg<'a> {
+    /// The theory's defaults.
+    Default,
+    /// `k=v,...` or a path to a TOML gain file.
+    Given(&'a str),
+}
+
+/// Reads `--gains`: a file if such a file exists, else `k=v,...`.
+fn read_gains(arg: &str) -> Result<GainInput, Failure> {
+    let path = Path::new(arg);
+    let (label, text, parsed) = if path.is_file() {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| Failure::Other(format!("cannot read `{arg}`: {e}")))?;
+        let parsed = controllers::gains::parse_toml(&text);
+        (arg.to_string(), text, parsed)
+    } else {
+        (
+            "--gains".to_string(),
+            arg.to_string(),
+            controllers::gains::parse_assignments(arg),
+        )
+    };
+    parsed.map_err(|errs| gain_failure(&label, &text, &errs))
+}
+
+/// The first gain error as a diagnostic (with the count of the others in the help).
+fn gain_failure(label: &str, text: &str, errs: &[GainError]) -> Failure {
+    let e = &errs[0];
+    let mut d = match e.span {
+        Some(span) => Diagnostic::at(label, text, span, e.message.clone()),
+        None => Diagnostic::file(label, e.message.clone()),
+    };
+    let more = if errs.len() > 1 {
+        let rest: Vec<&str> = errs[1..].iter().map(|e| e.message.as_str()).collect();
+        format!("; also: {}", rest.join("; "))
+    } else {
+        String::new()
+    };
+    d = d.help(format!("{}{more}", e.help));
+    Failure::Input(Box::new(d), Some(text.to_string()))
+}
+
+/// Runs the reports of `slugs` for `prep`, writes them (and the arm's index) under `out`, and
+/// prints a summary table. Returns the reports.
+pub fn run(
+    prep: &Prepared,
+    slugs: &[&str],
+    gains: GainsArg<'_>,
+    out: &Path,
+) -> Result<Vec<Report>, Failure> {
+    let given = match gains {
+        GainsArg::Default => None,
+        GainsArg::Given(arg) => Some(read_gains(arg)?),
+    };
+    let ctx = Context::new(&prep.arm, &prep.dynamics);
+    let mut reports = Vec::new();
+    let mut files = Vec::new();
+    println!(
+        "{:<18} {:<13} {:>10} {:>9} {:>9}",
+        "controller", "verdict", "conditions", "checks s", "sim s"
+    );
+    for slug in slugs {
+        let started = Instant::now();
+        let mut r = suite::report(prep, &ctx, slug, given.as_ref()).map_err(|e| match e {
+            SuiteError::UnknownController(s) => Failure::Input(
+                Box::new(
+                    Diagnostic::file("--controller", format!("unknown controller `{s}`"))
+                        .help(format!("one of: {}", controllers::slugs().join(", "))),
+                ),
+                None,
+            ),
+            SuiteError::Gains(errs) => {
+                let text = match &gains {
+                    GainsArg::Given(a) if !Path::new(a).is_file() => a.to_string(),
+                    _ => String::new(),
+                };
+                let label = match &gains {
+                    GainsArg::Given(a) if Path::new(a).is_file() => a.to_string(),
+                    _ => "--gains".to_string(),
+                };
+                gain_failure(&label, &text, &errs)
+            }
+        })?;
+        let timing = r.timing.take().unwrap_or_default();
+        let summary = ReportSummary::from(&r);
+        println!(
+            "{:<18} {:<13} {:>10} {:>9.2} {:>9.2}",
+            slug,
+            r.verdict().as_str(),
+            format!("{}/{}", summary.passed, summary.total),
+            timing.get("check_s").copied().unwrap_or(0.0),
+            timing.get("simulate_s").copied().unwrap_or(0.0),
+        );
+        let _ = started;
+        files.extend(
+            report_files(&r)
+                .into_iter()
+                .map(|(path, contents)| OutFile { path, contents }),
+        );
+        reports.push(r);
+    }
+    let summaries: Vec<ReportSummary> = reports.iter().map(ReportSummary::from).collect();
+    let (path, contents) = index_file(&prep.arm.name, &summaries);
+    files.push(OutFile { path, contents });
+    write_all(out, &files)
+        .map_err(|e| Failure::Other(format!("cannot write to `{}`: {e}", out.display())))?;
+    println!(
+        "reports written to {}/{}/ (index.md)",
+        out.display(),
+        armgen_reports::render::slug(&prep.arm.name)
+    );
+    Ok(reports)
+}
+
+/// Whether every report is PASS.
+pub fn all_pass(reports: &[Report]) -> bool {
+    reports.iter().all(|r| r.verdict() == Verdict::Pass)
+}

@@ -1,0 +1,231 @@
+//! The controller catalogue: what each controller is called, which gains it takes (names, shapes,
+//! sign constraints) and the tera template that instantiates it for an arm.
+//!
+//! This is the single source of truth shared by the generator (templates), the verifier (the
+//! theory modules in `armgen-reports` look their controller up here), the CLI (`armgen list`) and
+//! the controller macro (shape checks). A controller is listed only once its template, theory,
+//! checks, simulation and tests exist.
+
+pub mod gains;
+pub mod render;
+
+pub use gains::{GainError, GainInput, GainValue, Gains};
+pub use render::{controller_files, inline_controllers};
+
+use crate::model::Arm;
+
+/// The shape of one gain for an arm with `n` joints.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Shape {
+    /// One number.
+    Scalar,
+    /// A diagonal `n`×`n` matrix, given by its `n` diagonal entries (a scalar `k` means `k·I`).
+    Diagonal,
+    /// A full `n`×`n` matrix (a scalar means `k·I`, a vector its diagonal).
+    Matrix,
+    /// A diagonal matrix over the `P` uncertain parameters (adaptation gains Γ).
+    ParamDiagonal,
+}
+
+impl Shape {
+    /// How the shape reads in messages, for an arm with `n` joints and `p` parameters.
+    pub fn describe(self, n: usize, p: usize) -> String {
+        match self {
+            Shape::Scalar => "a number".into(),
+            Shape::Diagonal => format!("a number or a list of {n} numbers (the diagonal)"),
+            Shape::Matrix => format!("a number, a list of {n} numbers or a {n}×{n} matrix"),
+            Shape::ParamDiagonal => {
+                format!("a number or a list of {p} numbers (one per uncertain parameter)")
+            }
+        }
+    }
+}
+
+/// The sign constraint of a gain (checked before any theorem: a shape/sign error is not a
+/// stability verdict).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Sign {
+    /// Every entry (diagonal entry) strictly positive; a full matrix symmetric positive definite.
+    Positive,
+    /// Every entry ≥ 0.
+    NonNegative,
+    /// No constraint.
+    Any,
+}
+
+/// One gain of a controller.
+#[derive(Clone, Copy, Debug, serde::Serialize)]
+pub struct GainSpec {
+    /// Name as written in gain files, `--gains` and the macro (`kp`, `kv`, `lambda`, ...).
+    pub name: &'static str,
+    /// Symbol in the theorem (`K_p`, `Λ`, ...).
+    pub symbol: &'static str,
+    /// Shape.
+    pub shape: Shape,
+    /// Sign constraint.
+    pub sign: Sign,
+    /// SI unit of the entries.
+    pub unit: &'static str,
+    /// What it does, one line.
+    pub doc: &'static str,
+}
+
+/// What a controller needs from the arm beyond rigid-body dynamics.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Needs {
+    /// Rigid-body model only.
+    Rigid,
+    /// A motor model on every joint (RLED controllers).
+    Motors,
+    /// An elasticity on every joint (RLFJ controllers).
+    Elasticity,
+}
+
+/// One catalogue entry.
+#[derive(Clone, Copy, Debug, serde::Serialize)]
+pub struct ControllerSpec {
+    /// Slug: report file name, `--controller` value, generated module name (with `_`).
+    pub slug: &'static str,
+    /// Rust type name of the generated controller.
+    pub type_name: &'static str,
+    /// Human name.
+    pub title: &'static str,
+    /// Family (catalogue table of DESIGN §5).
+    pub family: &'static str,
+    /// Where the law comes from.
+    pub source: &'static str,
+    /// The theory page under `docs/controllers/`.
+    pub doc_page: &'static str,
+    /// The gains, in the order of the generated `Gains` struct.
+    pub gains: &'static [GainSpec],
+    /// Whether the controller adapts parameter estimates θ̂ (the report then plots them).
+    pub adaptive: bool,
+    /// What the arm must have.
+    pub needs: Needs,
+    /// The tera template (Rust source with `{{ }}` holes), see [`render`].
+    #[serde(skip)]
+    pub template: &'static str,
+}
+
+impl ControllerSpec {
+    /// The generated module name: the slug with `_` for `-`.
+    pub fn module(&self) -> String {
+        self.slug.replace('-', "_")
+    }
+
+    /// The gain called `name`.
+    pub fn gain(&self, name: &str) -> Option<&'static GainSpec> {
+        self.gains.iter().find(|g| g.name == name)
+    }
+
+    /// Whether the controller can be instantiated for `arm`.
+    pub fn applies_to(&self, arm: &Arm) -> bool {
+        match self.needs {
+            Needs::Rigid => true,
+            Needs::Motors => arm.motors.is_some(),
+            Needs::Elasticity => arm.elasticity.is_some(),
+        }
+    }
+}
+
+const KP: GainSpec = GainSpec {
+    name: "kp",
+    symbol: "K_p",
+    shape: Shape::Diagonal,
+    sign: Sign::Positive,
+    unit: "1/s²",
+    doc: "position error gain",
+};
+const KV: GainSpec = GainSpec {
+    name: "kv",
+    symbol: "K_v",
+    shape: Shape::Diagonal,
+    sign: Sign::Positive,
+    unit: "1/s",
+    doc: "velocity error gain",
+};
+const KP_TORQUE: GainSpec = GainSpec {
+    name: "kp",
+    symbol: "K_p",
+    shape: Shape::Diagonal,
+    sign: Sign::Positive,
+    unit: "N·m/rad",
+    doc: "position error gain (torque per unit error)",
+};
+const KV_TORQUE: GainSpec = GainSpec {
+    name: "kv",
+    symbol: "K_v",
+    shape: Shape::Diagonal,
+    sign: Sign::Positive,
+    unit: "N·m·s/rad",
+    doc: "velocity error gain (torque per unit error rate)",
+};
+const LAMBDA: GainSpec = GainSpec {
+    name: "lambda",
+    symbol: "Λ",
+    shape: Shape::Diagonal,
+    sign: Sign::Positive,
+    unit: "1/s",
+    doc: "filtered-error slope: r = ė + Λe",
+};
+const GAMMA: GainSpec = GainSpec {
+    name: "gamma",
+    symbol: "Γ",
+    shape: Shape::ParamDiagonal,
+    sign: Sign::Positive,
+    unit: "(unit of θ_i)²/J",
+    doc: "adaptation gain of the parameter estimates",
+};
+
+/// The catalogue, in the order of DESIGN §5.
+pub static CATALOGUE: &[ControllerSpec] = &[
+    ControllerSpec {
+        slug: "computed-torque",
+        type_name: "ComputedTorque",
+        title: "Computed-torque (inverse dynamics) control",
+        family: "baseline",
+        source: "Lewis, Dawson, Abdallah (2004), §4.4 (background of ch. 5)",
+        doc_page: "computed-torque.md",
+        gains: &[KP, KV],
+        adaptive: false,
+        needs: Needs::Rigid,
+        template: include_str!("templates/computed_torque.rs.tera"),
+    },
+    ControllerSpec {
+        slug: "pd-gravity",
+        type_name: "PdGravity",
+        title: "PD control with gravity compensation (set-point regulation)",
+        family: "baseline",
+        source: "Takegaki & Arimoto (1981); Lewis, Dawson, Abdallah (2004), §4.5",
+        doc_page: "pd-gravity.md",
+        gains: &[KP_TORQUE, KV_TORQUE],
+        adaptive: false,
+        needs: Needs::Rigid,
+        template: include_str!("templates/pd_gravity.rs.tera"),
+    },
+    ControllerSpec {
+        slug: "slotine-li",
+        type_name: "SlotineLi",
+        title: "Adaptive inertia-related controller (Slotine-Li)",
+        family: "adaptive, ch. 6",
+        source: "Slotine & Li (1987); Lewis, Dawson, Abdallah (2004), §6.3",
+        doc_page: "slotine-li.md",
+        gains: &[KV_TORQUE, LAMBDA, GAMMA],
+        adaptive: true,
+        needs: Needs::Rigid,
+        template: include_str!("templates/slotine_li.rs.tera"),
+    },
+];
+
+/// The catalogue entry with this slug.
+pub fn find(slug: &str) -> Option<&'static ControllerSpec> {
+    CATALOGUE.iter().find(|c| c.slug == slug)
+}
+
+/// The slugs, for "expected one of" messages.
+pub fn slugs() -> Vec<&'static str> {
+    CATALOGUE.iter().map(|c| c.slug).collect()
+}

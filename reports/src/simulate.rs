@@ -1,0 +1,197 @@
+//! Closed-loop simulation of a generated plant with a generated controller.
+//!
+//! The plant is integrated with classical RK4 at step `dt`; the controller runs once per step and
+//! its command is held over the step (zero-order hold, as a digital controller would). The plant
+//! sees the command minus a bounded disturbance τ_d (robot: M q̈ + C q̇ + G + F + τ_d = τ). A
+//! non-finite state or a singular mass matrix stops the run and says when and why.
+
+use crate::render::Simulation;
+use crate::trajectory::Trajectory;
+use armgen::{Controller, Desired, Dynamics, State, Vector};
+use serde::Serialize;
+
+/// What to simulate besides the plant and the controller.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Scenario {
+    /// Simulated time, s.
+    pub duration: f64,
+    /// Step (controller period and RK4 step), s.
+    pub dt: f64,
+    /// The desired trajectory.
+    pub trajectory: Trajectory,
+    /// θ of the simulated plant (the "true" parameters).
+    pub theta_plant: Vec<f64>,
+    /// θ̂ the controller starts from (its model, or its initial estimate).
+    pub theta_hat: Vec<f64>,
+    /// Initial q (rad or m).
+    pub q0: Vec<f64>,
+    /// Initial q̇.
+    pub qd0: Vec<f64>,
+    /// Disturbance amplitude per joint, N·m: τ_d,i(t) = d_i sin(ω_d t + i).
+    pub disturbance: Vec<f64>,
+    /// Disturbance angular frequency ω_d, rad/s.
+    pub disturbance_freq: f64,
+    /// Keep every k-th step in the report's samples.
+    pub record_every: usize,
+    /// One paragraph: what is simulated and what differs from the controller's model.
+    pub description: String,
+}
+
+impl Scenario {
+    /// The disturbance at time `t`.
+    pub fn tau_d<const N: usize>(&self, t: f64) -> Vector<N> {
+        Vector::<N>::from_fn(|i, _| {
+            self.disturbance.get(i).copied().unwrap_or(0.0)
+                * (self.disturbance_freq * t + i as f64).sin()
+        })
+    }
+}
+
+/// Why a run stopped early.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SimFailure {
+    /// Time of the failure, s.
+    pub t: f64,
+    /// What happened.
+    pub why: String,
+}
+
+/// One step as seen by an observer: time, measured state, desired sample, command.
+pub struct Step<'a, const N: usize> {
+    /// Time, s.
+    pub t: f64,
+    /// Plant state at `t`.
+    pub state: &'a State<N>,
+    /// Desired sample at `t`.
+    pub desired: &'a Desired<N>,
+    /// Command applied over [t, t + dt).
+    pub tau: &'a Vector<N>,
+    /// Disturbance at `t`.
+    pub tau_d: &'a Vector<N>,
+}
+
+/// Runs the closed loop; `observe` sees every step together with the controller right after
+/// the `step` call that computed `tau` (so an adaptive controller's estimate is already θ̂(t + dt)).
+pub fn run<const N: usize, const P: usize, D, C>(
+    plant: &D,
+    controller: &mut C,
+    sc: &Scenario,
+    mut observe: impl FnMut(&Step<'_, N>, &C),
+) -> Result<(), SimFailure>
+where
+    D: Dynamics<N, P>,
+    C: Controller<N>,
+{
+    let mut state = State {
+        q: Vector::<N>::from_fn(|i, _| sc.q0[i]),
+        qd: Vector::<N>::from_fn(|i, _| sc.qd0[i]),
+    };
+    let steps = (sc.duration / sc.dt).round() as usize;
+    let h = sc.dt;
+    for k in 0..=steps {
+        let t = k as f64 * h;
+        let desired: Desired<N> = sc.trajectory.sample(t);
+        let tau = controller.step(t, h, &state, &desired);
+        if !tau.iter().all(|x| x.is_finite()) {
+            return Err(SimFailure {
+                t,
+                why: "the controller's command is not finite".into(),
+            });
+        }
+        let tau_d = sc.tau_d::<N>(t);
+        observe(
+            &Step {
+                t,
+                state: &state,
+                desired: &desired,
+                tau: &tau,
+                tau_d: &tau_d,
+            },
+            controller,
+        );
+        if k == steps {
+            break;
+        }
+        let u = tau - tau_d;
+        let f = |q: &Vector<N>, qd: &Vector<N>| plant.forward_dynamics(q, qd, &u);
+        let fail = |t: f64| SimFailure {
+            t,
+            why: "the mass matrix is not positive definite (or the state is not finite)".into(),
+        };
+        let a1 = f(&state.q, &state.qd).ok_or_else(|| fail(t))?;
+        let (q2, v2) = (state.q + state.qd * (0.5 * h), state.qd + a1 * (0.5 * h));
+        let a2 = f(&q2, &v2).ok_or_else(|| fail(t))?;
+        let (q3, v3) = (state.q + v2 * (0.5 * h), state.qd + a2 * (0.5 * h));
+        let a3 = f(&q3, &v3).ok_or_else(|| fail(t))?;
+        let (q4, v4) = (state.q + v3 * h, state.qd + a3 * h);
+        let a4 = f(&q4, &v4).ok_or_else(|| fail(t))?;
+        state.q += (state.qd + v2 * 2.0 + v3 * 2.0 + v4) * (h / 6.0);
+        state.qd += (a1 + a2 * 2.0 + a3 * 2.0 + a4) * (h / 6.0);
+        if !(state.q.iter().chain(state.qd.iter()).all(|x| x.is_finite())) {
+            return Err(SimFailure {
+                t: t + h,
+                why: "the state is not finite (the closed loop diverged)".into(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Collects the report's samples (every `record_every`-th step).
+pub struct Recorder {
+    sim: Simulation,
+    count: usize,
+    every: usize,
+}
+
+impl Recorder {
+    /// A recorder keeping every `every`-th step.
+    pub fn new(every: usize, description: String) -> Recorder {
+        Recorder {
+            sim: Simulation {
+                t: Vec::new(),
+                q: Vec::new(),
+                q_des: Vec::new(),
+                qd_des: Vec::new(),
+                e: Vec::new(),
+                tau: Vec::new(),
+                theta_hat: None,
+                description,
+            },
+            count: 0,
+            every: every.max(1),
+        }
+    }
+
+    /// Records a step; `theta_hat` is the controller's estimate, if it has one.
+    pub fn record<const N: usize>(&mut self, s: &Step<'_, N>, theta_hat: Option<&[f64]>) {
+        if self.count.is_multiple_of(self.every) {
+            let v = |x: &Vector<N>| x.iter().copied().collect::<Vec<f64>>();
+            self.sim.t.push(s.t);
+            self.sim.q.push(v(&s.state.q));
+            self.sim.q_des.push(v(&s.desired.q));
+            self.sim.qd_des.push(v(&s.desired.qd));
+            self.sim.e.push(v(&(s.desired.q - s.state.q)));
+            self.sim.tau.push(v(s.tau));
+            if let Some(th) = theta_hat {
+                self.sim
+                    .theta_hat
+                    .get_or_insert_with(Vec::new)
+                    .push(th.to_vec());
+            }
+        }
+        self.count += 1;
+    }
+
+    /// The samples, with the failure (if any) appended to the description.
+    pub fn finish(mut self, outcome: &Result<(), SimFailure>) -> Simulation {
+        if let Err(f) = outcome {
+            self.sim.description.push_str(&format!(
+                "\n\n**The simulation stopped at t = {} s: {}.**",
+                crate::render::fmt_num(f.t),
+                f.why
+            ));
+        }
+        self.sim
+    }
+}

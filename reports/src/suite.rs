@@ -1,0 +1,282 @@
+//! Verification reports of the bundled arms: for an arm and a controller, check the theorem's
+//! conditions (certified bounds, LMIs) and simulate the closed loop of the *generated* plant and
+//! controller code (`armgen-arms`), and assemble the [`Report`].
+//!
+//! The dispatch from names to the generated types is a `macro_rules!` table: the generated
+//! controllers of every arm have the same module and type names, so one table serves all arms.
+
+use crate::render::Report;
+use crate::simulate::{self, Recorder, Scenario};
+use crate::theory::{self, common, Checks, Context, Theory};
+use armgen::nalgebra::SVector;
+use armgen_gen::controllers::{GainError, GainInput, Gains};
+use armgen_gen::describe::{parse_toml, parse_urdf, UrdfOptions};
+use armgen_gen::dynamics::Dynamics;
+use armgen_gen::model::Arm;
+use std::time::Instant;
+
+/// A bundled arm: its name, description path (repository-relative) and text.
+pub struct BundledArm {
+    /// Arm (and module) name.
+    pub name: &'static str,
+    /// Description path, repository-relative.
+    pub source: &'static str,
+    text: &'static str,
+}
+
+/// The bundled arms that have checked-in controllers.
+pub const BUNDLED: &[BundledArm] = &[
+    BundledArm {
+        name: "two_link",
+        source: "generated/src/two_link/arm.toml",
+        text: include_str!("../../generated/src/two_link/arm.toml"),
+    },
+    BundledArm {
+        name: "puma560",
+        source: "generated/src/puma560/arm.toml",
+        text: include_str!("../../generated/src/puma560/arm.toml"),
+    },
+    BundledArm {
+        name: "panda",
+        source: "generated/src/panda/arm.urdf",
+        text: include_str!("../../generated/src/panda/arm.urdf"),
+    },
+];
+
+impl BundledArm {
+    /// The bundled arm called `name`.
+    pub fn find(name: &str) -> Option<&'static BundledArm> {
+        BUNDLED.iter().find(|a| a.name == name)
+    }
+
+    /// Parses its description (the text is compiled in, so this cannot fail on a good build).
+    pub fn arm(&self) -> Arm {
+        let arm = if self.source.ends_with(".urdf") {
+            parse_urdf(self.source, self.text, &UrdfOptions::default())
+        } else {
+            parse_toml(self.source, self.text)
+        };
+        arm.unwrap_or_else(|d| {
+            panic!(
+                "bundled description `{}` is invalid: {}",
+                self.source, d.message
+            )
+        })
+    }
+}
+
+/// An arm prepared for reports: its model and symbolic dynamics, and which bundled arm's
+/// compiled code (if any) simulates it.
+pub struct Prepared {
+    /// Its model.
+    pub arm: Arm,
+    /// Its symbolic dynamics.
+    pub dynamics: Dynamics,
+    /// The description path as the report cites it.
+    pub source: String,
+    /// The bundled arm whose generated code is this arm's (same description text), if any.
+    pub bundled: Option<&'static BundledArm>,
+}
+
+impl Prepared {
+    /// Parses and derives a bundled arm.
+    pub fn bundled(b: &'static BundledArm) -> Prepared {
+        let arm = b.arm();
+        let dynamics = armgen_gen::dynamics::derive(&arm);
+        Prepared {
+            arm,
+            dynamics,
+            source: b.source.into(),
+            bundled: Some(b),
+        }
+    }
+
+    /// Derives any arm; `text` is its description, compared byte for byte with the bundled
+    /// descriptions to decide whether compiled generated code exists for it.
+    pub fn new(arm: Arm, source: &str, text: &str) -> Prepared {
+        let dynamics = armgen_gen::dynamics::derive(&arm);
+        let bundled = BUNDLED
+            .iter()
+            .find(|b| b.text == text && b.name == arm.name);
+        Prepared {
+            arm,
+            dynamics,
+            source: source.into(),
+            bundled,
+        }
+    }
+}
+
+/// Why a report could not be made.
+#[derive(Debug)]
+pub enum SuiteError {
+    /// No such controller.
+    UnknownController(String),
+    /// The gains do not fit the controller (shape, sign, names); every problem is listed.
+    Gains(Vec<GainError>),
+}
+
+/// Checks and simulates `slug` on the prepared arm with `gains` (the theory's defaults when
+/// `None`) and returns the report. `ctx` must be built from `prep` (it caches the model bounds).
+pub fn report(
+    prep: &Prepared,
+    ctx: &Context<'_>,
+    slug: &str,
+    gains: Option<&GainInput>,
+) -> Result<Report, SuiteError> {
+    let th = theory::theory(slug).ok_or_else(|| SuiteError::UnknownController(slug.into()))?;
+    let defaults = th.default_gains(&prep.arm);
+    let gains = Gains::resolve(
+        th.spec(),
+        prep.arm.dof(),
+        prep.arm.params.len(),
+        gains.unwrap_or(&defaults),
+    )
+    .map_err(SuiteError::Gains)?;
+    let t0 = Instant::now();
+    let mut checks = th.check(ctx, &gains);
+    if prep.bundled.is_none() {
+        checks.certificates.push_str(
+            "\n\n_No simulation: the closed loop is simulated with the compiled generated code, which \
+             exists for the bundled arms; for this arm, build the crate `armgen generate` writes and run \
+             its example._",
+        );
+    }
+    let t_check = t0.elapsed().as_secs_f64();
+    let scenario = th.scenario(&prep.arm);
+    let t1 = Instant::now();
+    let simulation = match prep.bundled {
+        Some(b) => simulate_bundled(b.name, th, &gains, &scenario),
+        None => None,
+    };
+    let t_sim = t1.elapsed().as_secs_f64();
+    Ok(assemble(
+        prep,
+        th,
+        &gains,
+        checks,
+        simulation,
+        [t_check, t_sim],
+    ))
+}
+
+fn assemble(
+    prep: &Prepared,
+    th: &dyn Theory,
+    gains: &Gains,
+    checks: Checks,
+    simulation: Option<crate::render::Simulation>,
+    [t_check, t_sim]: [f64; 2],
+) -> Report {
+    let spec = th.spec();
+    let gain_arg: Vec<String> = gains
+        .values
+        .iter()
+        .map(|(k, v)| format!("{k}={}", serde_json::to_string(v).unwrap_or_default()))
+        .collect();
+    Report {
+        arm: prep.arm.name.clone(),
+        arm_source: prep.source.clone(),
+        controller: spec.slug.into(),
+        gains: common::gain_values(gains),
+        theorem: th.theorem(),
+        assumptions: th.assumptions(),
+        conditions: checks.conditions,
+        bounds: checks.bounds,
+        lmis: checks.lmis,
+        certificates: checks.certificates,
+        simulation,
+        regenerate: format!(
+            "armgen report {} --controller {} --gains '{}' -o reports/out",
+            prep.source,
+            spec.slug,
+            gain_arg.join(",")
+        ),
+        timing: Some(
+            [
+                ("check_s".to_string(), t_check),
+                ("simulate_s".to_string(), t_sim),
+            ]
+            .into_iter()
+            .collect(),
+        ),
+    }
+}
+
+/// Builds the generated controller `$ty` of arm module `$arm` from checked gains.
+macro_rules! dispatch {
+    ($arm:ident, $slug:expr, $gains:expr, $sc:expr, $adaptive:expr) => {{
+        use armgen_arms::$arm as a;
+        let theta_hat = SVector::<f64, { a::PARAMS }>::from_fn(|i, _| $sc.theta_hat[i]);
+        let plant = a::Model {
+            theta: SVector::from_fn(|i, _| $sc.theta_plant[i]),
+        };
+        let lookup = |name: &str, i: usize, j: usize| $gains.get(name, i, j);
+        match $slug {
+            "computed-torque" => {
+                let mut c = a::controllers::computed_torque::ComputedTorque::new(
+                    a::controllers::computed_torque::Gains::from_fn(lookup),
+                    theta_hat,
+                );
+                record(&plant, &mut c, $sc, $adaptive, |c| {
+                    c.theta_hat.as_slice().to_vec()
+                })
+            }
+            "pd-gravity" => {
+                let mut c = a::controllers::pd_gravity::PdGravity::new(
+                    a::controllers::pd_gravity::Gains::from_fn(lookup),
+                    theta_hat,
+                );
+                record(&plant, &mut c, $sc, $adaptive, |c| {
+                    c.theta_hat.as_slice().to_vec()
+                })
+            }
+            "slotine-li" => {
+                let mut c = a::controllers::slotine_li::SlotineLi::new(
+                    a::controllers::slotine_li::Gains::from_fn(lookup),
+                    theta_hat,
+                );
+                record(&plant, &mut c, $sc, $adaptive, |c| {
+                    c.theta_hat.as_slice().to_vec()
+                })
+            }
+            _ => None,
+        }
+    }};
+}
+
+fn record<const N: usize, const P: usize, D, C>(
+    plant: &D,
+    c: &mut C,
+    sc: &Scenario,
+    adaptive: bool,
+    theta_hat: impl Fn(&C) -> Vec<f64>,
+) -> Option<crate::render::Simulation>
+where
+    D: armgen::Dynamics<N, P>,
+    C: armgen::Controller<N>,
+{
+    let mut rec = Recorder::new(sc.record_every, sc.description.clone());
+    let out = simulate::run(plant, c, sc, |s, c| {
+        let th = adaptive.then(|| theta_hat(c));
+        rec.record(s, th.as_deref());
+    });
+    Some(rec.finish(&out))
+}
+
+/// Simulates the generated plant and controller of a bundled arm.
+fn simulate_bundled(
+    arm: &str,
+    th: &dyn Theory,
+    gains: &Gains,
+    sc: &Scenario,
+) -> Option<crate::render::Simulation> {
+    let slug = th.spec().slug;
+    let adaptive = th.spec().adaptive;
+    match arm {
+        "two_link" => dispatch!(two_link, slug, gains, sc, adaptive),
+        "puma560" => dispatch!(puma560, slug, gains, sc, adaptive),
+        "panda" => dispatch!(panda, slug, gains, sc, adaptive),
+        _ => None,
+    }
+}

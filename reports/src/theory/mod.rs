@@ -1,0 +1,122 @@
+//! Controller theories: for each catalogue controller, its theorem (statement, assumptions,
+//! source), the conditions the theorem puts on the gains, evaluated with certified model bounds
+//! and LMIs, and the simulation scenario its report runs.
+//!
+//! One module per controller; [`theory`] finds one by slug. The shared machinery (the model
+//! bounds of an arm, computed once and reused by every controller; the sound three-valued
+//! comparison of interval-valued sides) is here and in [`common`].
+
+pub mod common;
+pub mod computed_torque;
+pub mod pd_gravity;
+pub mod slotine_li;
+
+use crate::bounds::{arm_bounds, ModelBounds, ModelBoundsOptions, ThetaRange};
+use crate::render::{BoundEntry, Condition, LmiEntry, Theorem};
+use crate::simulate::Scenario;
+use armgen_gen::controllers::{ControllerSpec, GainInput, Gains};
+use armgen_gen::dynamics::Dynamics;
+use armgen_gen::model::Arm;
+use std::collections::BTreeMap;
+use std::sync::OnceLock;
+
+/// What a theory's check may use: the arm, its symbolic dynamics, and its model bounds (computed
+/// on first use, once per θ range, shared by all controllers of a report run).
+pub struct Context<'a> {
+    /// The arm.
+    pub arm: &'a Arm,
+    /// Its symbolic dynamics (the same expressions the generated code evaluates).
+    pub dynamics: &'a Dynamics,
+    nominal: OnceLock<Result<ModelBounds, String>>,
+    uncertain: OnceLock<Result<ModelBounds, String>>,
+}
+
+impl<'a> Context<'a> {
+    /// A context for `arm` with dynamics `dynamics`.
+    pub fn new(arm: &'a Arm, dynamics: &'a Dynamics) -> Context<'a> {
+        Context {
+            arm,
+            dynamics,
+            nominal: OnceLock::new(),
+            uncertain: OnceLock::new(),
+        }
+    }
+
+    /// The certified model bounds over the arm's region, θ nominal or over its whole range.
+    pub fn bounds(&self, theta: ThetaRange) -> Result<&ModelBounds, &str> {
+        let cell = match theta {
+            ThetaRange::Nominal => &self.nominal,
+            ThetaRange::Uncertain => &self.uncertain,
+        };
+        cell.get_or_init(|| {
+            let opts = ModelBoundsOptions {
+                theta,
+                ..ModelBoundsOptions::default()
+            };
+            arm_bounds(self.dynamics, self.arm, &opts).map_err(|e| e.to_string())
+        })
+        .as_ref()
+        .map_err(String::as_str)
+    }
+
+    /// Degrees of freedom.
+    pub fn n(&self) -> usize {
+        self.arm.dof()
+    }
+}
+
+/// Everything a theory's check produces for the report.
+#[derive(Clone, Debug, Default)]
+pub struct Checks {
+    /// Scalar conditions.
+    pub conditions: Vec<Condition>,
+    /// LMI / Lyapunov / SPR / gain checks.
+    pub lmis: Vec<LmiEntry>,
+    /// Bounds used, by name.
+    pub bounds: BTreeMap<String, BoundEntry>,
+    /// Certificates and conclusions, Markdown.
+    pub certificates: String,
+}
+
+/// A controller's theory.
+pub trait Theory: Sync {
+    /// Its catalogue entry.
+    fn spec(&self) -> &'static ControllerSpec;
+    /// The theorem the report checks.
+    fn theorem(&self) -> Theorem;
+    /// The theorem's assumptions, Markdown, one item each.
+    fn assumptions(&self) -> Vec<String>;
+    /// Gains for `arm` whose report is expected to PASS (the demo's and the docs' example).
+    fn default_gains(&self, arm: &Arm) -> GainInput;
+    /// The simulation the report runs for `arm`.
+    fn scenario(&self, arm: &Arm) -> Scenario;
+    /// Evaluates every condition of the theorem for these (shape-checked) gains.
+    fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks;
+}
+
+/// Every theory, in catalogue order.
+pub fn all() -> Vec<&'static dyn Theory> {
+    vec![
+        &computed_torque::ComputedTorque,
+        &pd_gravity::PdGravity,
+        &slotine_li::SlotineLi,
+    ]
+}
+
+/// The theory of the controller `slug`.
+pub fn theory(slug: &str) -> Option<&'static dyn Theory> {
+    all().into_iter().find(|t| t.spec().slug == slug)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_catalogue_entry_has_a_theory_and_back() {
+        for spec in armgen_gen::controllers::CATALOGUE {
+            assert!(theory(spec.slug).is_some(), "no theory for `{}`", spec.slug);
+        }
+        assert_eq!(all().len(), armgen_gen::controllers::CATALOGUE.len());
+    }
+}
