@@ -191,7 +191,10 @@ fn report_cmd(
 /// The default run: the book's two-link arm.
 fn demo() -> Result<(), Failure> {
     let started = std::time::Instant::now();
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap_or(Path::new("."))
+        .to_path_buf();
     let bundled = armgen_reports::suite::BundledArm::find("two_link")
         .ok_or_else(|| Failure::Other("the bundled two-link arm is missing".into()))?;
     let prep = armgen_reports::suite::Prepared::bundled(bundled);

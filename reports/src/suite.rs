@@ -125,7 +125,7 @@ pub fn report(
     gains: Option<&GainInput>,
 ) -> Result<Report, SuiteError> {
     let th = theory::theory(slug).ok_or_else(|| SuiteError::UnknownController(slug.into()))?;
-    let defaults = th.default_gains(&prep.arm);
+    let defaults = th.default_gains_for(ctx);
     let gains = Gains::resolve(
         th.spec(),
         prep.arm.dof(),

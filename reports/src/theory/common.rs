@@ -7,6 +7,7 @@ use crate::lmi::lyapunov::certify_lyapunov;
 use crate::render::{BoundEntry, Condition, LmiEntry, LmiKind, Relation};
 use crate::verdict::Verdict;
 use armgen_gen::controllers::{Gains, Shape};
+use armgen_gen::model::Arm;
 use nalgebra::DMatrix;
 use std::collections::BTreeMap;
 
@@ -279,4 +280,51 @@ pub fn gain_values(gains: &Gains) -> BTreeMap<String, crate::render::GainValue> 
 /// `fmt_num` for prose.
 pub fn num(x: f64) -> String {
     crate::render::fmt_num(x)
+}
+
+/// Per-joint scale factors for torque-level example gains: m_ii / max_j m_jj of the mass matrix at
+/// the centre of the joint box and nominal θ, floored at 10⁻⁶. With the same relative gains, every
+/// joint gets about the same closed-loop bandwidth, and the simulation at a 1 ms step stays far
+/// from the stiffness limit of RK4 (|λ| dt ≲ 2.8).
+pub fn inertia_scale(ctx: &Context<'_>) -> Vec<f64> {
+    let d = ctx.dynamics;
+    let mut env = armgen_gen::sym::eval::Env::zeros(d.n, d.p);
+    for (i, [lo, hi]) in ctx.arm.region.q.iter().enumerate() {
+        env.q[i] = 0.5 * (lo + hi);
+    }
+    env.theta = ctx.arm.theta_nominal();
+    let m = d.graph.eval_all(&d.mass_matrix, &env);
+    let diag: Vec<f64> = (0..d.n).map(|i| m[i * d.n + i]).collect();
+    let max = diag.iter().copied().fold(0.0, f64::max);
+    diag.iter().map(|x| (x / max).max(1e-6)).collect()
+}
+
+/// The spread below which [`example_scale`] keeps literature gains unscaled.
+pub const SCALE_SPREAD: f64 = 0.05;
+
+/// [`inertia_scale`] if the joint inertias differ by more than 1/[`SCALE_SPREAD`] (then equal
+/// torque gains would make the light joints' loops stiff), else `None`: the literature's
+/// example gains (given for arms like the book's two-link) are used as they are.
+pub fn example_scale(ctx: &Context<'_>) -> Option<Vec<f64>> {
+    let s = inertia_scale(ctx);
+    (s.iter().copied().fold(1.0, f64::min) < SCALE_SPREAD).then_some(s)
+}
+
+/// Per-parameter scale for adaptation gains: (|θ_j| / max|θ|)², floored at 10⁻⁸, so that each
+/// estimate moves at a rate proportional to its size.
+pub fn parameter_scale(arm: &Arm) -> Vec<f64> {
+    let th = arm.theta_nominal();
+    let max = th
+        .iter()
+        .map(|x| x.abs())
+        .fold(0.0, f64::max)
+        .max(f64::MIN_POSITIVE);
+    th.iter()
+        .map(|x| ((x.abs() / max).powi(2)).max(1e-8))
+        .collect()
+}
+
+/// `base · scale_i` per joint, as a gain value.
+pub fn scaled(base: f64, scale: &[f64]) -> armgen_gen::controllers::GainValue {
+    armgen_gen::controllers::GainValue::Vector(scale.iter().map(|s| base * s).collect())
 }

@@ -88,6 +88,13 @@ pub trait Theory: Sync {
     fn assumptions(&self) -> Vec<String>;
     /// Gains for `arm` whose report is expected to PASS (the demo's and the docs' example).
     fn default_gains(&self, arm: &Arm) -> GainInput;
+    /// Example gains for the arm of `ctx`; by default [`Theory::default_gains`]. Theories with
+    /// torque-level gains override it to scale them by the arm's joint inertias (see
+    /// [`common::inertia_scale`]), so that a wrist with 10⁻⁴ kg·m² is not given the gains of a
+    /// shoulder.
+    fn default_gains_for(&self, ctx: &Context<'_>) -> GainInput {
+        self.default_gains(ctx.arm)
+    }
     /// The simulation the report runs for `arm`.
     fn scenario(&self, arm: &Arm) -> Scenario;
     /// Evaluates every condition of the theorem for these (shape-checked) gains.

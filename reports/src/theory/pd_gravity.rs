@@ -67,6 +67,16 @@ impl Theory for PdGravity {
         ])
     }
 
+    fn default_gains_for(&self, ctx: &Context<'_>) -> GainInput {
+        match common::example_scale(ctx) {
+            None => self.default_gains(ctx.arm),
+            Some(s) => controllers::gains::input(&[
+                ("kp", common::scaled(100.0, &s)),
+                ("kv", common::scaled(20.0, &s)),
+            ]),
+        }
+    }
+
     fn scenario(&self, arm: &Arm) -> Scenario {
         let (centre, amp) = match Trajectory::book(arm) {
             Trajectory::Sinusoid {

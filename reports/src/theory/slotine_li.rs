@@ -66,6 +66,25 @@ impl Theory for SlotineLi {
         ])
     }
 
+    fn default_gains_for(&self, ctx: &Context<'_>) -> GainInput {
+        match common::example_scale(ctx) {
+            None => self.default_gains(ctx.arm),
+            Some(s) => controllers::gains::input(&[
+                ("kv", common::scaled(20.0, &s)),
+                ("lambda", GainValue::Scalar(5.0)),
+                (
+                    "gamma",
+                    GainValue::Vector(
+                        common::parameter_scale(ctx.arm)
+                            .iter()
+                            .map(|p| 10.0 * p)
+                            .collect(),
+                    ),
+                ),
+            ]),
+        }
+    }
+
     fn scenario(&self, arm: &Arm) -> Scenario {
         let traj = Trajectory::book(arm);
         let n = arm.dof();
