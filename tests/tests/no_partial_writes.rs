@@ -64,9 +64,9 @@ fn two_link_files(command: &str) -> Vec<OutFile> {
     armgen_gen::generate::generate(&arm, command).files
 }
 
-/// The second file's target is an existing directory: the rename fails. What `write_all`
-/// guarantees today: the error is reported, no temporary file is left, the directory is
-/// untouched, and every file is either wholly old or wholly new (never truncated).
+/// The second file's target is an existing directory: the run fails. The error is reported, no
+/// temporary file is left, the directory is untouched, and every file is either wholly old or
+/// wholly new (never truncated); `a_failed_run_leaves_the_old_files_intact` checks all-or-nothing.
 #[test]
 fn failure_on_a_later_file_leaves_no_temporary_and_no_torn_file() {
     let t = TempDir::new("rename");
@@ -100,11 +100,10 @@ fn failure_on_a_later_file_leaves_no_temporary_and_no_torn_file() {
     }
 }
 
-/// The temporary path of `dynamics.rs` is blocked, so its write fails after `mod.rs` has been
-/// replaced. All-or-nothing would keep the old `mod.rs`; `write_all` renames file by file, so the
-/// directory ends up with the new `mod.rs` next to the old `dynamics.rs`.
+/// The temporary path of `dynamics.rs` is blocked, so its write fails after the temporary of
+/// `mod.rs` has been written. All or nothing: the old `mod.rs` must still be there, and no
+/// temporary either.
 #[test]
-#[ignore = "bug: write_all is per-file atomic only; a failure on file 2 leaves file 1 already replaced (new mod.rs + old dynamics.rs)"]
 fn a_failed_run_leaves_the_old_files_intact() {
     let t = TempDir::new("mixed");
     let old = two_link_files("armgen generate old -o out");
@@ -113,6 +112,10 @@ fn a_failed_run_leaves_the_old_files_intact() {
     std::fs::create_dir(t.0.join(".dynamics.rs.armgen-tmp")).unwrap();
     let new = two_link_files("armgen generate new -o out");
     assert!(write_all(&t.0, &new).is_err());
+    assert_eq!(
+        temp_files(&t.0),
+        vec![".dynamics.rs.armgen-tmp".to_string()]
+    );
     std::fs::remove_dir(t.0.join(".dynamics.rs.armgen-tmp")).unwrap();
     assert!(
         before == tree(&t.0),
@@ -136,7 +139,6 @@ fn failure_creating_a_directory_writes_nothing_for_that_file() {
 /// A symbolic link planted at the temporary path must not redirect the write to its target.
 #[cfg(unix)]
 #[test]
-#[ignore = "bug: write_all follows a symlink at `.<name>.armgen-tmp` and overwrites its target (std::fs::write, no O_EXCL/O_NOFOLLOW)"]
 fn a_planted_temporary_symlink_does_not_redirect_the_write() {
     let t = TempDir::new("symlink");
     let out = t.0.join("out");
