@@ -87,6 +87,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             Ok(())
         }
         Some(Command::Generate { file, out }) => {
+            check_out_dir(&out)?;
             let (arm, _) = load(&file)?;
             let started = std::time::Instant::now();
             let cmd = armgen_gen::generate::command(
@@ -122,6 +123,36 @@ fn run(cli: Cli) -> Result<(), Failure> {
             Ok(())
         }
     }
+}
+
+/// `-o` must name a directory or a path that can become one: no part of it may be an existing
+/// non-directory. Checked before the (possibly long) derivation; bad input, exit 2.
+fn check_out_dir(out: &Path) -> Result<(), Failure> {
+    for p in out.ancestors().filter(|p| !p.as_os_str().is_empty()) {
+        match std::fs::metadata(p) {
+            Ok(m) if m.is_dir() => return Ok(()),
+            Ok(_) => {
+                let what = if p == out {
+                    format!(
+                        "the output path `{}` is a file, not a directory",
+                        out.display()
+                    )
+                } else {
+                    format!(
+                        "the output path `{}` is under `{}`, which is a file, not a directory",
+                        out.display(),
+                        p.display()
+                    )
+                };
+                let d = Diagnostic::file("<command line>", what).help(
+                    "give `-o` a directory (it is created if missing), or move the file out of the way",
+                );
+                return Err(Failure::Input(Box::new(d), None));
+            }
+            Err(_) => {}
+        }
+    }
+    Ok(())
 }
 
 /// The default run: the book's two-link arm.

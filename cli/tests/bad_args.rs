@@ -132,12 +132,15 @@ fn every_bad_argument_is_refused_cleanly() {
     );
 }
 
-/// The reliability issue asks for exit 2 (bad input) when `-o` names a regular file; the CLI
-/// reports it as an I/O failure (exit 1) after deriving the whole model.
+/// `-o` naming a regular file is bad input (exit 2), reported before the derivation; the file is
+/// untouched.
 #[test]
-#[ignore = "bug: `generate -o <regular file>` exits 1 (I/O error), not 2 (bad input)"]
 fn generate_into_a_file_is_bad_input() {
     let sb = sandbox();
+    let before = std::fs::read(sb.path().join("afile")).unwrap();
     let out = armgen(sb.path(), &["generate", "arm.toml", "-o", "afile"]);
     assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("is a file, not a directory"), "{stderr}");
+    assert_eq!(std::fs::read(sb.path().join("afile")).unwrap(), before);
 }
