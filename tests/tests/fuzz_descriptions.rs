@@ -23,7 +23,9 @@ use std::path::Path;
 
 /// Panics already reported (see the ignored tests at the end): counted, not failed, unless
 /// `ARMGEN_FUZZ_STRICT` is set.
-const KNOWN_BUGS: &[&str] = &["non-finite constant"];
+/// (Empty: the one found so far, `non-finite constant` from huge magnitudes, is fixed by the
+/// magnitude limits of the description readers.)
+const KNOWN_BUGS: &[&str] = &[];
 
 thread_local! {
     /// Set by the tests that pin a known bug: fail on it.
@@ -430,12 +432,11 @@ fn the_scanners_find_numbers_tokens_and_lines() {
     assert_eq!(line_ranges(s.as_bytes()), vec![(0, 8), (8, 20)]);
 }
 
-/// Found by `extreme_numbers_in_toml_never_panic`: a finite but huge centre of mass passes
-/// validation, its products overflow to ±inf during derivation, `inf - inf` gives NaN and the
-/// symbolic engine's `debug_assert!` in `Graph::constant` panics ("non-finite constant NaN",
-/// gen/src/sym/mod.rs). In release builds the NaN goes silently into the generated code.
+/// Found by `extreme_numbers_in_toml_never_panic`: a finite but huge centre of mass passed
+/// validation, its products overflowed to ±inf during derivation, `inf - inf` gave NaN and the
+/// symbolic engine's `debug_assert!` in `Graph::constant` panicked ("non-finite constant NaN").
+/// Fixed: lengths are limited to `MAX_LENGTH` (1e6 m), and the refusal is located at the value.
 #[test]
-#[ignore = "bug: com = [1e308, 0, 0] is accepted and derive panics with `non-finite constant NaN`"]
 fn huge_centre_of_mass_is_refused_or_derived() {
     let src = bundled("two_link/arm.toml").replacen(
         "com = [0.0, 0.0, 0.0]",
@@ -445,4 +446,11 @@ fn huge_centre_of_mass_is_refused_or_derived() {
     let stats = [Cell::new(0usize), Cell::new(0usize), Cell::new(0usize)];
     STRICT.with(|s| s.set(true));
     check(false, &src, &[0.5], &stats).unwrap();
+    let d = parse_toml("huge.toml", &src).expect_err("a centre of mass 1e308 m away is refused");
+    assert!(
+        d.message.contains("an entry of `com` is too large (1e308)"),
+        "{d:?}"
+    );
+    let at = src.find("1e308").unwrap();
+    assert_eq!(d.span, Some((at, at + "1e308".len())), "{d:?}");
 }

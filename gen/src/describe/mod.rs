@@ -27,6 +27,16 @@ pub const MAX_LINKS: usize = 256;
 /// Description files larger than this are refused before reading, bytes.
 pub const MAX_FILE_BYTES: u64 = 16 * 1024 * 1024;
 
+/// The largest magnitude of any number in a description (inertia entries in kg·m², friction,
+/// motor and elasticity constants, region bounds, angles in rad, uncertain ranges).
+pub const MAX_MAGNITUDE: f64 = 1e12;
+/// The largest magnitude of a length, m: DH `a` and `d`, `origin` `xyz`, `com`, prismatic limits.
+pub const MAX_LENGTH: f64 = 1e6;
+/// The largest mass of a link (nominal and range), kg.
+pub const MAX_MASS: f64 = 1e9;
+/// The largest magnitude of a gravity component, m/s².
+pub const MAX_GRAVITY: f64 = 1e4;
+
 /// Options for URDF import.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct UrdfOptions {

@@ -151,6 +151,82 @@ pub(crate) struct RawArm {
 // ------------------------------------------------------------------------------------------------
 // Shared per-value checks.
 
+/// The largest magnitude a quantity may have in a description (see [`MAX_MAGNITUDE`] and the
+/// other limits in `describe`): beyond it the products the derivation forms (m·c², sums over a
+/// chain) could overflow to ±∞ and give NaN. Every number read is checked against
+/// [`Limit::ANY`]; lengths, masses and gravity have tighter, physical limits.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Limit {
+    pub max: f64,
+    /// E.g. "a length"; in messages.
+    pub quantity: &'static str,
+    /// SI unit, e.g. "m"; empty for any number.
+    pub unit: &'static str,
+}
+
+impl Limit {
+    pub const ANY: Limit = Limit {
+        max: super::MAX_MAGNITUDE,
+        quantity: "a number",
+        unit: "",
+    };
+    pub const LENGTH: Limit = Limit {
+        max: super::MAX_LENGTH,
+        quantity: "a length",
+        unit: " m",
+    };
+    pub const MASS: Limit = Limit {
+        max: super::MAX_MASS,
+        quantity: "a mass",
+        unit: " kg",
+    };
+    pub const GRAVITY: Limit = Limit {
+        max: super::MAX_GRAVITY,
+        quantity: "a gravity component",
+        unit: " m/s²",
+    };
+
+    /// `x` itself, or a diagnostic at `span` naming `what`, the limit and the fix.
+    pub fn check(self, ctx: &Ctx, x: f64, span: Span, what: &str) -> Result<f64, Diagnostic> {
+        if x.abs() <= self.max {
+            return Ok(x);
+        }
+        Err(ctx
+            .err(
+                span,
+                format!(
+                    "{what} is too large ({x:e}): {} may be at most {:e}{} in magnitude",
+                    self.quantity, self.max, self.unit
+                ),
+            )
+            .help(format!(
+                "check the value and its unit (SI{}); larger magnitudes would overflow the \
+                 dynamics (see the limits in docs/description-format.md)",
+                if self.unit.is_empty() {
+                    String::new()
+                } else {
+                    format!(":{}", self.unit)
+                }
+            )))
+    }
+
+    /// Checks the nominal value and the range of an uncertain quantity.
+    pub fn check_uq(
+        self,
+        ctx: &Ctx,
+        uq: &Uq,
+        spans: [Span; 3],
+        what: &str,
+    ) -> Result<(), Diagnostic> {
+        self.check(ctx, uq.nominal, spans[0], what)?;
+        if let Some((min, max)) = uq.range {
+            self.check(ctx, min, spans[1], &format!("the `min` of {what}"))?;
+            self.check(ctx, max, spans[2], &format!("the `max` of {what}"))?;
+        }
+        Ok(())
+    }
+}
+
 /// Checks an uncertain/known quantity: finite (by the front end), sign, and range.
 /// `what` is e.g. "mass of link `elbow`"; `strict` requires > 0 (mass), else ≥ 0 (friction).
 pub(crate) fn check_uq(
@@ -741,6 +817,23 @@ pub(crate) fn build(ctx: &Ctx, raw: RawArm, source_label: &str) -> Result<Arm, D
         }
     }
     for (b, p) in merged.into_iter().enumerate() {
+        // Safety net behind the per-value limits: the merged parameters (products of masses and
+        // lengths) must be finite, or the derivation would produce NaN.
+        let finite = p
+            .iter()
+            .all(|a| a.constant.is_finite() && a.coeffs.values().all(|c| c.is_finite()));
+        if !finite {
+            let l = &links[body_link[b]];
+            return Err(ctx
+                .err(
+                    l.span,
+                    format!(
+                        "the inertial parameters of link `{}` overflow (a product of its mass and lengths is not finite)",
+                        l.name
+                    ),
+                )
+                .help("check the mass, `com` and inertia values and their units (kg, m, kg·m²)"));
+        }
         bodies[b].inertia = p;
     }
 

@@ -8,7 +8,7 @@ use toml::de::{DeArray, DeTable, DeValue};
 use toml::Spanned;
 
 use super::raw::{
-    self, check_inertia, check_sign, check_uq, closest, Ctx, PerJoint, RawArm, RawInertial,
+    self, check_inertia, check_sign, check_uq, closest, Ctx, Limit, PerJoint, RawArm, RawInertial,
     RawKind, RawLink, RawRegion, Span, Spec, StdUq, Uq,
 };
 use super::MAX_LINKS;
@@ -105,7 +105,13 @@ fn as_table<'a, 'i>(
     }
 }
 
+/// A finite number, checked against [`Limit::ANY`].
 fn num(ctx: &Ctx, v: &Val, what: &str) -> Result<f64, Diagnostic> {
+    Limit::ANY.check(ctx, finite(ctx, v, what)?, sp(&v.span()), what)
+}
+
+/// A finite number, not yet checked against a limit (the caller checks a tighter one).
+fn finite(ctx: &Ctx, v: &Val, what: &str) -> Result<f64, Diagnostic> {
     let span = sp(&v.span());
     let value = match v.get_ref() {
         DeValue::Integer(i) => i64::from_str_radix(i.as_str(), i.radix())
@@ -169,6 +175,7 @@ fn numbers<const N: usize>(
     v: &Val,
     what: &str,
     shape: &str,
+    limit: Limit,
 ) -> Result<[f64; N], Diagnostic> {
     let help = format!("write {N} numbers: `{what} = {shape}`");
     let a = array(ctx, v, &format!("`{what}`"), &help)?;
@@ -182,14 +189,17 @@ fn numbers<const N: usize>(
     }
     let mut out = [0.0; N];
     for (o, e) in out.iter_mut().zip(a.iter()) {
-        *o = num(ctx, e, &format!("an entry of `{what}`"))?;
+        let entry = format!("an entry of `{what}`");
+        *o = limit.check(ctx, finite(ctx, e, &entry)?, sp(&e.span()), &entry)?;
     }
     Ok(out)
 }
 
-fn opt_num(ctx: &Ctx, t: &Table, key: &str, default: f64) -> Result<f64, Diagnostic> {
-    t.get(key)
-        .map_or(Ok(default), |v| num(ctx, v, &format!("`{key}`")))
+fn opt_num(ctx: &Ctx, t: &Table, key: &str, default: f64, limit: Limit) -> Result<f64, Diagnostic> {
+    t.get(key).map_or(Ok(default), |v| {
+        let what = format!("`{key}`");
+        limit.check(ctx, finite(ctx, v, &what)?, sp(&v.span()), &what)
+    })
 }
 
 /// A known number, or `{ nominal, min, max }`. Returns the value and the spans of nominal, min, max.
@@ -203,13 +213,13 @@ fn uq(ctx: &Ctx, v: &Val, key: &str) -> Result<(Uq, [Span; 3]), Diagnostic> {
             let n = t.require(ctx, "nominal", &help)?;
             let lo = t.require(ctx, "min", &help)?;
             let hi = t.require(ctx, "max", &help)?;
-            let nominal = num(ctx, n, "`nominal`")?;
-            let min = num(ctx, lo, "`min`")?;
-            let max = num(ctx, hi, "`max`")?;
+            let nominal = finite(ctx, n, "`nominal`")?;
+            let min = finite(ctx, lo, "`min`")?;
+            let max = finite(ctx, hi, "`max`")?;
             Ok((Uq { nominal, range: Some((min, max)), span }, [sp(&n.span()), sp(&lo.span()), sp(&hi.span())]))
         }
         DeValue::Integer(_) | DeValue::Float(_) => {
-            let nominal = num(ctx, v, &format!("`{key}`"))?;
+            let nominal = finite(ctx, v, &format!("`{key}`"))?;
             Ok((Uq { nominal, range: None, span }, [span; 3]))
         }
         other => Err(ctx
@@ -290,6 +300,7 @@ pub fn parse_toml(file_label: &str, source: &str) -> Result<Arm, Diagnostic> {
         )?,
         "gravity",
         "[x, y, z]",
+        Limit::GRAVITY,
     )?;
     let kin_help = "write `kinematics = \"dh\"` (standard Denavit–Hartenberg), `\"mdh\"` (modified DH, Craig) or \
                     `\"origin\"` (URDF-style `origin` + `axis`)";
@@ -492,10 +503,10 @@ fn parse_link(
             })?;
             let d = as_table(ctx, dv, format!("`{conv_key}`"), &format!("write {shape}"))?;
             d.keys(ctx, &["a", "alpha", "d", "theta"])?;
-            let a = opt_num(ctx, &d, "a", 0.0)?;
-            let alpha = opt_num(ctx, &d, "alpha", 0.0)?;
-            let dd = opt_num(ctx, &d, "d", 0.0)?;
-            let theta = opt_num(ctx, &d, "theta", 0.0)?;
+            let a = opt_num(ctx, &d, "a", 0.0, Limit::LENGTH)?;
+            let alpha = opt_num(ctx, &d, "alpha", 0.0, Limit::ANY)?;
+            let dd = opt_num(ctx, &d, "d", 0.0, Limit::LENGTH)?;
+            let theta = opt_num(ctx, &d, "theta", 0.0, Limit::ANY)?;
             let z = [0.0, 0.0, 1.0];
             let tz = raw::translation_z(dd);
             let rz = Pose::rot_z(theta);
@@ -523,11 +534,11 @@ fn parse_link(
                         "write `origin = { xyz = [0.0, 0.0, 0.1], rpy = [0.0, 0.0, 0.0] }`",
                     )?;
                     ot.keys(ctx, &["xyz", "rpy"])?;
-                    let xyz = ot
-                        .get("xyz")
-                        .map_or(Ok([0.0; 3]), |v| numbers::<3>(ctx, v, "xyz", "[x, y, z]"))?;
+                    let xyz = ot.get("xyz").map_or(Ok([0.0; 3]), |v| {
+                        numbers::<3>(ctx, v, "xyz", "[x, y, z]", Limit::LENGTH)
+                    })?;
                     let rpy = ot.get("rpy").map_or(Ok([0.0; 3]), |v| {
-                        numbers::<3>(ctx, v, "rpy", "[roll, pitch, yaw]")
+                        numbers::<3>(ctx, v, "rpy", "[roll, pitch, yaw]", Limit::ANY)
                     })?;
                     Pose::from_xyz_rpy(xyz, rpy)
                 }
@@ -535,7 +546,7 @@ fn parse_link(
             let axis = match t.get("axis") {
                 None => [0.0, 0.0, 1.0],
                 Some(a) => {
-                    let v = numbers::<3>(ctx, a, "axis", "[x, y, z]")?;
+                    let v = numbers::<3>(ctx, a, "axis", "[x, y, z]", Limit::ANY)?;
                     let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
                     if n < 1e-9 {
                         return Err(ctx
@@ -575,8 +586,13 @@ fn parse_link(
                         .err(sp(&lo.span()), format!("{what} has a continuous joint, which has no `lower`/`upper` limits"))
                         .help("remove `lower` and `upper`, or make the joint `revolute`"));
                 }
-                let l = num(ctx, lo, "`lower`")?;
-                let u = num(ctx, hi, "`upper`")?;
+                let limit = if kind == RawKind::Prismatic {
+                    Limit::LENGTH
+                } else {
+                    Limit::ANY
+                };
+                let l = limit.check(ctx, finite(ctx, lo, "`lower`")?, sp(&lo.span()), "`lower`")?;
+                let u = limit.check(ctx, finite(ctx, hi, "`upper`")?, sp(&hi.span()), "`upper`")?;
                 if l >= u {
                     return Err(ctx
                         .err(sp(&lo.span()), format!("the `lower` limit ({l}) of {what} is not below its `upper` limit ({u})"))
@@ -613,9 +629,10 @@ fn parse_link(
     )?;
     let (mass, mass_spans) = uq(ctx, mass_v, "mass")?;
     check_uq(ctx, &mass, &format!("mass of {what}"), true, mass_spans)?;
-    let com = t
-        .get("com")
-        .map_or(Ok([0.0; 3]), |v| numbers::<3>(ctx, v, "com", "[x, y, z]"))?;
+    Limit::MASS.check_uq(ctx, &mass, mass_spans, &format!("the mass of {what}"))?;
+    let com = t.get("com").map_or(Ok([0.0; 3]), |v| {
+        numbers::<3>(ctx, v, "com", "[x, y, z]", Limit::LENGTH)
+    })?;
     let inertia_c = match t.get("inertia") {
         None => None,
         Some(iv) => match iv.get_ref() {
@@ -627,9 +644,9 @@ fn parse_link(
                          `iyz` default to 0)";
                 let g = |k: &str| -> Result<f64, Diagnostic> { num(ctx, it.require(ctx, k, h)?, &format!("`{k}`")) };
                 let (ixx, iyy, izz) = (g("ixx")?, g("iyy")?, g("izz")?);
-                let ixy = opt_num(ctx, &it, "ixy", 0.0)?;
-                let ixz = opt_num(ctx, &it, "ixz", 0.0)?;
-                let iyz = opt_num(ctx, &it, "iyz", 0.0)?;
+                let ixy = opt_num(ctx, &it, "ixy", 0.0, Limit::ANY)?;
+                let ixz = opt_num(ctx, &it, "ixz", 0.0, Limit::ANY)?;
+                let iyz = opt_num(ctx, &it, "iyz", 0.0, Limit::ANY)?;
                 check_inertia(ctx, &name, [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]], sp(&iv.span()))?
             }
             other => {
@@ -669,12 +686,26 @@ fn parse_link(
             )?;
             e.keys(ctx, &["nominal", "min", "max"])?;
             let h = format!("write `{key} = {{ min = 0.05, max = 0.2 }}`; `nominal` defaults to the computed value");
+            let min = finite(ctx, e.require(ctx, "min", &h)?, "`min`")?;
+            let max = finite(ctx, e.require(ctx, "max", &h)?, "`max`")?;
             let nominal = e
                 .get("nominal")
-                .map(|n| num(ctx, n, "`nominal`"))
+                .map(|n| finite(ctx, n, "`nominal`"))
                 .transpose()?;
-            let min = num(ctx, e.require(ctx, "min", &h)?, "`min`")?;
-            let max = num(ctx, e.require(ctx, "max", &h)?, "`max`")?;
+            {
+                let spans = [
+                    e.get("nominal").map_or(sp(&k.span()), |n| sp(&n.span())),
+                    e.get("min").map_or(sp(&k.span()), |n| sp(&n.span())),
+                    e.get("max").map_or(sp(&k.span()), |n| sp(&n.span())),
+                ];
+                let uq = Uq {
+                    nominal: nominal.unwrap_or(min),
+                    range: Some((min, max)),
+                    span: spans[0],
+                };
+                let limit = if which == 0 { Limit::MASS } else { Limit::ANY };
+                limit.check_uq(ctx, &uq, spans, &format!("`uncertain.{key}` of {what}"))?;
+            }
             uncertain.push(StdUq {
                 which,
                 nominal,
@@ -700,6 +731,7 @@ fn parse_link(
             if let Some(v) = ft.get(key) {
                 let (u, spans) = uq(ctx, v, key)?;
                 check_uq(ctx, &u, &format!("{key} friction of {what}"), false, spans)?;
+                Limit::ANY.check_uq(ctx, &u, spans, &format!("the {key} friction of {what}"))?;
                 *slot = Some(u);
             }
         }

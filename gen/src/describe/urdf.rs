@@ -8,7 +8,7 @@ use std::collections::{BTreeMap, HashMap};
 use roxmltree::{Document, Node, ParsingOptions};
 
 use super::raw::{
-    self, check_inertia, check_sign, check_uq, suggest, Ctx, PerJoint, RawArm, RawInertial,
+    self, check_inertia, check_sign, check_uq, suggest, Ctx, Limit, PerJoint, RawArm, RawInertial,
     RawKind, RawLink, RawRegion, Span, Spec, StdUq, Uq,
 };
 use super::{UrdfOptions, MAX_LINKS};
@@ -56,7 +56,14 @@ fn require_attr<'a>(
     })
 }
 
+/// A finite number, checked against [`Limit::ANY`].
 fn parse_num(ctx: &Ctx, n: Node, name: &str, text: &str) -> Result<f64, Diagnostic> {
+    let x = parse_finite(ctx, n, name, text)?;
+    Limit::ANY.check(ctx, x, attr_span(n, name), &format!("`{name}`"))
+}
+
+/// A finite number, not yet checked against a limit (the caller checks a tighter one).
+fn parse_finite(ctx: &Ctx, n: Node, name: &str, text: &str) -> Result<f64, Diagnostic> {
     let span = attr_span(n, name);
     match text.trim().parse::<f64>() {
         Ok(x) if x.is_finite() => Ok(x),
@@ -86,6 +93,7 @@ fn vec_attr<const N: usize>(
     n: Node,
     name: &str,
     default: [f64; N],
+    limit: Limit,
 ) -> Result<[f64; N], Diagnostic> {
     let Some(text) = n.attribute(name) else {
         return Ok(default);
@@ -108,7 +116,12 @@ fn vec_attr<const N: usize>(
     }
     let mut out = [0.0; N];
     for (o, p) in out.iter_mut().zip(parts) {
-        *o = parse_num(ctx, n, name, p)?;
+        *o = limit.check(
+            ctx,
+            parse_finite(ctx, n, name, p)?,
+            span,
+            &format!("`{name}`"),
+        )?;
     }
     Ok(out)
 }
@@ -117,8 +130,8 @@ fn origin(ctx: &Ctx, parent: Node) -> Result<Pose, Diagnostic> {
     match child(parent, "origin") {
         None => Ok(Pose::IDENTITY),
         Some(o) => Ok(Pose::from_xyz_rpy(
-            vec_attr(ctx, o, "xyz", [0.0; 3])?,
-            vec_attr(ctx, o, "rpy", [0.0; 3])?,
+            vec_attr(ctx, o, "xyz", [0.0; 3], Limit::LENGTH)?,
+            vec_attr(ctx, o, "rpy", [0.0; 3], Limit::ANY)?,
         )),
     }
 }
@@ -352,7 +365,7 @@ pub fn parse_urdf(file_label: &str, source: &str, opts: &UrdfOptions) -> Result<
     let mut region = RawRegion::default();
     if let Some(ext) = ext {
         check_attrs(&ctx, ext, &["gravity"])?;
-        gravity = vec_attr(&ctx, ext, "gravity", gravity)?;
+        gravity = vec_attr(&ctx, ext, "gravity", gravity, Limit::GRAVITY)?;
         apply_extension(
             &ctx,
             ext,
@@ -365,6 +378,19 @@ pub fn parse_urdf(file_label: &str, source: &str, opts: &UrdfOptions) -> Result<
         )?;
     }
     if let Some(g) = opts.gravity {
+        if let Some(x) = g
+            .iter()
+            .find(|x| !x.is_finite() || x.abs() > super::MAX_GRAVITY)
+        {
+            return Err(Diagnostic::file(
+                "<options>",
+                format!(
+                    "the gravity option has a component {x:e}: it must be finite and at most {:e} m/s² in magnitude",
+                    super::MAX_GRAVITY
+                ),
+            )
+            .help("give gravity in m/s², e.g. [0, 0, -9.81]"));
+        }
         gravity = g;
     }
     let name = match &opts.name {
@@ -426,7 +452,7 @@ fn parse_joint(
     let pre = origin(ctx, jn)?;
     let mut axis = [1.0, 0.0, 0.0];
     if let Some(a) = child(jn, "axis") {
-        let v = vec_attr(ctx, a, "xyz", axis)?;
+        let v = vec_attr(ctx, a, "xyz", axis, Limit::ANY)?;
         let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
         if n < 1e-9 && kind != RawKind::Fixed {
             return Err(ctx
@@ -445,8 +471,24 @@ fn parse_joint(
     let (mut limits, mut velocity, mut effort) = (None, None, None);
     if let Some(lim) = child(jn, "limit") {
         if matches!(kind, RawKind::Revolute | RawKind::Prismatic) {
-            let lo = num_attr(ctx, lim, "lower")?.unwrap_or(0.0);
-            let hi = num_attr(ctx, lim, "upper")?.unwrap_or(0.0);
+            let limit = if kind == RawKind::Prismatic {
+                Limit::LENGTH
+            } else {
+                Limit::ANY
+            };
+            let bound = |key: &str| -> Result<f64, Diagnostic> {
+                match lim.attribute(key) {
+                    None => Ok(0.0),
+                    Some(t) => limit.check(
+                        ctx,
+                        parse_finite(ctx, lim, key, t)?,
+                        attr_span(lim, key),
+                        &format!("`{key}`"),
+                    ),
+                }
+            };
+            let lo = bound("lower")?;
+            let hi = bound("upper")?;
             if lo >= hi {
                 return Err(ctx
                     .err(el_span(lim), format!("the `lower` limit ({lo}) of joint `{name}` is not below its `upper` limit ({hi})"))
@@ -525,7 +567,7 @@ fn parse_inertial(ctx: &Ctx, link: Node) -> Result<Option<RawInertial>, Diagnost
         .help("write `<mass value=\"1.0\"/>` (kg), or remove `<inertial>` for a massless link")
     })?;
     let mv = require_attr(ctx, mass_el, "value", "write `<mass value=\"1.0\"/>` (kg)")?;
-    let m = parse_num(ctx, mass_el, "value", mv)?;
+    let m = parse_finite(ctx, mass_el, "value", mv)?;
     let mspan = attr_span(mass_el, "value");
     let mass = Uq {
         nominal: m,
@@ -539,6 +581,7 @@ fn parse_inertial(ctx: &Ctx, link: Node) -> Result<Option<RawInertial>, Diagnost
         true,
         [mspan; 3],
     )?;
+    Limit::MASS.check(ctx, m, mspan, &format!("the mass of link `{lname}`"))?;
     let inertia_c = match child(inn, "inertia") {
         None => {
             return Err(ctx
@@ -751,12 +794,23 @@ fn apply_extension(
                     } else {
                         attr_span(e, "min_factor")
                     };
+                    let hi_span = if e.attribute("max").is_some() {
+                        attr_span(e, "max")
+                    } else {
+                        attr_span(e, "max_factor")
+                    };
                     check_uq(
                         ctx,
                         &inertial.mass,
                         &format!("mass of link `{lname}`"),
                         true,
                         [nspan, lo_span, lo_span],
+                    )?;
+                    Limit::MASS.check_uq(
+                        ctx,
+                        &inertial.mass,
+                        [nspan, lo_span, hi_span],
+                        &format!("the mass of link `{lname}`"),
                     )?;
                 }
             }
