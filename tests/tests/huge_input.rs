@@ -113,8 +113,42 @@ fn assert_refused_quickly(what: &str, src: &str, urdf: bool, factor: usize) {
 #[test]
 fn ten_thousand_toml_links_are_refused_quickly() {
     let src = toml_links(LINKS);
-    // The toml crate needs about 60 bytes of heap per source byte here (118 MiB for 2 MB).
-    assert_refused_quickly("TOML, 10 000 links", &src, false, 80);
+    // 2 MB is over `MAX_TOML_BYTES`: refused before parsing, with no heap beyond the slack
+    // (parsing it would need about 60 bytes of heap per source byte, 115 MiB).
+    assert!(src.len() > armgen_gen::describe::MAX_TOML_BYTES);
+    assert_refused_quickly("TOML, 10 000 links", &src, false, 0);
+    let d = armgen_gen::describe::parse_toml("huge.toml", &src).unwrap_err();
+    assert!(d.message.contains("the description is too long"), "{d:?}");
+    assert!(d.location.is_some(), "{d:?}");
+}
+
+/// The worst case under the size limit: 1 MiB of links (refused for their count, after the whole
+/// parse), padded with comments, needs at most 80 × its size of heap (measured: about 40).
+#[test]
+fn toml_at_the_size_limit_needs_bounded_heap() {
+    let max = armgen_gen::describe::MAX_TOML_BYTES;
+    // Links until the file is close to the limit (refused at link 257, after the whole parse).
+    let mut n = 1;
+    while toml_links(n * 2).len() < max {
+        n *= 2;
+    }
+    let mut src = toml_links(n);
+    while src.len() + 100 < max {
+        src.push_str("# padding padding padding padding padding padding padding padding padding\n");
+    }
+    assert!(src.len() <= max);
+    let (result, took, peak) =
+        measure(|| armgen_gen::describe::parse_toml("limit.toml", &src).map(|_| ()));
+    eprintln!(
+        "TOML at the limit ({n} links): {} bytes in {:.3} s, peak heap +{:.1} MiB ({:.0} B/byte): {:?}",
+        src.len(),
+        took.as_secs_f64(),
+        peak as f64 / (1 << 20) as f64,
+        peak as f64 / src.len() as f64,
+        result.as_ref().map_err(|d| &d.message)
+    );
+    assert!(peak < 80 * src.len(), "peak heap {peak} bytes");
+    assert!(took < Duration::from_secs(2), "took {took:?}");
 }
 
 #[test]

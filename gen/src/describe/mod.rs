@@ -24,6 +24,11 @@ pub use urdf::{parse_urdf, URDF_GRAVITY};
 pub const MAX_DOF: usize = 64;
 /// At most this many links (moving and fixed, not counting a URDF root).
 pub const MAX_LINKS: usize = 256;
+/// TOML descriptions longer than this are refused before parsing, bytes. The TOML reader keeps a
+/// span for every key and value (`toml::de::DeTable`), which costs about 60 bytes of heap per
+/// source byte; 1 MiB bounds that at about 60 MiB, while a description of [`MAX_LINKS`] links
+/// with generous comments needs well under 200 kB.
+pub const MAX_TOML_BYTES: usize = 1 << 20;
 /// Description files larger than this are refused before reading, bytes.
 pub const MAX_FILE_BYTES: u64 = 16 * 1024 * 1024;
 

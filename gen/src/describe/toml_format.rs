@@ -11,7 +11,7 @@ use super::raw::{
     self, check_inertia, check_sign, check_uq, closest, Ctx, Limit, PerJoint, RawArm, RawInertial,
     RawKind, RawLink, RawRegion, Span, Spec, StdUq, Uq,
 };
-use super::MAX_LINKS;
+use super::{MAX_LINKS, MAX_TOML_BYTES};
 use crate::diag::Diagnostic;
 use crate::model::{Arm, Elasticity, Motor, Pose, INERTIAL_NAMES};
 
@@ -268,6 +268,20 @@ pub fn parse_toml(file_label: &str, source: &str) -> Result<Arm, Diagnostic> {
         file: file_label,
         src: source,
     };
+    if source.len() > MAX_TOML_BYTES {
+        let at = source.floor_char_boundary(MAX_TOML_BYTES);
+        return Err(ctx
+            .err(
+                (at, at),
+                format!(
+                    "the description is too long ({} bytes, the limit is {MAX_TOML_BYTES}); it is refused before parsing",
+                    source.len()
+                ),
+            )
+            .help(format!(
+                "arm descriptions are small (a {MAX_LINKS}-link arm needs well under 200 kB); remove what is not a description"
+            )));
+    }
     let doc = DeTable::parse(source).map_err(|e| {
         let span = e.span().map_or((0, 0), |s| sp(&s));
         ctx.err(span, format!("invalid TOML: {}", e.message().trim()))
