@@ -5,6 +5,14 @@
 
 #![no_std]
 #![forbid(unsafe_code)]
+// Panic-prone constructs are errors in the generated code (the reliability issue): no runtime
+// indexing or slicing, no `unwrap`/`expect`, no `panic!`.
+#![deny(
+    clippy::indexing_slicing,
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic
+)]
 
 /// The book's two-link planar arm (Lewis, Dawson, Abdallah, Example 3.2.2), masses uncertain.
 #[rustfmt::skip]
