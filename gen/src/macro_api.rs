@@ -4,9 +4,16 @@
 //! the macros do besides parsing their input and building `compile_error!` lives here as ordinary,
 //! unit-tested code: resolving the description path, reading and parsing it, generating the arm
 //! module, and turning a [`Diagnostic`] into a one-line message naming the file, line and column.
+//! The parsing of the macro input ([`ArmInput`]) and the whole expansion ([`expand_arm`]) are
+//! here too, on `proc_macro2` tokens, so that they can be fuzzed (see the tests).
 
 use std::fmt;
 use std::path::Path;
+
+use proc_macro2::TokenStream;
+use quote::quote;
+use syn::parse::{Parse, ParseStream};
+use syn::{Attribute, Ident, LitStr, Token, Visibility};
 
 use crate::describe::{self, UrdfOptions};
 use crate::diag::Diagnostic;
@@ -137,6 +144,99 @@ fn module_body(code: &str, path: &str, absolute: &str) -> String {
          /// The description this module was generated from; cargo rebuilds the crate when it changes.\n\
          const _: &str = include_str!({absolute:?});\n\n{rest}"
     )
+}
+
+/// The input of `armgen::arm!`: `#[attrs] vis mod NAME = "path";` (the trailing semicolon is
+/// optional).
+pub struct ArmInput {
+    /// Outer attributes (doc comments, `cfg`, ...).
+    pub attrs: Vec<Attribute>,
+    /// The module's visibility.
+    pub vis: Visibility,
+    /// The module's name.
+    pub name: Ident,
+    /// The description's path literal.
+    pub path: LitStr,
+}
+
+impl Parse for ArmInput {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        let attrs = input.call(Attribute::parse_outer)?;
+        let vis: Visibility = input.parse()?;
+        if !input.peek(Token![mod]) {
+            return Err(syn::Error::new(
+                input.span(),
+                "expected `mod NAME = \"path/to/arm.toml\"`",
+            ));
+        }
+        input.parse::<Token![mod]>()?;
+        let name: Ident = input.parse()?;
+        input.parse::<Token![=]>().map_err(|_| {
+            syn::Error::new(
+                name.span(),
+                format!("expected `= \"path/to/arm.toml\"` after `mod {name}`"),
+            )
+        })?;
+        let path: LitStr = input.parse().map_err(|e| {
+            syn::Error::new(
+                e.span(),
+                "expected the description's path as a string literal, relative to the crate's directory",
+            )
+        })?;
+        if input.peek(Token![;]) {
+            input.parse::<Token![;]>()?;
+        }
+        if !input.is_empty() {
+            return Err(syn::Error::new(
+                input.span(),
+                "unexpected tokens: `arm!` takes one `mod NAME = \"path\"`",
+            ));
+        }
+        Ok(ArmInput {
+            attrs,
+            vis,
+            name,
+            path,
+        })
+    }
+}
+
+/// The whole expansion of `armgen::arm!(input)`, with `manifest_dir` the invoking crate's
+/// `CARGO_MANIFEST_DIR`: the module, or `compile_error!` at the offending tokens (input that does
+/// not parse) or at the path literal (a bad description; the module is then still declared,
+/// empty, so that uses of it add no second error).
+pub fn expand_arm(input: TokenStream, manifest_dir: Option<&str>) -> TokenStream {
+    let input: ArmInput = match syn::parse2(input) {
+        Ok(i) => i,
+        Err(e) => return e.to_compile_error(),
+    };
+    let ArmInput {
+        attrs,
+        vis,
+        name,
+        path,
+    } = &input;
+    let body = arm_module(manifest_dir, &path.value()).and_then(|code| {
+        code.parse::<TokenStream>().map_err(|e| MacroError {
+            message: format!("internal error: the generated code does not tokenize: {e}"),
+        })
+    });
+    match body {
+        Ok(body) => quote! {
+            #(#attrs)*
+            #vis mod #name {
+                #body
+            }
+        },
+        Err(e) => {
+            let error = syn::Error::new(path.span(), e.message).to_compile_error();
+            quote! {
+                #error
+                #(#attrs)*
+                #vis mod #name {}
+            }
+        }
+    }
 }
 
 #[cfg(test)]

@@ -5,9 +5,6 @@
 extern crate proc_macro;
 
 use proc_macro::TokenStream;
-use quote::quote;
-use syn::parse::{Parse, ParseStream};
-use syn::{Attribute, Ident, LitStr, Token, Visibility};
 
 /// Generates an arm's dynamics module at compile time from its description.
 ///
@@ -29,88 +26,6 @@ use syn::{Attribute, Ident, LitStr, Token, Visibility};
 /// so `use two_link::*;` elsewhere adds no second error.
 #[proc_macro]
 pub fn arm(input: TokenStream) -> TokenStream {
-    let input = syn::parse_macro_input!(input as ArmInput);
-    let ArmInput {
-        attrs,
-        vis,
-        name,
-        path,
-    } = &input;
     let manifest_dir = std::env::var("CARGO_MANIFEST_DIR").ok();
-    let body = armgen_gen::macro_api::arm_module(manifest_dir.as_deref(), &path.value()).and_then(
-        |code| {
-            code.parse::<proc_macro2::TokenStream>().map_err(|e| {
-                armgen_gen::macro_api::MacroError {
-                    message: format!("internal error: the generated code does not tokenize: {e}"),
-                }
-            })
-        },
-    );
-    match body {
-        Ok(body) => quote! {
-            #(#attrs)*
-            #vis mod #name {
-                #body
-            }
-        },
-        Err(e) => {
-            let error = syn::Error::new(path.span(), e.message).to_compile_error();
-            quote! {
-                #error
-                #(#attrs)*
-                #vis mod #name {}
-            }
-        }
-    }
-    .into()
-}
-
-/// `#[attrs] vis mod NAME = "path";` (the trailing semicolon is optional).
-struct ArmInput {
-    attrs: Vec<Attribute>,
-    vis: Visibility,
-    name: Ident,
-    path: LitStr,
-}
-
-impl Parse for ArmInput {
-    fn parse(input: ParseStream) -> syn::Result<Self> {
-        let attrs = input.call(Attribute::parse_outer)?;
-        let vis: Visibility = input.parse()?;
-        if !input.peek(Token![mod]) {
-            return Err(syn::Error::new(
-                input.span(),
-                "expected `mod NAME = \"path/to/arm.toml\"`",
-            ));
-        }
-        input.parse::<Token![mod]>()?;
-        let name: Ident = input.parse()?;
-        input.parse::<Token![=]>().map_err(|_| {
-            syn::Error::new(
-                name.span(),
-                format!("expected `= \"path/to/arm.toml\"` after `mod {name}`"),
-            )
-        })?;
-        let path: LitStr = input.parse().map_err(|e| {
-            syn::Error::new(
-                e.span(),
-                "expected the description's path as a string literal, relative to the crate's directory",
-            )
-        })?;
-        if input.peek(Token![;]) {
-            input.parse::<Token![;]>()?;
-        }
-        if !input.is_empty() {
-            return Err(syn::Error::new(
-                input.span(),
-                "unexpected tokens: `arm!` takes one `mod NAME = \"path\"`",
-            ));
-        }
-        Ok(ArmInput {
-            attrs,
-            vis,
-            name,
-            path,
-        })
-    }
+    armgen_gen::macro_api::expand_arm(input.into(), manifest_dir.as_deref()).into()
 }
