@@ -1,7 +1,7 @@
 //! Dynamics of an arm as symbolic expressions: everything DESIGN §4 lists.
 //!
 //! * τ = M(q) q̈ + C(q, q̇) q̇ + G(q) + F(q̇) from a symbolic RNEA ([`rnea`]) plus friction;
-//! * M(q) = ∂τ/∂q̈ (exact, τ is linear in q̈), G(q) = RNEA(q, 0, 0);
+//! * M(q) by the composite-rigid-body algorithm (equal to ∂τ/∂q̈), G(q) = RNEA(q, 0, 0);
 //! * C(q, q̇) from the Christoffel symbols of M, so Ṁ − 2C is skew-symmetric;
 //! * Y = ∂τ/∂θ (τ is affine in θ), so τ = Y θ + τ₀ exactly, with τ₀ the known part;
 //! * the Slotine-Li regressor of M a + C v + G + F;
@@ -105,20 +105,9 @@ pub fn derive(arm: &Arm) -> Dynamics {
         .collect();
     let inverse_dynamics: Vec<Ex> = (0..n).map(|i| alg.g.add(rigid[i], friction[i])).collect();
 
-    // M = ∂τ/∂q̈: exact, τ is linear in q̈.
-    let mut mass_matrix = vec![alg.g.zero(); n * n];
-    for j in 0..n {
-        let col = alg.g.diff_all(&rigid, Var::Qdd(j as u16));
-        for i in 0..n {
-            mass_matrix[at(n, i, j)] = col[i];
-        }
-    }
-    // Symmetrise structurally: both triangles are the same function, keep one expression.
-    for i in 0..n {
-        for j in 0..i {
-            mass_matrix[at(n, i, j)] = mass_matrix[at(n, j, i)];
-        }
-    }
+    // M by the composite-rigid-body algorithm (the unit tests check it against ∂τ/∂q̈ of the
+    // RNEA, which is exact since τ is linear in q̈).
+    let mass_matrix = rnea::crba(&mut alg, arm, &links, &inertia);
 
     // The Coriolis vector h(q, x) = C(q, x) x = RNEA(q, x, 0) without gravity. The Christoffel
     // symbols Γ_ijk are symmetric in j, k, so h is the quadratic form of the bilinear map

@@ -214,8 +214,12 @@ impl JointFrames {
 
 /// Per-body symbolic kinematic quantities.
 pub(crate) struct Link {
-    /// Rotation joint frame → parent joint frame.
+    /// Rotation joint frame → parent joint frame (`pre · joint`).
     pub rot: M3,
+    /// The constant part of `rot` (the fixed transform's rotation).
+    pub pre: M3,
+    /// The moving part of `rot`: rotation by qᵢ about the axis (identity for prismatic joints).
+    pub joint: M3,
     /// Joint-frame origin in parent joint-frame coordinates.
     pub trans: V3,
     /// Joint axis in the joint frame (constant).
@@ -247,6 +251,8 @@ pub(crate) fn links(alg: &mut Alg, arm: &Arm, frames: &JointFrames) -> Vec<Link>
                     let rm = rodrigues(alg, b.axis, sin, cos);
                     Link {
                         rot: alg.mm(&pre_rot, &rm),
+                        pre: pre_rot,
+                        joint: rm,
                         trans: pre_trans,
                         axis,
                     }
@@ -257,8 +263,11 @@ pub(crate) fn links(alg: &mut Alg, arm: &Arm, frames: &JointFrames) -> Vec<Link>
                     let d = alg.g.add(q, off);
                     let along = alg.scale(d, axis);
                     let moved = alg.mv(&pre_rot, along);
+                    let identity = alg.cm([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]);
                     Link {
                         rot: pre_rot,
+                        pre: pre_rot,
+                        joint: identity,
                         trans: alg.add(pre_trans, moved),
                         axis,
                     }
@@ -396,6 +405,112 @@ pub(crate) fn rnea(
         }
     }
     tau
+}
+
+/// `r · s · rᵀ` for a symmetric `s`: the upper triangle only, mirrored.
+fn congruence(alg: &mut Alg, r: &M3, s: &M3) -> M3 {
+    let rs = alg.mm(r, s);
+    let mut out = *s;
+    for a in 0..3 {
+        for b in a..3 {
+            out[a][b] = alg.dot(rs[a], r[b]);
+            out[b][a] = out[a][b];
+        }
+    }
+    out
+}
+
+/// The inertia `it` (about the joint-frame origin of body `l`, in its axes) about the parent's
+/// joint-frame origin, in the parent's axes: with h̃ = R h and t the child origin,
+/// h' = h̃ + m t, I' = R I Rᵀ + m((t·t)1 − t tᵀ) + 2(t·h̃)1 − h̃ tᵀ − t h̃ᵀ.
+/// R = pre · joint is applied in two stages so the constant `pre` (often a signed permutation)
+/// folds, and only the joint rotation costs multiplications.
+fn inertia_to_parent(alg: &mut Alg, l: &Link, it: &SymInertia) -> SymInertia {
+    let i_joint = congruence(alg, &l.joint, &it.i);
+    let i_rot = congruence(alg, &l.pre, &i_joint);
+    let h_joint = alg.mv(&l.joint, it.h);
+    let h_rot = alg.mv(&l.pre, h_joint);
+    let t = l.trans;
+    let mt = alg.scale(it.m, t);
+    let h = alg.add(h_rot, mt);
+    // m (t·t) + 2 (t·h̃) = t·(m t + 2 h̃) = t·(h' + h̃): one dot product for the diagonal shift.
+    let hh = alg.add(h, h_rot);
+    let diag = alg.dot(t, hh);
+    let mut i = i_rot;
+    for a in 0..3 {
+        for b in a..3 {
+            // m t_a t_b + h̃_a t_b + t_a h̃_b = t_a (m t_b + h̃_b) + h̃_a t_b = t_a h'_b + h̃_a t_b.
+            let x = alg.g.mul(t[a], h[b]);
+            let y = alg.g.mul(h_rot[a], t[b]);
+            let off = alg.g.add(x, y);
+            let mut e = alg.g.sub(i[a][b], off);
+            if a == b {
+                e = alg.g.add(e, diag);
+            }
+            i[a][b] = e;
+            i[b][a] = e;
+        }
+    }
+    SymInertia { m: it.m, h, i }
+}
+
+/// The mass matrix by the composite-rigid-body algorithm (Featherstone, RBDA §6.2), row-major.
+///
+/// Composite inertias are accumulated tip to base as shared expressions; column j is the force
+/// Ic_j S_j carried down to the base, projected on each ancestor's axis. This costs O(n²) short
+/// vector steps, where ∂τ/∂q̈ of the RNEA re-propagates a unit acceleration outwards and its
+/// forces back for every column. Only the upper triangle is built; the lower one is the same
+/// expressions.
+pub(crate) fn crba(alg: &mut Alg, arm: &Arm, links: &[Link], inertia: &[SymInertia]) -> Vec<Ex> {
+    let n = arm.dof();
+    let mut ic: Vec<SymInertia> = inertia.to_vec();
+    for i in (0..n).rev() {
+        if let Some(p) = arm.bodies[i].parent {
+            let moved = inertia_to_parent(alg, &links[i], &ic[i]);
+            let acc = &mut ic[p];
+            let m = alg.g.add(acc.m, moved.m);
+            let h = alg.add(acc.h, moved.h);
+            let mut inert = acc.i;
+            for (a, row) in inert.iter_mut().enumerate() {
+                for (b, e) in row.iter_mut().enumerate() {
+                    *e = alg.g.add(*e, moved.i[a][b]);
+                }
+            }
+            *acc = SymInertia { m, h, i: inert };
+        }
+    }
+    let project = |alg: &mut Alg, i: usize, f: V3, nm: V3| match arm.bodies[i].kind {
+        JointKind::Revolute => alg.dot(links[i].axis, nm),
+        JointKind::Prismatic => alg.dot(links[i].axis, f),
+    };
+    let mut m = vec![alg.g.zero(); n * n];
+    for j in 0..n {
+        let c = &ic[j];
+        let k = links[j].axis;
+        // Spatial force of unit joint-j motion on the composite body: (n, f) = (I ω + h × v,
+        // m v + ω × h).
+        let (mut f, mut nm) = match arm.bodies[j].kind {
+            JointKind::Revolute => (alg.cross(k, c.h), alg.mv(&c.i, k)),
+            JointKind::Prismatic => (alg.scale(c.m, k), alg.cross(c.h, k)),
+        };
+        m[j * n + j] = project(alg, j, f, nm);
+        let mut i = j;
+        while let Some(p) = arm.bodies[i].parent {
+            let l = &links[i];
+            let fj = alg.mv(&l.joint, f);
+            let fr = alg.mv(&l.pre, fj);
+            let nj = alg.mv(&l.joint, nm);
+            let nr = alg.mv(&l.pre, nj);
+            let tf = alg.cross(l.trans, fr);
+            f = fr;
+            nm = alg.add(nr, tf);
+            i = p;
+            let e = project(alg, i, f, nm);
+            m[i * n + j] = e;
+            m[j * n + i] = e;
+        }
+    }
+    m
 }
 
 /// Base-frame pose of each joint frame: (rotation, origin).

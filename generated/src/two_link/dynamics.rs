@@ -46,16 +46,13 @@ pub fn mass_matrix(
 ) -> SMatrix<f64, 2, 2> {
     let [[_, q1]] = q.data.0;
     let [[th0, th1]] = theta.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let x0 = s1 * th1;
-    let x1 = s1 * x0;
-    let x2 = c1 * th1;
+    let (_, c1) = armgen::math::sin_cos(q1);
+    let x0 = c1 * th1;
+    let x1 = th1 + x0;
+    let x2 = x0 + x1;
     let x3 = th1 + x2;
-    let x4 = c1 * x3;
-    let x5 = x1 + x4;
-    let x6 = th0 + x3;
-    let x7 = x5 + x6;
-    SMatrix::from_array_storage(ArrayStorage([[x7, x3], [x3, th1]]))
+    let x4 = th0 + x3;
+    SMatrix::from_array_storage(ArrayStorage([[x4, x1], [x1, th1]]))
 }
 /// Coriolis/centrifugal matrix C(q, q̇) from the Christoffel symbols of M, so that Ṁ − 2C is skew-symmetric.
 #[inline]
@@ -357,26 +354,23 @@ pub fn kinetic_energy(
     let [[_, q1]] = q.data.0;
     let [[qd0, qd1]] = qd.data.0;
     let [[th0, th1]] = theta.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let x0 = s1 * th1;
-    let x1 = s1 * x0;
-    let x2 = c1 * th1;
+    let (_, c1) = armgen::math::sin_cos(q1);
+    let x0 = c1 * th1;
+    let x1 = th1 + x0;
+    let x2 = x0 + x1;
     let x3 = th1 + x2;
-    let x4 = c1 * x3;
-    let x5 = x1 + x4;
-    let x6 = th0 + x3;
+    let x4 = th0 + x3;
+    let x5 = qd0 * x4;
+    let x6 = qd1 * x1;
     let x7 = x5 + x6;
-    let x8 = qd0 * x7;
-    let x9 = qd1 * x3;
+    let x8 = qd0 * x1;
+    let x9 = qd1 * th1;
     let x10 = x8 + x9;
-    let x11 = qd0 * x3;
-    let x12 = qd1 * th1;
+    let x11 = qd0 * x7;
+    let x12 = qd1 * x10;
     let x13 = x11 + x12;
-    let x14 = qd0 * x10;
-    let x15 = qd1 * x13;
-    let x16 = x14 + x15;
-    let x17 = 0.5 * x16;
-    x17
+    let x14 = 0.5 * x13;
+    x14
 }
 /// Potential energy V(q) (J), zero with every body at the base origin; G = ∂V/∂q.
 #[inline]
@@ -401,14 +395,12 @@ pub fn potential_energy(q: &SVector<f64, DOF>, theta: &SVector<f64, PARAMS>) -> 
 #[inline]
 pub fn mass_matrix_parts(q: &SVector<f64, DOF>) -> SMatrix<f64, 2, 4> {
     let [[_, q1]] = q.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let x0 = s1 * s1;
-    let x1 = 1.0 + c1;
-    let x2 = c1 * x1;
-    let x3 = x0 + x2;
-    let x4 = x1 + x3;
+    let (_, c1) = armgen::math::sin_cos(q1);
+    let x0 = 1.0 + c1;
+    let x1 = c1 + x0;
+    let x2 = 1.0 + x1;
     SMatrix::from_array_storage(
-        ArrayStorage([[1.0, 0.0], [0.0, 0.0], [x4, x1], [x1, 1.0]]),
+        ArrayStorage([[1.0, 0.0], [0.0, 0.0], [x2, x0], [x0, 1.0]]),
     )
 }
 /// The fᵢ(q, q̇) = ∂f/∂θᵢ as columns (DOF×PARAMS).
