@@ -1,9 +1,78 @@
 //! Scalar functions for `no_std` generated code (core has no transcendental functions).
 
-/// (sin x, cos x).
+/// Above this |x| the three-part Cody-Waite reduction below loses bits (k·π/2 must be exact in
+/// two 33-bit pieces, so k < 2^20); such angles take libm's exact reduction instead.
+const FAST_LIMIT: f64 = 1.0e5;
+
+/// (sin x, cos x), to within about one ulp plus 1e-16·|x|/1e5 absolute error.
+///
+/// Generated code evaluates the sine and cosine of every joint angle once per call, and on small
+/// arms that dominates the call (libm's `sincos` is ~15 ns here: a general reduction, two
+/// branches on the range and a quadrant switch). Joint angles are moderate, so this reduces by
+/// the nearest multiple of π/2 with a three-part Cody-Waite constant, evaluates musl's minimax
+/// kernels on [−π/4, π/4] (the same polynomials libm uses, without the tail term) and applies
+/// the quadrant by swap and sign flips, without data-dependent branches. Non-finite and huge
+/// arguments fall back to libm.
+// The constants are musl's, digit for digit, so they can be checked against the source.
+#[allow(clippy::excessive_precision)]
 #[inline]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    libm::sincos(x)
+    // π/2 = PIO2_1 + PIO2_2 + PIO2_2T, the first two with 33 significant bits (musl's constants).
+    const PIO2_1: f64 = 1.570_796_326_734_125_614_17e+00;
+    const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11;
+    const PIO2_2T: f64 = 2.022_266_248_795_950_631_54e-21;
+    const FRAC_2_PI: f64 = core::f64::consts::FRAC_2_PI;
+    // Adding and subtracting 1.5·2^52 rounds to the nearest integer (ties to even) for
+    // |t| < 2^51; core has no `round` in `no_std`.
+    const ROUND: f64 = 6_755_399_441_055_744.0;
+    let abs = f64::from_bits(x.to_bits() & !(1u64 << 63));
+    // Written so that NaN takes the fallback too.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    if !(abs < FAST_LIMIT) {
+        return libm::sincos(x);
+    }
+    let kf = (x * FRAC_2_PI + ROUND) - ROUND;
+    // |kf| < 2^17, so the products with the 33-bit pieces are exact.
+    let r = (x - kf * PIO2_1) - kf * PIO2_2;
+    let r = r - kf * PIO2_2T;
+    let (s, c) = kernel(r);
+    let k = kf as i64;
+    // Quadrant k mod 4: (s, c), (c, −s), (−s, −c), (−c, s).
+    let odd = k & 1 == 1;
+    let (a, b) = if odd { (c, s) } else { (s, c) };
+    let sin_flip = ((k as u64) & 2) << 62;
+    let cos_flip = (((k + 1) as u64) & 2) << 62;
+    (
+        f64::from_bits(a.to_bits() ^ sin_flip),
+        f64::from_bits(b.to_bits() ^ cos_flip),
+    )
+}
+
+/// sin and cos on [−π/4, π/4]: musl's `__sin` and `__cos` minimax polynomials (tail y = 0).
+#[allow(clippy::excessive_precision)]
+#[inline]
+fn kernel(x: f64) -> (f64, f64) {
+    const S1: f64 = -1.666_666_666_666_663_243_48e-01;
+    const S2: f64 = 8.333_333_333_322_489_461_24e-03;
+    const S3: f64 = -1.984_126_982_985_794_931_34e-04;
+    const S4: f64 = 2.755_731_370_707_006_767_89e-06;
+    const S5: f64 = -2.505_076_025_340_686_341_95e-08;
+    const S6: f64 = 1.589_690_995_211_550_102_21e-10;
+    const C1: f64 = 4.166_666_666_666_660_190_37e-02;
+    const C2: f64 = -1.388_888_888_887_410_957_49e-03;
+    const C3: f64 = 2.480_158_728_947_672_941_78e-05;
+    const C4: f64 = -2.755_731_435_139_066_330_35e-07;
+    const C5: f64 = 2.087_572_321_298_174_827_90e-09;
+    const C6: f64 = -1.135_964_755_778_819_482_65e-11;
+    let z = x * x;
+    let w = z * z;
+    let rs = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
+    let sin = x + z * x * (S1 + z * rs);
+    let rc = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+    let hz = 0.5 * z;
+    let one_minus = 1.0 - hz;
+    let cos = one_minus + (((1.0 - one_minus) - hz) + z * rc);
+    (sin, cos)
 }
 
 /// sign(x) ∈ {−1, 0, 1}; unlike `f64::signum`, sign(0) = 0, as Coulomb friction needs.
@@ -36,5 +105,43 @@ mod tests {
         assert_eq!(sign(1e-300), 1.0);
         let (s, c) = sin_cos(0.5);
         assert!((s * s + c * c - 1.0).abs() < 1e-15);
+    }
+
+    /// The fast path against libm's correctly reduced `sincos`: a dense sweep over joint-angle
+    /// ranges, points next to multiples of π/4 and π/2 (quadrant and kernel boundaries), tiny and
+    /// zero arguments, the fallback range and non-finite inputs.
+    #[test]
+    fn sin_cos_matches_libm() {
+        let check = |x: f64| {
+            let (s, c) = sin_cos(x);
+            let (ls, lc) = libm::sincos(x);
+            if !x.is_finite() {
+                assert!(s.is_nan() && c.is_nan(), "{x}");
+                return;
+            }
+            // One ulp of 1 plus the reduction's k·|π/2 − PIO2_1 − PIO2_2 − PIO2_2T| term.
+            let tol = 2.3e-16 + 1e-21 * x.abs();
+            assert!((s - ls).abs() <= tol, "sin({x}) = {s}, libm {ls}");
+            assert!((c - lc).abs() <= tol, "cos({x}) = {c}, libm {lc}");
+        };
+        let mut x = -40.0;
+        while x < 40.0 {
+            check(x);
+            x += 0.000_731;
+        }
+        for k in -200..=200 {
+            let base = k as f64 * core::f64::consts::FRAC_PI_4;
+            for d in [0.0, 1e-300, 1e-17, 1e-9, 1e-3] {
+                check(base + d);
+                check(base - d);
+            }
+        }
+        for x in [0.0, -0.0, 1e-310, -1e-310, 99_999.9, 1e5, -1e5, 3e7, 1e300] {
+            check(x);
+        }
+        // sin(−0) comes out as +0 (libm: −0); no dynamics term depends on the sign of a zero.
+        for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            check(x);
+        }
     }
 }
