@@ -102,9 +102,19 @@ fn body(g: &Graph, spec: &FnSpec, n: usize, p: usize) -> Body {
         .count();
     // Every `let` opens a lexical scope nested in the previous one, and LLVM's DWARF writer
     // recurses once per scope: thousands of lets overflow rustc's stack when building with
-    // debug info. Big functions keep their temporaries in one local array instead (constant
-    // indices, so no bounds checks survive and SROA still promotes them to registers).
+    // debug info. Big functions declare a pool of mutable locals in one `let` instead and assign
+    // to them; a local is reused once the temporary it holds is dead, so the pool is as big as
+    // the most temporaries live at once (a fraction of the count), every value is a plain scalar
+    // (SSA for LLVM, no zeroed stack array to clear on each call) and the frame stays small.
     let scratch = temps > MAX_LETS;
+    let slot_of = if scratch {
+        Some(allocate_slots(g, &order, &spec.outputs))
+    } else {
+        None
+    };
+    let pool = slot_of
+        .as_ref()
+        .map_or(0, |s| s.iter().flatten().map(|&k| k + 1).max().unwrap_or(0));
     // Operands: atoms by name, negations inline (free), others by their temporary.
     let operand = |names: &[Option<TokenStream>], e: Ex| -> TokenStream {
         names[e.index()]
@@ -166,10 +176,11 @@ fn body(g: &Graph, spec: &FnSpec, n: usize, p: usize) -> Body {
                 };
                 let k = temp;
                 temp += 1;
-                if scratch {
-                    let k = Literal::usize_unsuffixed(k);
-                    stmts.push(quote!(x[#k] = #rhs;));
-                    quote!(x[#k])
+                if let Some(slots) = &slot_of {
+                    let id =
+                        format_ident!("r{}", slots[e.index()].expect("temporaries have slots"));
+                    stmts.push(quote!(#id = #rhs;));
+                    quote!(#id)
                 } else {
                     let id = format_ident!("x{}", k);
                     stmts.push(quote!(let #id = #rhs;));
@@ -224,8 +235,9 @@ fn body(g: &Graph, spec: &FnSpec, n: usize, p: usize) -> Body {
         prelude.push(quote!(let (#sn, #cn) = armgen::math::sin_cos(#q);));
     }
     if scratch {
-        let k = Literal::usize_unsuffixed(temps);
-        prelude.push(quote!(let mut x = [0.0_f64; #k];));
+        let ids = (0..pool).map(|k| format_ident!("r{}", k));
+        let k = Literal::usize_unsuffixed(pool);
+        prelude.push(quote!(let [#(mut #ids),*] = [0.0_f64; #k];));
     }
     prelude.extend(stmts);
     let outputs = spec.outputs.iter().map(|&e| operand(&names, e)).collect();
@@ -234,6 +246,69 @@ fn body(g: &Graph, spec: &FnSpec, n: usize, p: usize) -> Body {
         outputs,
         used_inputs,
     }
+}
+
+/// Reusable local slots for the temporaries (`Add`, `Mul`, `Sign` nodes) of `order`: a
+/// temporary's slot is freed after its last reader; readers through an inlined negation count
+/// as readers of the negated temporary; outputs are never freed. Freed slots are reused
+/// lowest-first, so the assignment is deterministic.
+fn allocate_slots(g: &Graph, order: &[Ex], outputs: &[Ex]) -> Vec<Option<usize>> {
+    let is_temp = |e: Ex| matches!(g.node(e), Node::Add(..) | Node::Mul(..) | Node::Sign(_));
+    // The temporary an operand's tokens name (negations are inlined, atoms have no slot).
+    let base = |mut e: Ex| -> Option<Ex> {
+        while let Node::Neg(a) = g.node(e) {
+            e = a;
+        }
+        is_temp(e).then_some(e)
+    };
+    let mut last_use = vec![0usize; g.len()];
+    for (t, &e) in order.iter().enumerate() {
+        let operands: &[Ex] = match g.node(e) {
+            Node::Add(a, b) | Node::Mul(a, b) => &[a, b],
+            Node::Sign(a) => &[a],
+            _ => &[],
+        };
+        for &o in operands {
+            if let Some(b) = base(o) {
+                last_use[b.index()] = t;
+            }
+        }
+    }
+    for &o in outputs {
+        if let Some(b) = base(o) {
+            last_use[b.index()] = usize::MAX;
+        }
+    }
+    let mut slot = vec![None; g.len()];
+    let mut free = std::collections::BTreeSet::new();
+    let mut next = 0usize;
+    // Temporaries dying at each position, released after that position's statement is written.
+    let mut dying: Vec<Vec<usize>> = vec![Vec::new(); order.len()];
+    for (t, &e) in order.iter().enumerate() {
+        if is_temp(e) {
+            let k = match free.pop_first() {
+                Some(k) => k,
+                None => {
+                    next += 1;
+                    next - 1
+                }
+            };
+            slot[e.index()] = Some(k);
+            let lu = last_use[e.index()];
+            if lu == 0 || lu < t {
+                // Never read (cannot happen for reachable nodes other than outputs).
+                free.insert(k);
+            } else if lu != usize::MAX {
+                dying[lu].push(k);
+            }
+        }
+        // Operands read by this statement are dead after it: their slots can hold later values
+        // (including, from the next statement on, this one's operands' successors).
+        for k in std::mem::take(&mut dying[t]) {
+            free.insert(k);
+        }
+    }
+    slot
 }
 
 fn shape_type(shape: Shape) -> TokenStream {
@@ -454,6 +529,32 @@ pub fn op_counts(d: &Dynamics) -> Vec<(&'static str, crate::sym::schedule::OpCou
         .collect()
 }
 
+/// A module with only the named generated functions and the `DOF` and `PARAMS` constants they
+/// use, for measurements that compile many arms (the scaling study of docs/performance.md); the
+/// bodies are exactly those of [`arm_module`]. Unknown names are ignored.
+pub fn functions_module(d: &Dynamics, names: &[&str]) -> String {
+    let (n, p) = (d.n, d.p);
+    let functions: Vec<TokenStream> = specs(d)
+        .iter()
+        .filter(|s| names.contains(&s.name))
+        .map(|s| function(&d.graph, s, n, p))
+        .collect();
+    let (n_lit, p_lit) = (Literal::usize_unsuffixed(n), Literal::usize_unsuffixed(p));
+    let file = quote! {
+        use armgen::nalgebra::{ArrayStorage, SMatrix, SVector};
+        /// Degrees of freedom.
+        pub const DOF: usize = #n_lit;
+        /// Number of uncertain parameters θ.
+        pub const PARAMS: usize = #p_lit;
+        #(#functions)*
+    };
+    let parsed: syn::File = syn::parse2(file).expect("emitted tokens are valid Rust");
+    format!(
+        "#![allow(unused_parens, unused_assignments, unused_imports, dead_code)]\n{}",
+        prettyplease::unparse(&parsed)
+    )
+}
+
 fn f64_array(xs: impl IntoIterator<Item = f64>) -> TokenStream {
     let items = xs.into_iter().map(float);
     quote!([#(#items),*])
@@ -606,7 +707,7 @@ pub fn arm_module(arm: &Arm, d: &Dynamics, command: &str) -> String {
          //! Dynamics of the arm `{name}` ({n} DOF, {p} uncertain parameters, {r} base parameters), from `{source}`.\n\
          {desc}\
          #![forbid(unsafe_code)]\n\
-         #![allow(unused_parens, clippy::approx_constant, clippy::excessive_precision, clippy::let_and_return, clippy::too_many_lines)]\n\n{pretty}",
+         #![allow(unused_parens, clippy::approx_constant, clippy::excessive_precision, clippy::let_and_return, clippy::too_many_lines, unused_assignments)]\n\n{pretty}",
         name = arm.name,
         source = arm.source,
     )

@@ -2,7 +2,7 @@
 //! Dynamics of the arm `rled_one_link` (1 DOF, 0 uncertain parameters, 0 base parameters), from `generated/src/rled_one_link/arm.toml`.
 //! One-link arm driven by a brushed DC motor (RLED), Dawson et al. 1994 parameters
 #![forbid(unsafe_code)]
-#![allow(unused_parens, clippy::approx_constant, clippy::excessive_precision, clippy::let_and_return, clippy::too_many_lines)]
+#![allow(unused_parens, clippy::approx_constant, clippy::excessive_precision, clippy::let_and_return, clippy::too_many_lines, unused_assignments)]
 
 use armgen::nalgebra::{ArrayStorage, SMatrix, SVector};
 /// Degrees of freedom.

@@ -2,7 +2,7 @@
 //! Dynamics of the arm `rlfj_one_link` (1 DOF, 0 uncertain parameters, 0 base parameters), from `generated/src/rlfj_one_link/arm.toml`.
 //! One-link flexible-joint arm (RLFJ), Spong's model with test values I = J = 1, MgL = 10, K = 100
 #![forbid(unsafe_code)]
-#![allow(unused_parens, clippy::approx_constant, clippy::excessive_precision, clippy::let_and_return, clippy::too_many_lines)]
+#![allow(unused_parens, clippy::approx_constant, clippy::excessive_precision, clippy::let_and_return, clippy::too_many_lines, unused_assignments)]
 
 use armgen::nalgebra::{ArrayStorage, SMatrix, SVector};
 /// Degrees of freedom.

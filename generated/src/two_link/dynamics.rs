@@ -2,7 +2,7 @@
 //! Dynamics of the arm `two_link` (2 DOF, 2 uncertain parameters, 2 base parameters), from `generated/src/two_link/arm.toml`.
 //! Two-link planar elbow arm, point masses at the tips (Lewis et al., Example 3.2.2)
 #![forbid(unsafe_code)]
-#![allow(unused_parens, clippy::approx_constant, clippy::excessive_precision, clippy::let_and_return, clippy::too_many_lines)]
+#![allow(unused_parens, clippy::approx_constant, clippy::excessive_precision, clippy::let_and_return, clippy::too_many_lines, unused_assignments)]
 
 use armgen::nalgebra::{ArrayStorage, SMatrix, SVector};
 /// Degrees of freedom.
