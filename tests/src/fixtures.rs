@@ -302,3 +302,44 @@ pub fn random_arm(seed: u64, n: usize, tree: bool) -> Arm {
         params,
     )
 }
+
+/// The scaling-study chain (docs/performance.md): `n` revolute joints about their z axes,
+/// standard DH links with a = 0.1 m, d = 0.05 m and twists alternating +π/2, −π/2 (so
+/// consecutive axes alternate between perpendicular directions, as in most 6-7 DOF arms), every
+/// link 1 kg with its centre of mass at (−0.05, 0, 0.01) in the link frame and inertia
+/// diag(0.01, 0.02, 0.015) kg·m² about it; the last link's mass is the one uncertain parameter
+/// (a payload), so the counts are those of a known arm plus a one-column regressor. Gravity −z.
+pub fn dh_chain(n: usize) -> Arm {
+    let c = [-0.05, 0.0, 0.01];
+    let i_com = [[0.01, 0.0, 0.0], [0.0, 0.02, 0.0], [0.0, 0.0, 0.015]];
+    let mut params = Vec::new();
+    let bodies = (0..n)
+        .map(|i| {
+            let name = format!("link{}", i + 1);
+            let inertia = if i + 1 == n {
+                params.push(mass_param(&name, i, 1.0));
+                mass_param_inertia(0, c, i_com)
+            } else {
+                known_inertia(1.0, c, i_com)
+            };
+            let alpha = if i % 2 == 0 {
+                std::f64::consts::FRAC_PI_2
+            } else {
+                -std::f64::consts::FRAC_PI_2
+            };
+            let post = Pose::translation(0.1, 0.0, 0.05).compose(&Pose::rot_x(alpha));
+            body(
+                &name,
+                i.checked_sub(1),
+                JointKind::Revolute,
+                Pose::IDENTITY,
+                [0.0, 0.0, 1.0],
+                post,
+                inertia,
+            )
+        })
+        .collect();
+    let mut a = arm(&format!("dh_chain_{n}"), [0.0, 0.0, -9.81], bodies, params);
+    a.region.q = vec![[-3.0, 3.0]; n];
+    a
+}
