@@ -171,3 +171,74 @@ fn energy_gradient_is_gravity_and_mdot_minus_2c_is_skew() {
         }
     }
 }
+
+/// The CRBA mass matrix equals ∂τ/∂q̈ of the RNEA (exact, τ is linear in q̈) on a 3D tree with a
+/// prismatic joint, tilted axes, rotated fixed transforms, full inertia tensors and a parameter.
+#[test]
+fn crba_mass_matrix_is_the_rnea_derivative() {
+    let mut arm = two_link();
+    let full = |k: f64| -> [Affine; 10] {
+        let v = [
+            1.3 * k,
+            0.11 * k,
+            -0.07 * k,
+            0.05 * k,
+            0.09 * k,
+            0.004 * k,
+            0.08 * k,
+            -0.003 * k,
+            0.002 * k,
+            0.05 * k,
+        ];
+        v.map(Affine::known)
+    };
+    arm.bodies[0].axis = [0.0, 0.6, 0.8];
+    arm.bodies[0].pre = Pose::from_xyz_rpy([0.1, 0.2, 0.3], [0.3, -0.2, 0.5]);
+    arm.bodies[0].post = Pose::from_xyz_rpy([0.2, 0.0, 0.1], [0.1, 0.4, -0.3]);
+    arm.bodies[0].inertia = full(1.0);
+    arm.bodies[1].kind = JointKind::Prismatic;
+    arm.bodies[1].axis = [1.0, 0.0, 0.0];
+    arm.bodies[1].pre = Pose::from_xyz_rpy([0.0, 0.1, 0.2], [0.0, 0.7, 0.2]);
+    let mut third = arm.bodies[1].clone();
+    third.name = "link3".into();
+    third.joint_name = "joint3".into();
+    third.parent = Some(0);
+    third.kind = JointKind::Revolute;
+    third.axis = [0.0, 0.0, 1.0];
+    third.offset = 0.4;
+    third.pre = Pose::from_xyz_rpy([0.3, -0.1, 0.0], [1.0, 0.0, 0.3]);
+    third.inertia = full(0.7);
+    third.inertia[0] = Affine {
+        constant: 0.2,
+        ..Affine::param(1, 1.0)
+    };
+    arm.bodies.push(third);
+    arm.region.q.push([-3.2, 3.2]);
+    arm.region.qd.push(5.0);
+    let mut d = derive(&arm);
+    let n = 3;
+    let cols: Vec<Vec<Ex>> = (0..n)
+        .map(|j| d.graph.diff_all(&d.inverse_dynamics, Var::Qdd(j as u16)))
+        .collect();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    for _ in 0..200 {
+        let mut env = Env::zeros(n, 2);
+        for i in 0..n {
+            env.q[i] = rng.random_range(-3.2..3.2);
+            env.qd[i] = rng.random_range(-4.0..4.0);
+        }
+        env.theta = vec![rng.random_range(0.4..1.2), rng.random_range(1.5..3.5)];
+        let m = d.graph.eval_all(&d.mass_matrix, &env);
+        for (j, col) in cols.iter().enumerate() {
+            let c = d.graph.eval_all(col, &env);
+            for i in 0..n {
+                assert!(
+                    close(m[i * n + j], c[i], 1e-12),
+                    "M[{i}][{j}] {} vs ∂τ/∂q̈ {}",
+                    m[i * n + j],
+                    c[i]
+                );
+            }
+        }
+    }
+}
