@@ -6,7 +6,9 @@
 
 Per function: median ns/call of our generated code with the min and max over criterion's samples
 (each sample's mean per iteration), the same for the numeric baseline of the same run, their
-ratio, and the ratio to the Pinocchio 4.1 figures of DESIGN §7 (not measured in this run).
+ratio, and the ratio to the Pinocchio 4.1 figures of DESIGN §7 (not measured in this run), at
+the median (the target's measure) and at the fastest sample (less sensitive to other processes
+on a shared machine; not the target's measure).
 """
 import json
 import os
@@ -53,8 +55,8 @@ summary = []
 for arm, col, factor in ARMS:
     print(f"### {arm}\n")
     print("| function | ours median (min–max) | numeric baseline median (min–max) | numeric/ours "
-          "| Pinocchio | ×Pin. | target ns | holds |")
-    print("|---|---|---|---|---|---|---|---|")
+          "| Pinocchio | ×Pin. | ×Pin. at min | target ns | holds |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for fn, pin in PINOCCHIO.items():
         ours = stats(arm, f"ours_{fn}")
         if ours is None:
@@ -68,7 +70,7 @@ for arm, col, factor in ARMS:
         holds = xpin >= factor
         summary.append((arm, fn, xpin, factor))
         print(f"| {fn} | {fmt(ours)} | {base_cell} | {ratio} | {p} | {xpin:.2f}× | "
-              f"{p / factor:.1f} | {'**yes**' if holds else 'no'} |")
+              f"{p / ours[1]:.2f}× | {p / factor:.1f} | {'**yes**' if holds else 'no'} |")
     print()
 
 held = sum(1 for _, _, x, f in summary if x >= f)
