@@ -169,7 +169,7 @@ fn report_cmd(
 ) -> Result<(), Failure> {
     check_out_dir(out)?;
     let (arm, text) = load(file)?;
-    let prep = armgen_reports::suite::Prepared::new(arm, &file.display().to_string(), &text);
+    let prep = armgen_sim::suite::Prepared::new(arm, &file.display().to_string(), &text);
     let slugs: Vec<&str> = if controller == "all" {
         armgen_gen::controllers::CATALOGUE
             .iter()
@@ -227,9 +227,9 @@ fn demo() -> Result<(), Failure> {
         .parent()
         .unwrap_or(Path::new("."))
         .to_path_buf();
-    let bundled = armgen_reports::suite::BundledArm::find("two_link")
+    let bundled = armgen_sim::suite::BundledArm::find("two_link")
         .ok_or_else(|| Failure::Other("the bundled two-link arm is missing".into()))?;
-    let prep = armgen_reports::suite::Prepared::bundled(bundled);
+    let prep = armgen_sim::suite::Prepared::bundled(bundled);
     println!(
         "armgen demo: the book's two-link arm `{}` ({} DOF, {} uncertain parameters), every catalogue controller",
         prep.arm.name,

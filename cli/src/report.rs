@@ -6,9 +6,9 @@ use armgen_gen::controllers::{self, GainError, GainInput};
 use armgen_gen::diag::Diagnostic;
 use armgen_gen::write::{write_all, OutFile};
 use armgen_reports::render::{index_file, report_files, Report, ReportSummary};
-use armgen_reports::suite::{self, Prepared, SuiteError};
 use armgen_reports::theory::Context;
 use armgen_reports::verdict::Verdict;
+use armgen_sim::suite::{self, Prepared, SuiteError};
 use std::path::Path;
 use std::time::Instant;
 

@@ -1,6 +1,7 @@
 //! armgen's proc-macros, re-exported by the runtime crate `armgen` (feature `macros`, on by
 //! default). Thin wrappers: they parse their input with `syn` and call
-//! [`armgen_gen::macro_api`], where the real work is done and tested as ordinary code.
+//! [`armgen_gen::macro_api`] / [`armgen_reports::macro_api`], where the real work is done and
+//! tested as ordinary code.
 
 extern crate proc_macro;
 
@@ -28,4 +29,31 @@ use proc_macro::TokenStream;
 pub fn arm(input: TokenStream) -> TokenStream {
     let manifest_dir = std::env::var("CARGO_MANIFEST_DIR").ok();
     armgen_gen::macro_api::expand_arm(input.into(), manifest_dir.as_deref()).into()
+}
+
+/// Instantiates a catalogue controller for an arm, checked at compile time.
+///
+/// ```ignore
+/// armgen::arm!(pub mod two_link = "arms/two_link.toml");
+///
+/// let mut ctl = armgen::controller!(crate::two_link @ "arms/two_link.toml",
+///     slotine_li { kv: 20.0, lambda: [5.0, 5.0], gamma: 10.0 });
+/// let tau = armgen::Controller::step(&mut ctl, t, dt, &state, &desired);
+/// ```
+///
+/// The arm's module path, `@`, its description (relative to the crate's `Cargo.toml`), then the
+/// controller's module name (`computed_torque`, `pd_gravity`, `slotine_li`, ...; see `armgen list`)
+/// with its gains: numbers, `[..]` lists (a diagonal, or one entry per uncertain parameter) or
+/// `[[..], ..]` matrices; a number for a diagonal gain means that multiple of the identity.
+///
+/// Refuses to compile, with the error at the offending gain, when a gain is unknown, missing, of
+/// the wrong shape or sign, or when a stability condition of the controller's theorem fails or
+/// cannot be verified for this arm (the same checks, certified bounds and LMIs as `armgen
+/// report`). `, unverified` after the gains keeps the shape and sign checks and skips the
+/// stability ones. A passing instance expands to the controller's constructor with the gains as
+/// literals and θ̂ = the nominal parameters.
+#[proc_macro]
+pub fn controller(input: TokenStream) -> TokenStream {
+    let manifest_dir = std::env::var("CARGO_MANIFEST_DIR").ok();
+    armgen_reports::macro_api::expand_controller(input.into(), manifest_dir.as_deref()).into()
 }

@@ -1,5 +1,6 @@
 //! UI tests of the proc-macros with trybuild: `ui/pass/` must compile and run, each case of
-//! `ui/bad_description/` must fail with exactly its `.stderr` (regenerate with
+//! `ui/bad_description/` (arm!) and `ui/controller_*/` (controller!, one folder per failure class)
+//! must fail with exactly its `.stderr` (regenerate with
 //! `TRYBUILD=overwrite cargo test -p armgen-macros --test ui`, then read the diff).
 //!
 //! Compiler messages change between releases, so the compile-fail comparisons only run on the
@@ -56,7 +57,10 @@ fn ui() {
     .unwrap();
     let pinned = pinned.trim();
     match rustc_version() {
-        Some(v) if v == pinned => t.compile_fail("tests/ui/bad_description/*.rs"),
+        Some(v) if v == pinned => {
+            t.compile_fail("tests/ui/bad_description/*.rs");
+            t.compile_fail("tests/ui/controller_*/*.rs");
+        }
         other => {
             eprintln!(
             "SKIPPED the compile-fail UI tests: their .stderr files were made with `{pinned}`, \

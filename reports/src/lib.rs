@@ -6,15 +6,16 @@
 //!   SPR (KYP), L2 gain (bounded-real lemma), L∞ gain.
 //! * [`theory`]: one module per catalogue controller: its theorem and the evaluation of its
 //!   conditions.
-//! * [`trajectory`], [`simulate`]: desired trajectories and closed-loop simulation of generated
-//!   plants and controllers.
-//! * [`suite`]: reports of the bundled arms (checks + simulation of the generated code).
+//! * [`trajectory`], [`scenario`]: desired trajectories and what a report simulates (the crate
+//!   `armgen-sim` runs it with the generated code: this crate does not depend on the runtime, so
+//!   that the `armgen::controller!` proc-macro can use it).
+//! * [`macro_api`]: the library side of `armgen::controller!` (compile-time checked controllers).
 //! * [`render`]: Markdown / JSON / SVG rendering; [`verdict`]: PASS / FAIL / INCONCLUSIVE.
 pub mod bounds;
 pub mod lmi;
+pub mod macro_api;
 pub mod render;
-pub mod simulate;
-pub mod suite;
+pub mod scenario;
 pub mod theory;
 pub mod trajectory;
 pub mod verdict;

@@ -2,7 +2,6 @@
 //! q_d2 = g2 cos(2πt/T)) generalised to n joints, and constant set points. Derivatives are
 //! analytic up to the fourth (flexible-joint backstepping needs them).
 
-use armgen::{Desired, Vector};
 use armgen_gen::model::Arm;
 use serde::Serialize;
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -91,19 +90,6 @@ impl Trajectory {
         }
     }
 
-    /// The sample at time `t` (s).
-    pub fn sample<const N: usize>(&self, t: f64) -> Desired<N> {
-        let j: [[f64; 5]; N] = core::array::from_fn(|i| self.joint(i, t));
-        let v = |k: usize| Vector::<N>::from_fn(|i, _| j[i][k]);
-        Desired {
-            q: v(0),
-            qd: v(1),
-            qdd: v(2),
-            qddd: v(3),
-            qdddd: v(4),
-        }
-    }
-
     /// The period, s (`None` for a set point).
     pub fn period(&self) -> Option<f64> {
         match self {
@@ -188,18 +174,23 @@ mod tests {
         };
         let h = 1e-5;
         for &t in &[0.0, 0.37, 1.9] {
-            let d: Desired<2> = tr.sample(t);
-            let p: Desired<2> = tr.sample(t + h);
-            let m: Desired<2> = tr.sample(t - h);
-            let fd = |a: Vector<2>, b: Vector<2>| (a - b) / (2.0 * h);
-            assert!((fd(p.q, m.q) - d.qd).norm() < 1e-8);
-            assert!((fd(p.qd, m.qd) - d.qdd).norm() < 1e-7);
-            assert!((fd(p.qdd, m.qdd) - d.qddd).norm() < 1e-6);
-            assert!((fd(p.qddd, m.qddd) - d.qdddd).norm() < 1e-5);
+            for i in 0..2 {
+                let d = tr.joint(i, t);
+                let p = tr.joint(i, t + h);
+                let m = tr.joint(i, t - h);
+                for k in 0..4 {
+                    let fd = (p[k] - m[k]) / (2.0 * h);
+                    let tol = 1e-8 * 10f64.powi(k as i32);
+                    assert!(
+                        (fd - d[k + 1]).abs() < tol,
+                        "joint {i}, derivative {}",
+                        k + 1
+                    );
+                }
+            }
         }
         // The book's two-link trajectory: [sin(πt), cos(πt)].
-        let d: Desired<2> = tr.sample(0.25);
-        assert!((d.q[0] - (PI * 0.25).sin()).abs() < 1e-15);
-        assert!((d.q[1] - (0.2 + 0.3 * (PI * 0.25).cos())).abs() < 1e-15);
+        assert!((tr.joint(0, 0.25)[0] - (PI * 0.25).sin()).abs() < 1e-15);
+        assert!((tr.joint(1, 0.25)[0] - (0.2 + 0.3 * (PI * 0.25).cos())).abs() < 1e-15);
     }
 }

@@ -6,7 +6,8 @@
 //! * [`State`], [`Desired`]: joint-space state and desired-trajectory samples.
 //! * [`integrate`]: fixed-step integrators for closed-loop simulation.
 //! * [`math`]: the few scalar functions generated code needs in `no_std`.
-//! * [`arm!`](arm) (feature `macros`, default): generates an arm's module at compile time.
+//! * [`arm!`](arm) (feature `macros`, default): generates an arm's module at compile time;
+//!   [`controller!`](controller): a controller instance checked against its theorem at compile time.
 //!
 //! `no_std`, no heap, sizes in the types (`N` joints, `P` uncertain parameters).
 
@@ -21,6 +22,10 @@ pub use nalgebra;
 /// `armgen::arm!(mod NAME = "arm.toml");`: an arm's generated dynamics module, at compile time.
 #[cfg(feature = "macros")]
 pub use armgen_macros::arm;
+/// `armgen::controller!(ARM @ "arm.toml", NAME { gains.. })`: a catalogue controller whose gains
+/// are checked against its theorem at compile time.
+#[cfg(feature = "macros")]
+pub use armgen_macros::controller;
 use nalgebra::{SMatrix, SVector};
 
 /// A joint-space vector of `N` entries.

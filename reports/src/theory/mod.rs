@@ -13,7 +13,7 @@ pub mod slotine_li;
 
 use crate::bounds::{arm_bounds, ModelBounds, ModelBoundsOptions, ThetaRange};
 use crate::render::{BoundEntry, Condition, LmiEntry, Theorem};
-use crate::simulate::Scenario;
+use crate::scenario::Scenario;
 use armgen_gen::controllers::{ControllerSpec, GainInput, Gains};
 use armgen_gen::dynamics::Dynamics;
 use armgen_gen::model::Arm;

@@ -7,10 +7,10 @@ use armgen::nalgebra::SVector;
 use armgen_arms::two_link as arm;
 use armgen_gen::controllers::gains::input;
 use armgen_gen::controllers::{GainValue, Gains};
-use armgen_reports::simulate;
-use armgen_reports::suite::{self, BundledArm, Prepared, SuiteError};
 use armgen_reports::theory::{self, computed_torque, Context};
 use armgen_reports::verdict::Verdict;
+use armgen_sim::simulate;
+use armgen_sim::suite::{self, BundledArm, Prepared, SuiteError};
 
 fn prepared() -> Prepared {
     Prepared::bundled(BundledArm::find("two_link").unwrap())
@@ -208,19 +208,47 @@ fn slotine_li_tracks_learns_and_obeys_vdot_le_minus_rkvr() {
     assert!(rel < 1e-3, "θ̂ = {:?} vs θ = {:?}", c.theta_hat, th_true);
 }
 
+/// JSON values equal up to a relative 1e-9 (absolute 1e-12) on numbers. Debug and release builds of the same
+/// code agree on the reports' numbers only to the last few bits (see docs/reliability.md), and the
+/// checked-in reports are written by the release demo.
+fn same_json(a: &serde_json::Value, b: &serde_json::Value) -> bool {
+    use serde_json::Value::*;
+    match (a, b) {
+        (Number(x), Number(y)) => {
+            let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+            // Relative 1e-9, absolute 1e-12 (differences like q_d − q cancel to ~1e-8).
+            (x - y).abs() <= 1e-9 * x.abs().max(y.abs()) + 1e-12
+        }
+        (Array(x), Array(y)) => x.len() == y.len() && x.iter().zip(y).all(|(x, y)| same_json(x, y)),
+        (Object(x), Object(y)) => {
+            x.len() == y.len()
+                && x.iter()
+                    .all(|(k, v)| y.get(k).is_some_and(|w| same_json(v, w)))
+        }
+        _ => a == b,
+    }
+}
+
 #[test]
 fn checked_in_reports_are_fresh() {
     // The demo writes reports/out/two_link; a stale checked-in report names the command.
     let p = prepared();
     let ctx = Context::new(&p.arm, &p.dynamics);
-    let out = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("out");
+    let out = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../reports/out");
     for th in theory::all() {
         let mut r = suite::report(&p, &ctx, th.spec().slug, None).unwrap();
         r.timing = None;
         for (path, contents) in armgen_reports::render::report_files(&r) {
             let on_disk = std::fs::read_to_string(out.join(&path)).unwrap_or_default();
+            let fresh = match path.extension().and_then(|e| e.to_str()) {
+                Some("json") => serde_json::from_str(&on_disk).is_ok_and(|d: serde_json::Value| {
+                    same_json(&d, &serde_json::from_str(&contents).unwrap())
+                }),
+                // Plots are drawn from the same numbers; pixel coordinates absorb the last bits.
+                _ => on_disk == contents,
+            };
             assert!(
-                on_disk == contents,
+                fresh,
                 "reports/out/{} is stale: run `cargo run --release` (the demo) to regenerate it",
                 path.display()
             );

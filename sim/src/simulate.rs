@@ -5,47 +5,11 @@
 //! sees the command minus a bounded disturbance τ_d (robot: M q̈ + C q̇ + G + F + τ_d = τ). A
 //! non-finite state or a singular mass matrix stops the run and says when and why.
 
-use crate::render::Simulation;
-use crate::trajectory::Trajectory;
 use armgen::{Controller, Desired, Dynamics, State, Vector};
+use armgen_reports::render::Simulation;
+pub use armgen_reports::scenario::Scenario;
+use armgen_reports::trajectory::Trajectory;
 use serde::Serialize;
-
-/// What to simulate besides the plant and the controller.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Scenario {
-    /// Simulated time, s.
-    pub duration: f64,
-    /// Step (controller period and RK4 step), s.
-    pub dt: f64,
-    /// The desired trajectory.
-    pub trajectory: Trajectory,
-    /// θ of the simulated plant (the "true" parameters).
-    pub theta_plant: Vec<f64>,
-    /// θ̂ the controller starts from (its model, or its initial estimate).
-    pub theta_hat: Vec<f64>,
-    /// Initial q (rad or m).
-    pub q0: Vec<f64>,
-    /// Initial q̇.
-    pub qd0: Vec<f64>,
-    /// Disturbance amplitude per joint, N·m: τ_d,i(t) = d_i sin(ω_d t + i).
-    pub disturbance: Vec<f64>,
-    /// Disturbance angular frequency ω_d, rad/s.
-    pub disturbance_freq: f64,
-    /// Keep every k-th step in the report's samples.
-    pub record_every: usize,
-    /// One paragraph: what is simulated and what differs from the controller's model.
-    pub description: String,
-}
-
-impl Scenario {
-    /// The disturbance at time `t`.
-    pub fn tau_d<const N: usize>(&self, t: f64) -> Vector<N> {
-        Vector::<N>::from_fn(|i, _| {
-            self.disturbance.get(i).copied().unwrap_or(0.0)
-                * (self.disturbance_freq * t + i as f64).sin()
-        })
-    }
-}
 
 /// Why a run stopped early.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -90,7 +54,7 @@ where
     let h = sc.dt;
     for k in 0..=steps {
         let t = k as f64 * h;
-        let desired: Desired<N> = sc.trajectory.sample(t);
+        let desired: Desired<N> = desired(&sc.trajectory, t);
         let tau = controller.step(t, h, &state, &desired);
         if !tau.iter().all(|x| x.is_finite()) {
             return Err(SimFailure {
@@ -98,7 +62,7 @@ where
                 why: "the controller's command is not finite".into(),
             });
         }
-        let tau_d = sc.tau_d::<N>(t);
+        let tau_d = Vector::<N>::from_fn(|i, _| sc.tau_d(i, t));
         observe(
             &Step {
                 t,
@@ -188,10 +152,23 @@ impl Recorder {
         if let Err(f) = outcome {
             self.sim.description.push_str(&format!(
                 "\n\n**The simulation stopped at t = {} s: {}.**",
-                crate::render::fmt_num(f.t),
+                armgen_reports::render::fmt_num(f.t),
                 f.why
             ));
         }
         self.sim
+    }
+}
+
+/// The desired sample of `traj` at time `t` (s), for `N` joints.
+pub fn desired<const N: usize>(traj: &Trajectory, t: f64) -> Desired<N> {
+    let j: [[f64; 5]; N] = core::array::from_fn(|i| traj.joint(i, t));
+    let v = |k: usize| Vector::<N>::from_fn(|i, _| j[i][k]);
+    Desired {
+        q: v(0),
+        qd: v(1),
+        qdd: v(2),
+        qddd: v(3),
+        qdddd: v(4),
     }
 }

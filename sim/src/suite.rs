@@ -5,14 +5,14 @@
 //! The dispatch from names to the generated types is a `macro_rules!` table: the generated
 //! controllers of every arm have the same module and type names, so one table serves all arms.
 
-use crate::render::Report;
 use crate::simulate::{self, Recorder, Scenario};
-use crate::theory::{self, common, Checks, Context, Theory};
 use armgen::nalgebra::SVector;
 use armgen_gen::controllers::{GainError, GainInput, Gains};
 use armgen_gen::describe::{parse_toml, parse_urdf, UrdfOptions};
 use armgen_gen::dynamics::Dynamics;
 use armgen_gen::model::Arm;
+use armgen_reports::render::Report;
+use armgen_reports::theory::{self, common, Checks, Context, Theory};
 use std::time::Instant;
 
 /// A bundled arm: its name, description path (repository-relative) and text.
@@ -165,7 +165,7 @@ fn assemble(
     th: &dyn Theory,
     gains: &Gains,
     checks: Checks,
-    simulation: Option<crate::render::Simulation>,
+    simulation: Option<armgen_reports::render::Simulation>,
     [t_check, t_sim]: [f64; 2],
 ) -> Report {
     let spec = th.spec();
@@ -251,7 +251,7 @@ fn record<const N: usize, const P: usize, D, C>(
     sc: &Scenario,
     adaptive: bool,
     theta_hat: impl Fn(&C) -> Vec<f64>,
-) -> Option<crate::render::Simulation>
+) -> Option<armgen_reports::render::Simulation>
 where
     D: armgen::Dynamics<N, P>,
     C: armgen::Controller<N>,
@@ -270,7 +270,7 @@ fn simulate_bundled(
     th: &dyn Theory,
     gains: &Gains,
     sc: &Scenario,
-) -> Option<crate::render::Simulation> {
+) -> Option<armgen_reports::render::Simulation> {
     let slug = th.spec().slug;
     let adaptive = th.spec().adaptive;
     match arm {

@@ -1,0 +1,6 @@
+armgen::arm!(pub mod two_link = "fixtures/two_link.toml");
+
+fn main() {
+    let _c = armgen::controller!(crate::two_link @ "fixtures/two_link.toml",
+        computed_torque { kp: [100.0, 100.0, 100.0], kv: 20.0 });
+}
