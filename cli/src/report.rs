@@ -114,7 +114,7 @@ pub fn run(
         );
         reports.push(r);
     }
-    let summaries: Vec<ReportSummary> = reports.iter().map(ReportSummary::from).collect();
+    let summaries = index_entries(out, &prep.arm.name, &reports);
     let (path, contents) = index_file(&prep.arm.name, &summaries);
     files.push(OutFile { path, contents });
     write_all(out, &files)
@@ -130,4 +130,32 @@ pub fn run(
 /// Whether every report is PASS.
 pub fn all_pass(reports: &[Report]) -> bool {
     reports.iter().all(|r| r.verdict() == Verdict::Pass)
+}
+
+/// The arm's index lists every report in its folder: the ones just made, and the others already
+/// there (read back from their JSON), in catalogue order, so that reporting one controller does
+/// not drop the others from the index.
+fn index_entries(out: &Path, arm: &str, fresh: &[Report]) -> Vec<ReportSummary> {
+    let dir = out.join(armgen_reports::render::slug(arm));
+    let mut all: Vec<Report> = fresh.to_vec();
+    for spec in controllers::CATALOGUE {
+        if all.iter().any(|r| r.controller == spec.slug) {
+            continue;
+        }
+        let path = dir.join(format!("{}.json", spec.slug));
+        if let Some(r) = std::fs::read_to_string(&path)
+            .ok()
+            .and_then(|t| serde_json::from_str::<Report>(&t).ok())
+        {
+            all.push(r);
+        }
+    }
+    let rank = |r: &Report| {
+        controllers::CATALOGUE
+            .iter()
+            .position(|c| c.slug == r.controller)
+            .unwrap_or(usize::MAX)
+    };
+    all.sort_by_key(rank);
+    all.iter().map(ReportSummary::from).collect()
 }
