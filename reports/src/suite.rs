@@ -240,6 +240,15 @@ macro_rules! dispatch {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
+            "spong-saturation" => {
+                let mut c = a::controllers::spong_saturation::SpongSaturation::new(
+                    a::controllers::spong_saturation::Gains::from_fn(lookup),
+                    theta_hat,
+                );
+                record(&plant, &mut c, $sc, $adaptive, |c| {
+                    c.theta_hat.as_slice().to_vec()
+                })
+            }
             _ => None,
         }
     }};

@@ -180,6 +180,23 @@ const GAMMA: GainSpec = GainSpec {
     doc: "adaptation gain of the parameter estimates",
 };
 
+const RHO_THETA: GainSpec = GainSpec {
+    name: "rho",
+    symbol: "ρ",
+    shape: Shape::Scalar,
+    sign: Sign::Positive,
+    unit: "unit of θ (Euclidean norm)",
+    doc: "bound on the parameter error: ‖θ − θ̂‖ ≤ ρ",
+};
+const EPS_BOUNDARY: GainSpec = GainSpec {
+    name: "eps",
+    symbol: "ε",
+    shape: Shape::Scalar,
+    sign: Sign::Positive,
+    unit: "unit of Yᵀr",
+    doc: "boundary-layer width of the saturation (continuous approximation of the unit vector)",
+};
+
 /// The catalogue, in the order of DESIGN §5.
 pub static CATALOGUE: &[ControllerSpec] = &[
     ControllerSpec {
@@ -217,6 +234,18 @@ pub static CATALOGUE: &[ControllerSpec] = &[
         adaptive: true,
         needs: Needs::Rigid,
         template: include_str!("templates/slotine_li.rs.tera"),
+    },
+    ControllerSpec {
+        slug: "spong-saturation",
+        type_name: "SpongSaturation",
+        title: "Saturation-type robust controller (Spong 1992)",
+        family: "robust, ch. 5",
+        source: "Spong (1992), IEEE TAC 37(11); Lewis, Dawson, Abdallah (2004), Theorem 5.3-4",
+        doc_page: "spong-saturation.md",
+        gains: &[KV_TORQUE, LAMBDA, RHO_THETA, EPS_BOUNDARY],
+        adaptive: false,
+        needs: Needs::Rigid,
+        template: include_str!("templates/spong_saturation.rs.tera"),
     },
 ];
 

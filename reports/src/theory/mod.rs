@@ -10,6 +10,7 @@ pub mod common;
 pub mod computed_torque;
 pub mod pd_gravity;
 pub mod slotine_li;
+pub mod spong_saturation;
 
 use crate::bounds::{arm_bounds, ModelBounds, ModelBoundsOptions, ThetaRange};
 use crate::render::{BoundEntry, Condition, LmiEntry, Theorem};
@@ -100,6 +101,7 @@ pub fn all() -> Vec<&'static dyn Theory> {
         &computed_torque::ComputedTorque,
         &pd_gravity::PdGravity,
         &slotine_li::SlotineLi,
+        &spong_saturation::SpongSaturation,
     ]
 }
 

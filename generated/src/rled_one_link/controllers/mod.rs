@@ -16,3 +16,8 @@ pub use pd_gravity::PdGravity;
 #[rustfmt::skip]
 pub mod slotine_li;
 pub use slotine_li::SlotineLi;
+
+/// Saturation-type robust controller (Spong 1992) (`spong-saturation`).
+#[rustfmt::skip]
+pub mod spong_saturation;
+pub use spong_saturation::SpongSaturation;
