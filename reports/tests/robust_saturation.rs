@@ -201,3 +201,128 @@ fn spong_saturation() {
         vec!["ρ ≥ sup_θ ‖θ − θ̂‖ (parameter-error bound)".to_string()]
     );
 }
+
+#[test]
+fn sliding_mode() {
+    use armgen_reports::theory::sliding_mode as sm;
+    let p = two_link();
+    let ctx = Context::new(&p.arm, &p.dynamics);
+    let th = theory::theory("sliding-mode").unwrap();
+
+    // (a) default gains: PASS.
+    let input = th.default_gains(&p.arm);
+    let r = suite::report(&p, &ctx, "sliding-mode", Some(&input)).unwrap();
+    for c in &r.conditions {
+        eprintln!(
+            "{} | {} {:?} {} | {}",
+            c.name, c.lhs, c.relation, c.rhs, c.verdict
+        );
+    }
+    eprintln!("{}", r.certificates);
+    assert_eq!(r.verdict(), Verdict::Pass, "{:?}", failing(&r));
+
+    let g = resolve(&p, "sliding-mode", &input);
+    let (kv, lambda, eps) = (g.diagonal("kv"), g.diagonal("lambda"), g.diagonal("eps"));
+    let sc = th.scenario(&p.arm);
+    assert!(
+        sc.disturbance.iter().all(|d| *d > 0.0),
+        "the scenario has a disturbance"
+    );
+    let mb = ctx
+        .bounds(armgen_reports::bounds::ThetaRange::Uncertain)
+        .unwrap();
+    let env = sm::envelope(&kv, &eps, mb.mu1.certified[0], mb.mu2.certified[1]).unwrap();
+
+    let gains = a::controllers::sliding_mode::Gains::from_fn(|n, i, j| g.get(n, i, j));
+    let mut c = a::controllers::sliding_mode::SlidingMode::new(
+        gains,
+        SVector::from_fn(|i, _| sc.theta_hat[i]),
+    );
+    let samples = run(&mut c, &sc);
+    let theta_p: SVector<f64, 2> = SVector::from_fn(|i, _| sc.theta_plant[i]);
+    let lam = SVector::<f64, 2>::from_column_slice(&lambda);
+    let kvv = SVector::<f64, 2>::from_column_slice(&kv);
+    let r_of = |s: &Sample| s.ed + lam.component_mul(&s.e);
+    let v: Vec<f64> = samples
+        .iter()
+        .map(|s| {
+            let r = r_of(s);
+            0.5 * (r.transpose() * a::mass_matrix(&s.q, &theta_p) * r)[(0, 0)]
+        })
+        .collect();
+    let v0 = v[0];
+    let t_transient = ((v0 / (0.02 * env.v_inf)).ln() / env.alpha).max(0.0);
+    assert!(
+        t_transient < sc.duration - 3.0,
+        "transient {t_transient} s too long"
+    );
+
+    // (a) ‖r‖ inside the envelope; after the transient inside 1.01 r_∞; then
+    // |e_i(t)| ≤ e^{−λ_i(t−T)}|e_i(T)| + 1.01 r_∞/λ_i (ė = −Λe + r).
+    let mut e_at_t: Option<SVector<f64, 2>> = None;
+    let mut max_after = 0.0f64;
+    for s in &samples {
+        let rn = r_of(s).norm();
+        assert!(
+            rn <= env.r_bound(v0, s.t) * 1.0001 + 1e-9,
+            "‖r({})‖ = {rn} > envelope",
+            s.t
+        );
+        if s.t >= t_transient {
+            assert!(
+                rn <= env.r_ultimate * 1.01,
+                "‖r({})‖ = {rn} > r_∞ = {}",
+                s.t,
+                env.r_ultimate
+            );
+            let et = *e_at_t.get_or_insert(s.e);
+            for i in 0..2 {
+                let bound = (-lambda[i] * (s.t - t_transient)).exp() * et[i].abs()
+                    + 1.01 * env.r_ultimate / lambda[i];
+                assert!(
+                    s.e[i].abs() <= bound + 1e-9,
+                    "|e_{i}({})| = {} > {bound}",
+                    s.t,
+                    s.e[i]
+                );
+            }
+            max_after = max_after.max(s.e.norm());
+        }
+    }
+    let last = samples.last().unwrap();
+    eprintln!(
+        "sliding-mode two_link: final ‖e‖ = {}, max ‖e‖ after {t_transient:.2} s = {max_after}, r_∞ = {}, |e_i| ≤ {}",
+        last.e.norm(),
+        env.r_ultimate,
+        env.r_ultimate / lambda.iter().copied().fold(f64::INFINITY, f64::min)
+    );
+
+    // (b) V(t_k+1) − V(t_k) ≤ ∫(−rᵀK_v r + Σε/4) dt + tolerance.
+    let rate = |s: &Sample| {
+        let r = r_of(s);
+        -r.dot(&kvv.component_mul(&r)) + env.offset
+    };
+    let h = sc.dt;
+    let mut worst = f64::NEG_INFINITY;
+    for k in 0..samples.len() - 1 {
+        let dv = v[k + 1] - v[k];
+        let int = 0.5 * h * (rate(&samples[k]) + rate(&samples[k + 1]));
+        let tol = 1e-3 * h * (1.0 + rate(&samples[k]).abs());
+        worst = worst.max(dv - int - tol);
+    }
+    eprintln!("worst V̇-inequality excess: {worst}");
+    assert!(worst <= 0.0, "V̇ inequality violated by {worst}");
+
+    // (c) d̄ below the disturbance amplitude: FAIL naming that condition.
+    let mut bad = input.clone();
+    bad.insert(
+        "dbar".into(),
+        (GainValue::Scalar(0.5 * sm::DISTURBANCE), None),
+    );
+    let r = suite::report(&p, &ctx, "sliding-mode", Some(&bad)).unwrap();
+    assert_eq!(r.verdict(), Verdict::Fail);
+    assert_eq!(
+        failing(&r),
+        vec!["min_i (d̄_i − sup|τ_d,i|) ≥ 0 (disturbance bound)".to_string()]
+    );
+}

@@ -197,6 +197,31 @@ const EPS_BOUNDARY: GainSpec = GainSpec {
     doc: "boundary-layer width of the saturation (continuous approximation of the unit vector)",
 };
 
+const DBAR: GainSpec = GainSpec {
+    name: "dbar",
+    symbol: "d̄",
+    shape: Shape::Diagonal,
+    sign: Sign::NonNegative,
+    unit: "N·m",
+    doc: "bound on the disturbance: |τ_d,i| ≤ d̄_i",
+};
+const ETA_REACH: GainSpec = GainSpec {
+    name: "eta",
+    symbol: "η",
+    shape: Shape::Diagonal,
+    sign: Sign::Positive,
+    unit: "N·m",
+    doc: "reaching margin of the switching gain",
+};
+const EPS_LAYER: GainSpec = GainSpec {
+    name: "eps",
+    symbol: "ε",
+    shape: Shape::Diagonal,
+    sign: Sign::Positive,
+    unit: "N·m·rad/s",
+    doc: "boundary layer: |r_i| ≤ ε_i/k_i (k_i the switching gain)",
+};
+
 /// The catalogue, in the order of DESIGN §5.
 pub static CATALOGUE: &[ControllerSpec] = &[
     ControllerSpec {
@@ -246,6 +271,18 @@ pub static CATALOGUE: &[ControllerSpec] = &[
         adaptive: false,
         needs: Needs::Rigid,
         template: include_str!("templates/spong_saturation.rs.tera"),
+    },
+    ControllerSpec {
+        slug: "sliding-mode",
+        type_name: "SlidingMode",
+        title: "Sliding-mode robust controller with boundary layer (Slotine)",
+        family: "robust, ch. 5",
+        source: "Slotine (1985), Slotine & Li (1991) ch. 7/9; Lewis, Dawson, Abdallah (2004), Theorem 5.3-2",
+        doc_page: "sliding-mode.md",
+        gains: &[KV_TORQUE, LAMBDA, RHO_THETA, DBAR, ETA_REACH, EPS_LAYER],
+        adaptive: false,
+        needs: Needs::Rigid,
+        template: include_str!("templates/sliding_mode.rs.tera"),
     },
 ];
 

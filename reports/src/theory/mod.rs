@@ -9,6 +9,7 @@
 pub mod common;
 pub mod computed_torque;
 pub mod pd_gravity;
+pub mod sliding_mode;
 pub mod slotine_li;
 pub mod spong_saturation;
 
@@ -102,6 +103,7 @@ pub fn all() -> Vec<&'static dyn Theory> {
         &pd_gravity::PdGravity,
         &slotine_li::SlotineLi,
         &spong_saturation::SpongSaturation,
+        &sliding_mode::SlidingMode,
     ]
 }
 

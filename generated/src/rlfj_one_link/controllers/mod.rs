@@ -21,3 +21,8 @@ pub use slotine_li::SlotineLi;
 #[rustfmt::skip]
 pub mod spong_saturation;
 pub use spong_saturation::SpongSaturation;
+
+/// Sliding-mode robust controller with boundary layer (Slotine) (`sliding-mode`).
+#[rustfmt::skip]
+pub mod sliding_mode;
+pub use sliding_mode::SlidingMode;
