@@ -323,6 +323,6 @@ fn sliding_mode() {
     assert_eq!(r.verdict(), Verdict::Fail);
     assert_eq!(
         failing(&r),
-        vec!["min_i (d̄_i − sup|τ_d,i|) ≥ 0 (disturbance bound)".to_string()]
+        vec!["min_i (d̄_i − amplitude of τ_d,i) ≥ 0 (disturbance bound)".to_string()]
     );
 }

@@ -203,7 +203,7 @@ impl Theory for SlidingMode {
             .map(|(d, a)| d - a.abs())
             .fold(f64::INFINITY, f64::min);
         out.conditions.push(common::exact(
-            "min_i (d̄_i − sup|τ_d,i|) ≥ 0 (disturbance bound)",
+            "min_i (d̄_i − amplitude of τ_d,i) ≥ 0 (disturbance bound)",
             "assumption 3",
             dmin,
             Relation::Ge,
@@ -213,8 +213,7 @@ impl Theory for SlidingMode {
             common::mass_matrix_bounds(ctx, ThetaRange::Uncertain, "assumption 4", &mut out.bounds);
         out.conditions.push(mu);
         let room = trajectory_room(ctx.arm, &sc.trajectory);
-        let name =
-            "sup_t max_i |e_i(t)| ≤ room of q_d in the q box (q stays where the bounds hold)";
+        let name = "sup_t ‖e(t)‖_∞ ≤ room of q_d in the q box (q stays where the bounds hold)";
         let r0 = (0..n)
             .map(|i| {
                 let [q, qd, ..] = sc.trajectory.joint(i, 0.0);
