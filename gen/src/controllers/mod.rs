@@ -180,6 +180,48 @@ const GAMMA: GainSpec = GainSpec {
     doc: "adaptation gain of the parameter estimates",
 };
 
+const RHO_THETA: GainSpec = GainSpec {
+    name: "rho",
+    symbol: "ρ",
+    shape: Shape::Scalar,
+    sign: Sign::Positive,
+    unit: "unit of θ (Euclidean norm)",
+    doc: "bound on the parameter error: ‖θ − θ̂‖ ≤ ρ",
+};
+const EPS_BOUNDARY: GainSpec = GainSpec {
+    name: "eps",
+    symbol: "ε",
+    shape: Shape::Scalar,
+    sign: Sign::Positive,
+    unit: "unit of Yᵀr",
+    doc: "boundary-layer width of the saturation (continuous approximation of the unit vector)",
+};
+
+const DBAR: GainSpec = GainSpec {
+    name: "dbar",
+    symbol: "d̄",
+    shape: Shape::Diagonal,
+    sign: Sign::NonNegative,
+    unit: "N·m",
+    doc: "bound on the disturbance: |τ_d,i| ≤ d̄_i",
+};
+const ETA_REACH: GainSpec = GainSpec {
+    name: "eta",
+    symbol: "η",
+    shape: Shape::Diagonal,
+    sign: Sign::Positive,
+    unit: "N·m",
+    doc: "reaching margin of the switching gain",
+};
+const EPS_LAYER: GainSpec = GainSpec {
+    name: "eps",
+    symbol: "ε",
+    shape: Shape::Diagonal,
+    sign: Sign::Positive,
+    unit: "N·m·rad/s",
+    doc: "boundary layer: |r_i| ≤ ε_i/k_i (k_i the switching gain)",
+};
+
 /// The catalogue, in the order of DESIGN §5.
 pub static CATALOGUE: &[ControllerSpec] = &[
     ControllerSpec {
@@ -217,6 +259,30 @@ pub static CATALOGUE: &[ControllerSpec] = &[
         adaptive: true,
         needs: Needs::Rigid,
         template: include_str!("templates/slotine_li.rs.tera"),
+    },
+    ControllerSpec {
+        slug: "spong-saturation",
+        type_name: "SpongSaturation",
+        title: "Saturation-type robust controller (Spong 1992)",
+        family: "robust, ch. 5",
+        source: "Spong (1992), IEEE TAC 37(11); Lewis, Dawson, Abdallah (2004), Theorem 5.3-4",
+        doc_page: "spong-saturation.md",
+        gains: &[KV_TORQUE, LAMBDA, RHO_THETA, EPS_BOUNDARY],
+        adaptive: false,
+        needs: Needs::Rigid,
+        template: include_str!("templates/spong_saturation.rs.tera"),
+    },
+    ControllerSpec {
+        slug: "sliding-mode",
+        type_name: "SlidingMode",
+        title: "Sliding-mode robust controller with boundary layer (Slotine)",
+        family: "robust, ch. 5",
+        source: "Slotine (1985), Slotine & Li (1991) ch. 7/9; Lewis, Dawson, Abdallah (2004), Theorem 5.3-2",
+        doc_page: "sliding-mode.md",
+        gains: &[KV_TORQUE, LAMBDA, RHO_THETA, DBAR, ETA_REACH, EPS_LAYER],
+        adaptive: false,
+        needs: Needs::Rigid,
+        template: include_str!("templates/sliding_mode.rs.tera"),
     },
 ];
 
