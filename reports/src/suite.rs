@@ -240,6 +240,15 @@ macro_rules! dispatch {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
+            "dcal" => {
+                let mut c = a::controllers::dcal::Dcal::new(
+                    a::controllers::dcal::Gains::from_fn(lookup),
+                    theta_hat,
+                );
+                record(&plant, &mut c, $sc, $adaptive, |c| {
+                    c.theta_hat.as_slice().to_vec()
+                })
+            }
             _ => None,
         }
     }};

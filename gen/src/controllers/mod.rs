@@ -180,6 +180,15 @@ const GAMMA: GainSpec = GainSpec {
     doc: "adaptation gain of the parameter estimates",
 };
 
+const KA: GainSpec = GainSpec {
+    name: "ka",
+    symbol: "k_a",
+    shape: Shape::Scalar,
+    sign: Sign::Positive,
+    unit: "N·m·s/rad³",
+    doc: "nonlinear damping gain of the term k_a‖e‖²r",
+};
+
 /// The catalogue, in the order of DESIGN §5.
 pub static CATALOGUE: &[ControllerSpec] = &[
     ControllerSpec {
@@ -217,6 +226,18 @@ pub static CATALOGUE: &[ControllerSpec] = &[
         adaptive: true,
         needs: Needs::Rigid,
         template: include_str!("templates/slotine_li.rs.tera"),
+    },
+    ControllerSpec {
+        slug: "dcal",
+        type_name: "Dcal",
+        title: "Desired compensation adaptation law (DCAL)",
+        family: "advanced, ch. 7",
+        source: "Sadegh & Horowitz (1990); Lewis, Dawson, Abdallah (2004), §7.2, Table 7.2.1",
+        doc_page: "dcal.md",
+        gains: &[KV_TORQUE, KP_TORQUE, KA, GAMMA],
+        adaptive: true,
+        needs: Needs::Rigid,
+        template: include_str!("templates/dcal.rs.tera"),
     },
 ];
 

@@ -16,3 +16,8 @@ pub use pd_gravity::PdGravity;
 #[rustfmt::skip]
 pub mod slotine_li;
 pub use slotine_li::SlotineLi;
+
+/// Desired compensation adaptation law (DCAL) (`dcal`).
+#[rustfmt::skip]
+pub mod dcal;
+pub use dcal::Dcal;
