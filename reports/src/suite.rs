@@ -249,6 +249,16 @@ macro_rules! dispatch {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
+            "rcl" => {
+                let mut c = Box::new(a::controllers::rcl::Rcl::<
+                    { crate::theory::rcl::MEMORY_SLOTS },
+                >::new(
+                    a::controllers::rcl::Gains::from_fn(lookup), theta_hat
+                ));
+                record(&plant, c.as_mut(), $sc, $adaptive, |c| {
+                    c.theta_hat.as_slice().to_vec()
+                })
+            }
             _ => None,
         }
     }};

@@ -208,3 +208,140 @@ fn dcal_precomputed_regressor_gives_the_same_torques() {
     assert!((online.theta_hat - table.theta_hat).norm() < 1e-9);
     let _ = controllers::find("dcal").unwrap();
 }
+
+// ---------------------------------------------------------------- RCL
+
+const S: usize = theory::rcl::MEMORY_SLOTS;
+
+#[test]
+fn rcl_pass_learns_and_lyapunov_functional_decreases() {
+    let p = two_link();
+    let ctx = Context::new(&p.arm, &p.dynamics);
+    let th = theory::theory("rcl").unwrap();
+    let gi = th.default_gains(&p.arm);
+    let report = suite::report(&p, &ctx, "rcl", Some(&gi)).unwrap();
+    for c in &report.conditions {
+        eprintln!(
+            "{:?} {} | {} {} {} margin {}",
+            c.verdict,
+            c.name,
+            c.lhs,
+            c.relation.symbol(),
+            c.rhs,
+            c.margin
+        );
+    }
+    assert_eq!(report.verdict(), Verdict::Pass, "{:#?}", report.conditions);
+    let gains = resolve(th, &p, &gi);
+    let sc = th.scenario(&p.arm);
+    let an = theory::rcl::analyse(&ctx, &gains, &sc).unwrap();
+    let theta = V2::from_fn(|i, _| sc.theta_plant[i]);
+    let plant = tl::Model { theta };
+    let mut c = Box::new(tl::controllers::rcl::Rcl::<S>::new(
+        tl::controllers::rcl::Gains::from_fn(|n, i, j| gains.get(n, i, j)),
+        theta,
+    ));
+    let kp = V2::from_fn(|i, _| gains.get("kp", i, i));
+    let kl = gains.scalar("kl");
+    let dt = sc.dt;
+    // ‖ũ‖² over the last period (ring), ũ = u_d − û; before t = 0, û = 0 so ũ = u_d (periodic).
+    let ud_at = |t: f64| {
+        let d = sc.trajectory.sample::<2>(t);
+        tl::inverse_dynamics(&d.q, &d.qd, &d.qdd, &theta)
+    };
+    let mut ring: Vec<f64> = (0..S)
+        .map(|k| ud_at(k as f64 * dt).norm_squared())
+        .collect();
+    let mut integral: f64 = ring.iter().sum::<f64>() * dt;
+    let mut k = 0usize;
+    // (t, V, α‖e‖² + β‖r‖², ‖e‖)
+    let mut rows: Vec<(f64, f64, f64, f64)> = Vec::new();
+    simulate::run(&plant, c.as_mut(), &sc, |s, ctl| {
+        let e = s.desired.q - s.state.q;
+        let r = s.desired.qd - s.state.qd + e;
+        let m = tl::mass_matrix(&s.state.q, &theta);
+        let v = 0.5 * (r.transpose() * m * r)[0]
+            + 0.5 * e.component_mul(&kp).dot(&e)
+            + integral / (2.0 * kl);
+        rows.push((
+            s.t,
+            v,
+            an.alpha * e.norm_squared() + an.beta * r.norm_squared(),
+            e.norm(),
+        ));
+        // Advance the functional's window with ũ(t_k) (the memory just written).
+        let ut = (ud_at(s.t) - ctl.learned(s.t)).norm_squared();
+        let slot = k % S;
+        integral += (ut - ring[slot]) * dt;
+        ring[slot] = ut;
+        k += 1;
+    })
+    .unwrap();
+    let mut worst: f64 = f64::NEG_INFINITY;
+    for w in rows.windows(2) {
+        let (_, v0, d0, _) = w[0];
+        let (_, v1, d1, _) = w[1];
+        // Tolerance: the functional's integral term is a rectangle rule over the steps (error
+        // O(dt²) per step, ~1e-5 here), plus 1e-4·V for the zero-order hold.
+        worst = worst.max((v1 - v0) + 0.5 * (d0 + d1) * dt - 1e-4 * v0 - 1e-5);
+    }
+    let period = 2.0;
+    let max_in = |m: f64| {
+        rows.iter()
+            .filter(|r| r.0 >= m * period && r.0 < (m + 1.0) * period)
+            .map(|r| r.3)
+            .fold(0.0, f64::max)
+    };
+    let (first, second, last) = (max_in(0.0), max_in(1.0), max_in(14.0));
+    eprintln!(
+        "rcl two_link: alpha {} beta {} V0 {} e_sup {} | Lyapunov slack {worst} | max ‖e‖ period 1 {first}, 2 {second}, 15 {last}",
+        an.alpha, an.beta, an.v0, an.e_sup
+    );
+    assert!(worst <= 0.0, "V̇ ≤ −α‖e‖² − β‖r‖² violated by {worst}");
+    assert!(
+        rows.iter().all(|r| r.3 <= an.e_sup),
+        "‖e‖ exceeds sup‖e‖ bound"
+    );
+    assert!(last < 0.2 * second, "no learning: {second} → {last}");
+    assert!(last < 1e-2, "final tracking error {last}");
+}
+
+#[test]
+fn rcl_low_saturation_fails_naming_the_saturation_condition() {
+    let p = two_link();
+    let ctx = Context::new(&p.arm, &p.dynamics);
+    let th = theory::theory("rcl").unwrap();
+    let gi = with(
+        &th.default_gains(&p.arm),
+        "beta",
+        GainValue::Vector(vec![60.0, 30.0]),
+    );
+    let report = suite::report(&p, &ctx, "rcl", Some(&gi)).unwrap();
+    assert_eq!(report.verdict(), Verdict::Fail);
+    let failed: Vec<_> = report
+        .conditions
+        .iter()
+        .filter(|c| c.verdict == Verdict::Fail)
+        .map(|c| c.name.clone())
+        .collect();
+    assert_eq!(failed.len(), 2, "{failed:?}");
+    assert!(failed
+        .iter()
+        .all(|n| n.starts_with(theory::rcl::SAT_CONDITION)));
+}
+
+#[test]
+fn rcl_small_kv_fails_naming_the_kv_condition() {
+    let p = two_link();
+    let ctx = Context::new(&p.arm, &p.dynamics);
+    let th = theory::theory("rcl").unwrap();
+    let gi = with(&th.default_gains(&p.arm), "kv", GainValue::Scalar(10.0));
+    let report = suite::report(&p, &ctx, "rcl", Some(&gi)).unwrap();
+    let failed: Vec<_> = report
+        .conditions
+        .iter()
+        .filter(|c| c.verdict == Verdict::Fail)
+        .map(|c| c.name.as_str())
+        .collect();
+    assert_eq!(failed, vec![theory::rcl::KV_CONDITION]);
+}

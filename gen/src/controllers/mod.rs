@@ -189,6 +189,31 @@ const KA: GainSpec = GainSpec {
     doc: "nonlinear damping gain of the term k_a‖e‖²r",
 };
 
+const KL: GainSpec = GainSpec {
+    name: "kl",
+    symbol: "k_L",
+    shape: Shape::Scalar,
+    sign: Sign::Positive,
+    unit: "N·m·s/rad",
+    doc: "learning gain of the repetitive update û(t) = sat_β(û(t − T)) + k_L r(t)",
+};
+const BETA: GainSpec = GainSpec {
+    name: "beta",
+    symbol: "β",
+    shape: Shape::Diagonal,
+    sign: Sign::Positive,
+    unit: "N·m",
+    doc: "saturation levels of the learned feedforward (must exceed sup |u_d,i|)",
+};
+const PERIOD: GainSpec = GainSpec {
+    name: "period",
+    symbol: "T",
+    shape: Shape::Scalar,
+    sign: Sign::Positive,
+    unit: "s",
+    doc: "period of the desired trajectory (length of the learning memory)",
+};
+
 /// The catalogue, in the order of DESIGN §5.
 pub static CATALOGUE: &[ControllerSpec] = &[
     ControllerSpec {
@@ -238,6 +263,18 @@ pub static CATALOGUE: &[ControllerSpec] = &[
         adaptive: true,
         needs: Needs::Rigid,
         template: include_str!("templates/dcal.rs.tera"),
+    },
+    ControllerSpec {
+        slug: "rcl",
+        type_name: "Rcl",
+        title: "Repetitive control law (RCL) with saturated learning",
+        family: "advanced, ch. 7",
+        source: "Sadegh, Horowitz, Kao & Tomizuka (1990); Lewis, Dawson, Abdallah (2004), §7.2, Table 7.2.2",
+        doc_page: "rcl.md",
+        gains: &[KV_TORQUE, KP_TORQUE, KA, KL, BETA, PERIOD],
+        adaptive: false,
+        needs: Needs::Rigid,
+        template: include_str!("templates/rcl.rs.tera"),
     },
 ];
 

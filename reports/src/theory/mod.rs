@@ -10,6 +10,7 @@ pub mod common;
 pub mod computed_torque;
 pub mod dcal;
 pub mod pd_gravity;
+pub mod rcl;
 pub mod slotine_li;
 
 use crate::bounds::{arm_bounds, ModelBounds, ModelBoundsOptions, ThetaRange};
@@ -102,6 +103,7 @@ pub fn all() -> Vec<&'static dyn Theory> {
         &pd_gravity::PdGravity,
         &slotine_li::SlotineLi,
         &dcal::Dcal,
+        &rcl::Rcl,
     ]
 }
 

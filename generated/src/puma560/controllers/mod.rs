@@ -21,3 +21,8 @@ pub use slotine_li::SlotineLi;
 #[rustfmt::skip]
 pub mod dcal;
 pub use dcal::Dcal;
+
+/// Repetitive control law (RCL) with saturated learning (`rcl`).
+#[rustfmt::skip]
+pub mod rcl;
+pub use rcl::Rcl;
