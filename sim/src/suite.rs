@@ -243,6 +243,9 @@ macro_rules! dispatch {
             "spong-saturation" => {
                 let mut c = a::controllers::spong_saturation::SpongSaturation::new(
                     a::controllers::spong_saturation::Gains::from_fn(lookup),
+            "dcal" => {
+                let mut c = a::controllers::dcal::Dcal::new(
+                    a::controllers::dcal::Gains::from_fn(lookup),
                     theta_hat,
                 );
                 record(&plant, &mut c, $sc, $adaptive, |c| {
@@ -255,6 +258,13 @@ macro_rules! dispatch {
                     theta_hat,
                 );
                 record(&plant, &mut c, $sc, $adaptive, |c| {
+            "rcl" => {
+                let mut c = Box::new(a::controllers::rcl::Rcl::<
+                    { crate::theory::rcl::MEMORY_SLOTS },
+                >::new(
+                    a::controllers::rcl::Gains::from_fn(lookup), theta_hat
+                ));
+                record(&plant, c.as_mut(), $sc, $adaptive, |c| {
                     c.theta_hat.as_slice().to_vec()
                 })
             }

@@ -8,8 +8,10 @@
 
 pub mod common;
 pub mod computed_torque;
+pub mod dcal;
 pub mod pd_gravity;
 pub mod sliding_mode;
+pub mod rcl;
 pub mod slotine_li;
 pub mod spong_saturation;
 
@@ -111,6 +113,8 @@ pub fn all() -> Vec<&'static dyn Theory> {
         &slotine_li::SlotineLi,
         &spong_saturation::SpongSaturation,
         &sliding_mode::SlidingMode,
+        &dcal::Dcal,
+        &rcl::Rcl,
     ]
 }
 

@@ -26,3 +26,12 @@ pub use spong_saturation::SpongSaturation;
 #[rustfmt::skip]
 pub mod sliding_mode;
 pub use sliding_mode::SlidingMode;
+/// Desired compensation adaptation law (DCAL) (`dcal`).
+#[rustfmt::skip]
+pub mod dcal;
+pub use dcal::Dcal;
+
+/// Repetitive control law (RCL) with saturated learning (`rcl`).
+#[rustfmt::skip]
+pub mod rcl;
+pub use rcl::Rcl;
