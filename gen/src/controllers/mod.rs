@@ -180,6 +180,23 @@ const GAMMA: GainSpec = GainSpec {
     doc: "adaptation gain of the parameter estimates",
 };
 
+const KF_SPR: GainSpec = GainSpec {
+    name: "kf",
+    symbol: "k_f",
+    shape: Shape::Diagonal,
+    sign: Sign::Any,
+    unit: "N·m·s/rad",
+    doc: "gain of the low-pass part of the SPR filter Λ(s) = k_v + k_f a_f/(s + a_f)",
+};
+const AF_SPR: GainSpec = GainSpec {
+    name: "af",
+    symbol: "a_f",
+    shape: Shape::Diagonal,
+    sign: Sign::Positive,
+    unit: "1/s",
+    doc: "pole of the SPR filter Λ(s) = k_v + k_f a_f/(s + a_f)",
+};
+
 /// The catalogue, in the order of DESIGN §5.
 pub static CATALOGUE: &[ControllerSpec] = &[
     ControllerSpec {
@@ -217,6 +234,18 @@ pub static CATALOGUE: &[ControllerSpec] = &[
         adaptive: true,
         needs: Needs::Rigid,
         template: include_str!("templates/slotine_li.rs.tera"),
+    },
+    ControllerSpec {
+        slug: "passive-spr",
+        type_name: "PassiveSpr",
+        title: "Passive controller with an SPR filter Λ(s) (Theorem 5.3-1)",
+        family: "robust, ch. 5",
+        source: "Lewis, Dawson, Abdallah (2004), Theorem 5.3-1 (structure); conditions derived by armgen after Ortega & Spong (1988), Brogliato, Landau & Lozano (1991)",
+        doc_page: "passive-spr.md",
+        gains: &[KV_TORQUE, KF_SPR, AF_SPR, LAMBDA],
+        adaptive: false,
+        needs: Needs::Rigid,
+        template: include_str!("templates/passive_spr.rs.tera"),
     },
 ];
 

@@ -8,6 +8,7 @@
 
 pub mod common;
 pub mod computed_torque;
+pub mod passive_spr;
 pub mod pd_gravity;
 pub mod slotine_li;
 
@@ -100,6 +101,7 @@ pub fn all() -> Vec<&'static dyn Theory> {
         &computed_torque::ComputedTorque,
         &pd_gravity::PdGravity,
         &slotine_li::SlotineLi,
+        &passive_spr::PassiveSpr,
     ]
 }
 

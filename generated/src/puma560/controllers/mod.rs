@@ -16,3 +16,8 @@ pub use pd_gravity::PdGravity;
 #[rustfmt::skip]
 pub mod slotine_li;
 pub use slotine_li::SlotineLi;
+
+/// Passive controller with an SPR filter Λ(s) (Theorem 5.3-1) (`passive-spr`).
+#[rustfmt::skip]
+pub mod passive_spr;
+pub use passive_spr::PassiveSpr;
