@@ -216,7 +216,18 @@ impl Theory for PassiveSpr {
         ]
     }
 
-    fn default_gains(&self, _arm: &Arm) -> GainInput {
+    fn default_gains(&self, arm: &Arm) -> GainInput {
+        if arm.dof() == 6 {
+            // PUMA 560: wrist gains scaled to the small wrist inertias (with 1 ms steps a
+            // larger k_v/m_ii makes the sampled loop unstable).
+            let v = |x: &[f64]| GainValue::Vector(x.to_vec());
+            return controllers::gains::input(&[
+                ("kv", v(&[10.0, 10.0, 5.0, 0.5, 0.5, 0.05])),
+                ("kf", v(&[15.0, 15.0, 7.5, 0.75, 0.75, 0.075])),
+                ("af", GainValue::Scalar(10.0)),
+                ("lambda", GainValue::Scalar(5.0)),
+            ]);
+        }
         controllers::gains::input(&[
             ("kv", GainValue::Scalar(20.0)),
             ("kf", GainValue::Scalar(30.0)),
@@ -244,13 +255,14 @@ impl Theory for PassiveSpr {
             qd0: vec![0.0; n],
             theta_plant,
             theta_hat,
-            disturbance: vec![0.5; n],
+            // 0.5 N·m on the first three joints, 0.05 N·m on a wrist.
+            disturbance: (0..n).map(|i| if i < 3 { 0.5 } else { 0.05 }).collect(),
             disturbance_freq: 3.0,
             record_every: 10,
             description: format!(
                 "Plant: the generated dynamics of `{}` with every parameter {} % of the way from its \
                  nominal value (the controller's θ̂) to the top of its range ({}); disturbance \
-                 τ_d,i = 0.5 sin(3t + i) N·m. Desired trajectory {}; q(0) = q_d(0), q̇(0) = 0, \
+                 τ_d,i = d_i sin(3t + i), d_i = 0.5 N·m (joints 1-3), 0.05 N·m (wrist). Desired trajectory {}; q(0) = q_d(0), q̇(0) = 0, \
                  filter at rest. RK4, step 1 ms, command held over each step.",
                 arm.name,
                 num(MODEL_ERROR * 100.0),
