@@ -246,6 +246,9 @@ macro_rules! dispatch {
             "dcal" => {
                 let mut c = a::controllers::dcal::Dcal::new(
                     a::controllers::dcal::Gains::from_fn(lookup),
+            "passive-spr" => {
+                let mut c = a::controllers::passive_spr::PassiveSpr::new(
+                    a::controllers::passive_spr::Gains::from_fn(lookup),
                     theta_hat,
                 );
                 record(&plant, &mut c, $sc, $adaptive, |c| {

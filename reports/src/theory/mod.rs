@@ -9,6 +9,7 @@
 pub mod common;
 pub mod computed_torque;
 pub mod dcal;
+pub mod passive_spr;
 pub mod pd_gravity;
 pub mod sliding_mode;
 pub mod rcl;
@@ -115,6 +116,7 @@ pub fn all() -> Vec<&'static dyn Theory> {
         &sliding_mode::SlidingMode,
         &dcal::Dcal,
         &rcl::Rcl,
+        &passive_spr::PassiveSpr,
     ]
 }
 

@@ -35,3 +35,7 @@ pub use dcal::Dcal;
 #[rustfmt::skip]
 pub mod rcl;
 pub use rcl::Rcl;
+/// Passive controller with an SPR filter Λ(s) (Theorem 5.3-1) (`passive-spr`).
+#[rustfmt::skip]
+pub mod passive_spr;
+pub use passive_spr::PassiveSpr;
