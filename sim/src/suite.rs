@@ -243,12 +243,6 @@ macro_rules! dispatch {
             "spong-saturation" => {
                 let mut c = a::controllers::spong_saturation::SpongSaturation::new(
                     a::controllers::spong_saturation::Gains::from_fn(lookup),
-            "dcal" => {
-                let mut c = a::controllers::dcal::Dcal::new(
-                    a::controllers::dcal::Gains::from_fn(lookup),
-            "passive-spr" => {
-                let mut c = a::controllers::passive_spr::PassiveSpr::new(
-                    a::controllers::passive_spr::Gains::from_fn(lookup),
                     theta_hat,
                 );
                 record(&plant, &mut c, $sc, $adaptive, |c| {
@@ -261,13 +255,34 @@ macro_rules! dispatch {
                     theta_hat,
                 );
                 record(&plant, &mut c, $sc, $adaptive, |c| {
+                    c.theta_hat.as_slice().to_vec()
+                })
+            }
+            "dcal" => {
+                let mut c = a::controllers::dcal::Dcal::new(
+                    a::controllers::dcal::Gains::from_fn(lookup),
+                    theta_hat,
+                );
+                record(&plant, &mut c, $sc, $adaptive, |c| {
+                    c.theta_hat.as_slice().to_vec()
+                })
+            }
             "rcl" => {
                 let mut c = Box::new(a::controllers::rcl::Rcl::<
-                    { crate::theory::rcl::MEMORY_SLOTS },
+                    { armgen_reports::theory::rcl::MEMORY_SLOTS },
                 >::new(
                     a::controllers::rcl::Gains::from_fn(lookup), theta_hat
                 ));
                 record(&plant, c.as_mut(), $sc, $adaptive, |c| {
+                    c.theta_hat.as_slice().to_vec()
+                })
+            }
+            "passive-spr" => {
+                let mut c = a::controllers::passive_spr::PassiveSpr::new(
+                    a::controllers::passive_spr::Gains::from_fn(lookup),
+                    theta_hat,
+                );
+                record(&plant, &mut c, $sc, $adaptive, |c| {
                     c.theta_hat.as_slice().to_vec()
                 })
             }

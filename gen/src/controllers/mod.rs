@@ -220,6 +220,8 @@ const EPS_LAYER: GainSpec = GainSpec {
     sign: Sign::Positive,
     unit: "N·m·rad/s",
     doc: "boundary layer: |r_i| ≤ ε_i/k_i (k_i the switching gain)",
+};
+
 const KA: GainSpec = GainSpec {
     name: "ka",
     symbol: "k_a",
@@ -252,6 +254,8 @@ const PERIOD: GainSpec = GainSpec {
     sign: Sign::Positive,
     unit: "s",
     doc: "period of the desired trajectory (length of the learning memory)",
+};
+
 const KF_SPR: GainSpec = GainSpec {
     name: "kf",
     symbol: "k_f",
@@ -330,6 +334,8 @@ pub static CATALOGUE: &[ControllerSpec] = &[
         adaptive: false,
         needs: Needs::Rigid,
         template: include_str!("templates/sliding_mode.rs.tera"),
+    },
+    ControllerSpec {
         slug: "dcal",
         type_name: "Dcal",
         title: "Desired compensation adaptation law (DCAL)",
@@ -352,6 +358,8 @@ pub static CATALOGUE: &[ControllerSpec] = &[
         adaptive: false,
         needs: Needs::Rigid,
         template: include_str!("templates/rcl.rs.tera"),
+    },
+    ControllerSpec {
         slug: "passive-spr",
         type_name: "PassiveSpr",
         title: "Passive controller with an SPR filter Λ(s) (Theorem 5.3-1)",

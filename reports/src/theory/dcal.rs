@@ -13,7 +13,7 @@ use super::common::{self, num};
 use super::{Checks, Context, Theory};
 use crate::bounds::{bound_matrix_norm, region_box, Bound, Interval, Options, ThetaRange, VarBox};
 use crate::render::{BoundEntry, Condition, Relation, Theorem};
-use crate::simulate::Scenario;
+use crate::scenario::Scenario;
 use crate::trajectory::Trajectory;
 use armgen_gen::controllers::{self, ControllerSpec, GainInput, GainValue, Gains};
 use armgen_gen::model::Arm;

@@ -13,7 +13,7 @@ use crate::lmi::linalg::rows;
 use crate::lmi::spr::certify_spr;
 use crate::lmi::statespace::StateSpace;
 use crate::render::{LmiEntry, LmiKind, Relation, Theorem};
-use crate::simulate::Scenario;
+use crate::scenario::Scenario;
 use crate::trajectory::Trajectory;
 use crate::verdict::Verdict;
 use armgen_gen::controllers::{self, ControllerSpec, GainInput, GainValue, Gains};

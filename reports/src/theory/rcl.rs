@@ -12,7 +12,7 @@ use super::dcal::{self, desired_box, zeta_bounds};
 use super::{Checks, Context, Theory};
 use crate::bounds::{bound_expr, region_box, Interval, Options, Sense, ThetaRange};
 use crate::render::{BoundEntry, Condition, Relation, Theorem};
-use crate::simulate::Scenario;
+use crate::scenario::Scenario;
 use crate::trajectory::Trajectory;
 use armgen_gen::controllers::{self, ControllerSpec, GainInput, GainValue, Gains};
 use armgen_gen::model::Arm;

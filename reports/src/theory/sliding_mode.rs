@@ -12,7 +12,7 @@ use super::spong_saturation::{rho_required, trajectory_room};
 use super::{Checks, Context, Theory};
 use crate::bounds::ThetaRange;
 use crate::render::{Relation, Theorem};
-use crate::simulate::Scenario;
+use crate::scenario::Scenario;
 use crate::trajectory::Trajectory;
 use armgen_gen::controllers::{self, ControllerSpec, GainInput, GainValue, Gains};
 use armgen_gen::model::Arm;

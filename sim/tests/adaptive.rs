@@ -5,8 +5,8 @@ use armgen::nalgebra::{SMatrix, SVector};
 use armgen::Controller;
 use armgen_arms::two_link as tl;
 use armgen_gen::controllers::{self, GainInput, GainValue, Gains};
-use armgen_reports::simulate;
-use armgen_reports::suite::{self, BundledArm, Prepared};
+use armgen_sim::simulate;
+use armgen_sim::suite::{self, BundledArm, Prepared};
 use armgen_reports::theory::{self, Context, Theory};
 use armgen_reports::verdict::Verdict;
 
@@ -187,12 +187,12 @@ fn dcal_precomputed_regressor_gives_the_same_torques() {
     let dt = 1e-3;
     let samples: Vec<(SMatrix<f64, 2, 2>, V2)> = (0..2000)
         .map(|k| {
-            tl::controllers::dcal::Dcal::desired_regressor(&sc.trajectory.sample(k as f64 * dt))
+            tl::controllers::dcal::Dcal::desired_regressor(&simulate::desired(&sc.trajectory, k as f64 * dt))
         })
         .collect();
     for k in 0..4000usize {
         let t = k as f64 * dt;
-        let d = sc.trajectory.sample::<2>(t);
+        let d = simulate::desired::<2>(&sc.trajectory, t);
         let state = armgen::State {
             q: d.q + V2::new(0.01 * (t * 3.0).sin(), -0.02),
             qd: d.qd * 0.9,
@@ -246,7 +246,7 @@ fn rcl_pass_learns_and_lyapunov_functional_decreases() {
     let dt = sc.dt;
     // ‖ũ‖² over the last period (ring), ũ = u_d − û; before t = 0, û = 0 so ũ = u_d (periodic).
     let ud_at = |t: f64| {
-        let d = sc.trajectory.sample::<2>(t);
+        let d = simulate::desired::<2>(&sc.trajectory, t);
         tl::inverse_dynamics(&d.q, &d.qd, &d.qdd, &theta)
     };
     let mut ring: Vec<f64> = (0..S)
