@@ -240,6 +240,52 @@ macro_rules! dispatch {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
+            "spong-saturation" => {
+                let mut c = a::controllers::spong_saturation::SpongSaturation::new(
+                    a::controllers::spong_saturation::Gains::from_fn(lookup),
+                    theta_hat,
+                );
+                record(&plant, &mut c, $sc, $adaptive, |c| {
+                    c.theta_hat.as_slice().to_vec()
+                })
+            }
+            "sliding-mode" => {
+                let mut c = a::controllers::sliding_mode::SlidingMode::new(
+                    a::controllers::sliding_mode::Gains::from_fn(lookup),
+                    theta_hat,
+                );
+                record(&plant, &mut c, $sc, $adaptive, |c| {
+                    c.theta_hat.as_slice().to_vec()
+                })
+            }
+            "dcal" => {
+                let mut c = a::controllers::dcal::Dcal::new(
+                    a::controllers::dcal::Gains::from_fn(lookup),
+                    theta_hat,
+                );
+                record(&plant, &mut c, $sc, $adaptive, |c| {
+                    c.theta_hat.as_slice().to_vec()
+                })
+            }
+            "rcl" => {
+                let mut c = Box::new(a::controllers::rcl::Rcl::<
+                    { armgen_reports::theory::rcl::MEMORY_SLOTS },
+                >::new(
+                    a::controllers::rcl::Gains::from_fn(lookup), theta_hat
+                ));
+                record(&plant, c.as_mut(), $sc, $adaptive, |c| {
+                    c.theta_hat.as_slice().to_vec()
+                })
+            }
+            "passive-spr" => {
+                let mut c = a::controllers::passive_spr::PassiveSpr::new(
+                    a::controllers::passive_spr::Gains::from_fn(lookup),
+                    theta_hat,
+                );
+                record(&plant, &mut c, $sc, $adaptive, |c| {
+                    c.theta_hat.as_slice().to_vec()
+                })
+            }
             _ => None,
         }
     }};

@@ -180,6 +180,99 @@ const GAMMA: GainSpec = GainSpec {
     doc: "adaptation gain of the parameter estimates",
 };
 
+const RHO_THETA: GainSpec = GainSpec {
+    name: "rho",
+    symbol: "ρ",
+    shape: Shape::Scalar,
+    sign: Sign::Positive,
+    unit: "unit of θ (Euclidean norm)",
+    doc: "bound on the parameter error: ‖θ − θ̂‖ ≤ ρ",
+};
+const EPS_BOUNDARY: GainSpec = GainSpec {
+    name: "eps",
+    symbol: "ε",
+    shape: Shape::Scalar,
+    sign: Sign::Positive,
+    unit: "unit of Yᵀr",
+    doc: "boundary-layer width of the saturation (continuous approximation of the unit vector)",
+};
+
+const DBAR: GainSpec = GainSpec {
+    name: "dbar",
+    symbol: "d̄",
+    shape: Shape::Diagonal,
+    sign: Sign::NonNegative,
+    unit: "N·m",
+    doc: "bound on the disturbance: |τ_d,i| ≤ d̄_i",
+};
+const ETA_REACH: GainSpec = GainSpec {
+    name: "eta",
+    symbol: "η",
+    shape: Shape::Diagonal,
+    sign: Sign::Positive,
+    unit: "N·m",
+    doc: "reaching margin of the switching gain",
+};
+const EPS_LAYER: GainSpec = GainSpec {
+    name: "eps",
+    symbol: "ε",
+    shape: Shape::Diagonal,
+    sign: Sign::Positive,
+    unit: "N·m·rad/s",
+    doc: "boundary layer: |r_i| ≤ ε_i/k_i (k_i the switching gain)",
+};
+
+const KA: GainSpec = GainSpec {
+    name: "ka",
+    symbol: "k_a",
+    shape: Shape::Scalar,
+    sign: Sign::Positive,
+    unit: "N·m·s/rad³",
+    doc: "nonlinear damping gain of the term k_a‖e‖²r",
+};
+
+const KL: GainSpec = GainSpec {
+    name: "kl",
+    symbol: "k_L",
+    shape: Shape::Scalar,
+    sign: Sign::Positive,
+    unit: "N·m·s/rad",
+    doc: "learning gain of the repetitive update û(t) = sat_β(û(t − T)) + k_L r(t)",
+};
+const BETA: GainSpec = GainSpec {
+    name: "beta",
+    symbol: "β",
+    shape: Shape::Diagonal,
+    sign: Sign::Positive,
+    unit: "N·m",
+    doc: "saturation levels of the learned feedforward (must exceed sup |u_d,i|)",
+};
+const PERIOD: GainSpec = GainSpec {
+    name: "period",
+    symbol: "T",
+    shape: Shape::Scalar,
+    sign: Sign::Positive,
+    unit: "s",
+    doc: "period of the desired trajectory (length of the learning memory)",
+};
+
+const KF_SPR: GainSpec = GainSpec {
+    name: "kf",
+    symbol: "k_f",
+    shape: Shape::Diagonal,
+    sign: Sign::Any,
+    unit: "N·m·s/rad",
+    doc: "gain of the low-pass part of the SPR filter Λ(s) = k_v + k_f a_f/(s + a_f)",
+};
+const AF_SPR: GainSpec = GainSpec {
+    name: "af",
+    symbol: "a_f",
+    shape: Shape::Diagonal,
+    sign: Sign::Positive,
+    unit: "1/s",
+    doc: "pole of the SPR filter Λ(s) = k_v + k_f a_f/(s + a_f)",
+};
+
 /// The catalogue, in the order of DESIGN §5.
 pub static CATALOGUE: &[ControllerSpec] = &[
     ControllerSpec {
@@ -217,6 +310,66 @@ pub static CATALOGUE: &[ControllerSpec] = &[
         adaptive: true,
         needs: Needs::Rigid,
         template: include_str!("templates/slotine_li.rs.tera"),
+    },
+    ControllerSpec {
+        slug: "spong-saturation",
+        type_name: "SpongSaturation",
+        title: "Saturation-type robust controller (Spong 1992)",
+        family: "robust, ch. 5",
+        source: "Spong (1992), IEEE TAC 37(11); Lewis, Dawson, Abdallah (2004), Theorem 5.3-4",
+        doc_page: "spong-saturation.md",
+        gains: &[KV_TORQUE, LAMBDA, RHO_THETA, EPS_BOUNDARY],
+        adaptive: false,
+        needs: Needs::Rigid,
+        template: include_str!("templates/spong_saturation.rs.tera"),
+    },
+    ControllerSpec {
+        slug: "sliding-mode",
+        type_name: "SlidingMode",
+        title: "Sliding-mode robust controller with boundary layer (Slotine)",
+        family: "robust, ch. 5",
+        source: "Slotine (1985), Slotine & Li (1991) ch. 7/9; Lewis, Dawson, Abdallah (2004), Theorem 5.3-2",
+        doc_page: "sliding-mode.md",
+        gains: &[KV_TORQUE, LAMBDA, RHO_THETA, DBAR, ETA_REACH, EPS_LAYER],
+        adaptive: false,
+        needs: Needs::Rigid,
+        template: include_str!("templates/sliding_mode.rs.tera"),
+    },
+    ControllerSpec {
+        slug: "dcal",
+        type_name: "Dcal",
+        title: "Desired compensation adaptation law (DCAL)",
+        family: "advanced, ch. 7",
+        source: "Sadegh & Horowitz (1990); Lewis, Dawson, Abdallah (2004), §7.2, Table 7.2.1",
+        doc_page: "dcal.md",
+        gains: &[KV_TORQUE, KP_TORQUE, KA, GAMMA],
+        adaptive: true,
+        needs: Needs::Rigid,
+        template: include_str!("templates/dcal.rs.tera"),
+    },
+    ControllerSpec {
+        slug: "rcl",
+        type_name: "Rcl",
+        title: "Repetitive control law (RCL) with saturated learning",
+        family: "advanced, ch. 7",
+        source: "Sadegh, Horowitz, Kao & Tomizuka (1990); Lewis, Dawson, Abdallah (2004), §7.2, Table 7.2.2",
+        doc_page: "rcl.md",
+        gains: &[KV_TORQUE, KP_TORQUE, KA, KL, BETA, PERIOD],
+        adaptive: false,
+        needs: Needs::Rigid,
+        template: include_str!("templates/rcl.rs.tera"),
+    },
+    ControllerSpec {
+        slug: "passive-spr",
+        type_name: "PassiveSpr",
+        title: "Passive controller with an SPR filter Λ(s) (Theorem 5.3-1)",
+        family: "robust, ch. 5",
+        source: "Lewis, Dawson, Abdallah (2004), Theorem 5.3-1 (structure); conditions derived by armgen after Ortega & Spong (1988), Brogliato, Landau & Lozano (1991)",
+        doc_page: "passive-spr.md",
+        gains: &[KV_TORQUE, KF_SPR, AF_SPR, LAMBDA],
+        adaptive: false,
+        needs: Needs::Rigid,
+        template: include_str!("templates/passive_spr.rs.tera"),
     },
 ];
 

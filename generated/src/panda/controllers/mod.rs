@@ -16,3 +16,26 @@ pub use pd_gravity::PdGravity;
 #[rustfmt::skip]
 pub mod slotine_li;
 pub use slotine_li::SlotineLi;
+
+/// Saturation-type robust controller (Spong 1992) (`spong-saturation`).
+#[rustfmt::skip]
+pub mod spong_saturation;
+pub use spong_saturation::SpongSaturation;
+
+/// Sliding-mode robust controller with boundary layer (Slotine) (`sliding-mode`).
+#[rustfmt::skip]
+pub mod sliding_mode;
+pub use sliding_mode::SlidingMode;
+/// Desired compensation adaptation law (DCAL) (`dcal`).
+#[rustfmt::skip]
+pub mod dcal;
+pub use dcal::Dcal;
+
+/// Repetitive control law (RCL) with saturated learning (`rcl`).
+#[rustfmt::skip]
+pub mod rcl;
+pub use rcl::Rcl;
+/// Passive controller with an SPR filter Λ(s) (Theorem 5.3-1) (`passive-spr`).
+#[rustfmt::skip]
+pub mod passive_spr;
+pub use passive_spr::PassiveSpr;
