@@ -28,12 +28,17 @@ fn desired(t: f64) -> Desired<2> {
 fn run(ctl: &mut impl Controller<2>, seconds: f64) -> f64 {
     let plant = two_link::Model::default();
     let dt = 1e-4;
-    let mut s = State { q: desired(0.0).q, qd: SVector::zeros() };
+    let mut s = State {
+        q: desired(0.0).q,
+        qd: SVector::zeros(),
+    };
     let steps = (seconds / dt) as usize;
     for k in 0..steps {
         let t = k as f64 * dt;
         let tau = ctl.step(t, dt, &s, &desired(t));
-        let qdd = plant.forward_dynamics(&s.q, &s.qd, &tau).expect("M is positive definite");
+        let qdd = plant
+            .forward_dynamics(&s.q, &s.qd, &tau)
+            .expect("M is positive definite");
         s.qd += qdd * dt;
         s.q += s.qd * dt;
     }
@@ -52,7 +57,13 @@ fn main() {
     sl.theta_hat *= 0.7;
     let e_dcal = run(&mut dcal, 5.0);
     let e_sl = run(&mut sl, 5.0);
-    println!("after 5 s: DCAL ‖e‖ = {e_dcal:.3e} rad, θ̂ = {:?}", dcal.theta_hat.as_slice());
-    println!("after 5 s: Slotine-Li ‖e‖ = {e_sl:.3e} rad, θ̂ = {:?}", sl.theta_hat.as_slice());
+    println!(
+        "after 5 s: DCAL ‖e‖ = {e_dcal:.3e} rad, θ̂ = {:?}",
+        dcal.theta_hat.as_slice()
+    );
+    println!(
+        "after 5 s: Slotine-Li ‖e‖ = {e_sl:.3e} rad, θ̂ = {:?}",
+        sl.theta_hat.as_slice()
+    );
     assert!(e_dcal < 1e-2 && e_sl < 1e-2, "tracking failed");
 }

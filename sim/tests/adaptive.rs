@@ -5,10 +5,10 @@ use armgen::nalgebra::{SMatrix, SVector};
 use armgen::Controller;
 use armgen_arms::two_link as tl;
 use armgen_gen::controllers::{self, GainInput, GainValue, Gains};
-use armgen_sim::simulate;
-use armgen_sim::suite::{self, BundledArm, Prepared};
 use armgen_reports::theory::{self, Context, Theory};
 use armgen_reports::verdict::Verdict;
+use armgen_sim::simulate;
+use armgen_sim::suite::{self, BundledArm, Prepared};
 
 type V2 = SVector<f64, 2>;
 
@@ -187,7 +187,10 @@ fn dcal_precomputed_regressor_gives_the_same_torques() {
     let dt = 1e-3;
     let samples: Vec<(SMatrix<f64, 2, 2>, V2)> = (0..2000)
         .map(|k| {
-            tl::controllers::dcal::Dcal::desired_regressor(&simulate::desired(&sc.trajectory, k as f64 * dt))
+            tl::controllers::dcal::Dcal::desired_regressor(&simulate::desired(
+                &sc.trajectory,
+                k as f64 * dt,
+            ))
         })
         .collect();
     for k in 0..4000usize {

@@ -8,10 +8,10 @@ use armgen::nalgebra::SVector;
 use armgen_arms::two_link as a;
 use armgen_gen::controllers::{self, GainInput, GainValue, Gains};
 use armgen_reports::render::Report;
-use armgen_sim::simulate;
-use armgen_sim::suite::{self, BundledArm, Prepared};
 use armgen_reports::theory::{self, spong_saturation as sp, Context};
 use armgen_reports::verdict::Verdict;
+use armgen_sim::simulate;
+use armgen_sim::suite::{self, BundledArm, Prepared};
 use nalgebra::DMatrix;
 
 fn two_link() -> Prepared {

@@ -7,10 +7,10 @@ use armgen::{Desired, State};
 use armgen_arms::two_link as arm;
 use armgen_gen::controllers::{self, GainInput, GainValue, Gains};
 use armgen_reports::render::Report;
-use armgen_sim::simulate::{self, Scenario};
-use armgen_sim::suite::{self, BundledArm, Prepared};
 use armgen_reports::theory::{self, passive_spr, Context};
 use armgen_reports::verdict::Verdict;
+use armgen_sim::simulate::{self, Scenario};
+use armgen_sim::suite::{self, BundledArm, Prepared};
 use nalgebra::{DMatrix, SVector};
 
 type V2 = SVector<f64, 2>;

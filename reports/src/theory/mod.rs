@@ -11,8 +11,8 @@ pub mod computed_torque;
 pub mod dcal;
 pub mod passive_spr;
 pub mod pd_gravity;
-pub mod sliding_mode;
 pub mod rcl;
+pub mod sliding_mode;
 pub mod slotine_li;
 pub mod spong_saturation;
 

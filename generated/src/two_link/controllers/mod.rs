@@ -26,6 +26,7 @@ pub use spong_saturation::SpongSaturation;
 #[rustfmt::skip]
 pub mod sliding_mode;
 pub use sliding_mode::SlidingMode;
+
 /// Desired compensation adaptation law (DCAL) (`dcal`).
 #[rustfmt::skip]
 pub mod dcal;
@@ -35,6 +36,7 @@ pub use dcal::Dcal;
 #[rustfmt::skip]
 pub mod rcl;
 pub use rcl::Rcl;
+
 /// Passive controller with an SPR filter Λ(s) (Theorem 5.3-1) (`passive-spr`).
 #[rustfmt::skip]
 pub mod passive_spr;
