@@ -31,13 +31,22 @@ fn generate_is_byte_for_byte_deterministic() {
         );
         outputs.push(snapshot(&sb.path().join(rel)));
     }
-    assert_eq!(outputs[0].len(), 3, "{:?}", outputs[0].keys()); // arm.toml, mod.rs, dynamics.rs
+    for f in ["arm.toml", "mod.rs", "dynamics.rs", "controllers/mod.rs"] {
+        assert!(
+            outputs[0].contains_key(Path::new(f)),
+            "{f} missing: {:?}",
+            outputs[0].keys()
+        );
+    }
     assert!(outputs[0] == outputs[1], "the two runs differ");
-    for f in ["mod.rs", "dynamics.rs"] {
+    // Every generated file (the arm module and each controller) equals the checked-in one.
+    for (f, contents) in &outputs[0] {
+        let Some(contents) = contents else { continue };
         let checked_in = std::fs::read(root.join(rel).join(f)).unwrap();
         assert!(
-            outputs[0][Path::new(f)].as_deref() == Some(checked_in.as_slice()),
-            "{rel}/{f} differs from the checked-in file"
+            contents.as_slice() == checked_in.as_slice(),
+            "{rel}/{} differs from the checked-in file",
+            f.display()
         );
     }
 }

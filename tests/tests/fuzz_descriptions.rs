@@ -345,7 +345,8 @@ fn check(
             )))
         }
         Ok((files, q, m)) => {
-            prop_assert_eq!(files, 2);
+            // mod.rs, dynamics.rs, controllers/mod.rs and one file per controller.
+            prop_assert!(files >= 3, "{files} files");
             prop_assert!(
                 m.iter().all(|x| x.is_finite()),
                 "M({q:?}) = {m:?} is not finite for:\n{src}"
