@@ -20,7 +20,9 @@
 //! * [`matrix`]: certified eigenvalue / norm bounds of interval matrices (interval Cholesky, in
 //!   the eigenbasis and unrotated; Rayleigh quotients; first-order vertex enumeration) and the
 //!   matrix objectives;
-//! * [`arm`]: the arm-level [`ModelBounds`].
+//! * [`arm`]: the arm-level [`ModelBounds`];
+//! * [`model_error`]: bounds of the error between the plant at θ and a model at θ̂ (relative
+//!   inertia error ‖I − M⁻¹M̂‖₂ by a matrix inequality, ΔG, ΔF, ΔC).
 //!
 //! Entry points: [`bound_expr`], [`bound_eigs_sym`], [`bound_matrix_norm`], [`bound_coriolis`],
 //! [`inverse_norm`], [`arm::model_bounds`], [`arm::arm_bounds`].
@@ -40,6 +42,7 @@ pub mod eval;
 pub mod fourier;
 pub mod interval;
 pub mod matrix;
+pub mod model_error;
 #[cfg(test)]
 mod tests;
 
@@ -48,6 +51,7 @@ pub use arm::{
 };
 pub use eval::{Tape, VarBox};
 pub use interval::Interval;
+pub use model_error::{model_error_bounds, ModelErrorBounds};
 
 use armgen_gen::sym::{Ex, Graph, Node, Var};
 use bnb::{minimise_corners, BoxBound, Objective, Outcome, PointValue, MAX_CORNER_DIMS};

@@ -485,3 +485,75 @@ fn puma560_model_bounds() {
     );
     assert!(mb.g_max.gap <= 0.05 && mb.minv_norm.certified[1] < 1.0 / 3.0e-5);
 }
+
+/// sup over q2 and the θ box of ‖M⁻¹ΔM‖₂ (or ‖M̂⁻¹ΔM‖₂) for the two-link arm, by a fine grid in closed form
+/// (2×2 inverse written out, singular values from the 2×2 formula).
+fn two_link_beta_truth(hat: [f64; 2], lo: [f64; 2], hi: [f64; 2], model_inverse: bool) -> f64 {
+    let m =
+        |m1: f64, m2: f64, c: f64| [(m1 + m2) + m2 + 2.0 * m2 * c, m2 + m2 * c, m2 + m2 * c, m2];
+    let mut best = 0.0f64;
+    for iq in 0..=720 {
+        let c = (PI * iq as f64 / 720.0).cos();
+        for i1 in 0..=8 {
+            for i2 in 0..=8 {
+                let m1 = lo[0] + (hi[0] - lo[0]) * i1 as f64 / 8.0;
+                let m2 = lo[1] + (hi[1] - lo[1]) * i2 as f64 / 8.0;
+                let a = m(m1, m2, c);
+                let h = m(hat[0], hat[1], c);
+                let w = if model_inverse { h } else { a };
+                let det = w[0] * w[3] - w[1] * w[2];
+                let inv = [w[3] / det, -w[1] / det, -w[2] / det, w[0] / det];
+                let d = [a[0] - h[0], a[1] - h[1], a[2] - h[2], a[3] - h[3]];
+                let p = [
+                    inv[0] * d[0] + inv[1] * d[2],
+                    inv[0] * d[1] + inv[1] * d[3],
+                    inv[2] * d[0] + inv[3] * d[2],
+                    inv[2] * d[1] + inv[3] * d[3],
+                ];
+                // Largest singular value of a 2×2: √((s + √(s² − 4 det²))/2), s = ‖P‖_F².
+                let s = p.iter().map(|x| x * x).sum::<f64>();
+                let dt = p[0] * p[3] - p[1] * p[2];
+                best = best.max(((s + (s * s - 4.0 * dt * dt).max(0.0).sqrt()) / 2.0).sqrt());
+            }
+        }
+    }
+    best
+}
+
+#[test]
+fn relative_inertia_error_of_two_link() {
+    let (arm, _) = armgen_gen::describe::load(&bundled("two_link")).unwrap();
+    let dynamics = armgen_gen::dynamics::derive(&arm);
+    let hat = [M1, M2];
+    for eps in [0.1, 0.2] {
+        let lo = [M1 * (1.0 - eps), M2 * (1.0 - eps)];
+        let hi = [M1 * (1.0 + eps), M2 * (1.0 + eps)];
+        let mut region = region_box(&arm.region, &arm.params, ThetaRange::Nominal);
+        region.theta = vec![Interval::new(lo[0], hi[0]), Interval::new(lo[1], hi[1])];
+        let t0 = std::time::Instant::now();
+        let b = model_error_bounds(
+            &ModelExprs::from(&dynamics),
+            &region,
+            &hat,
+            &Options::default(),
+        )
+        .unwrap();
+        println!("eps {eps}: {:.2} s", t0.elapsed().as_secs_f64());
+        let truth_hat = two_link_beta_truth(hat, lo, hi, true);
+        check_enclosure("beta_hat", &b.beta_hat, truth_hat, 0.05);
+        assert!(
+            b.beta_hat.certified[0] > 0.0,
+            "certified lower end: {:?}",
+            b.beta_hat
+        );
+        let truth = two_link_beta_truth(hat, lo, hi, false);
+        println!("beta: truth {truth}, bound {}", b.beta.certified[1]);
+        assert!(truth <= b.beta.certified[1]);
+        // ΔG at q = 0 with both masses at +ε: g·ε·√((m1 + 2 m2)² + m2²) is attained.
+        let dg = 9.8 * eps * ((M1 + 2.0 * M2).powi(2) + M2 * M2).sqrt();
+        assert!(
+            b.dg_max.certified[0] <= dg * (1.0 + 1e-9)
+                && dg <= b.dg_max.certified[1] * (1.0 + 1e-9)
+        );
+    }
+}
