@@ -40,6 +40,10 @@ pub struct ModelErrorBounds {
     pub mu1: Bound,
     /// sup ‖M⁻¹‖₂ over Θ, 1/(kg·m²).
     pub minv_norm: Bound,
+    /// sup ‖ΔN‖₂ over the region (q̇ in its speed box), ΔN = ΔC(q,q̇)q̇ + ΔG + ΔF, N·m.
+    /// (The sharper sup ‖M̂⁻¹ΔN‖₂ by the matrix inequality of β̂ costs ~40 s on the two-link arm
+    /// for a factor-2 enclosure, because q̇ must be branched on too; not worth it yet.)
+    pub dn_max: Bound,
     /// ζ_Δc with ‖ΔC(q, x)y‖ ≤ ζ_Δc‖x‖‖y‖, kg·m².
     pub dzeta_c: Bound,
     /// sup ‖G(q,θ) − G(q,θ̂)‖₂, N·m.
@@ -75,6 +79,19 @@ pub fn model_error_bounds(
     let minv_norm = inverse_norm(&mu1);
     let beta_hat = relative_inertia_error(&mut g, &m_hat, &dm, n, region, opts)?;
     let beta = through_inverse(&beta_hat);
+    let dn: Vec<Ex> = (0..n)
+        .map(|i| {
+            let terms: Vec<Ex> = (0..n)
+                .map(|j| {
+                    let qd = g.var(Var::Qd(j as u16));
+                    g.mul(dc[i * n + j], qd)
+                })
+                .chain([dgv[i], dfv[i]])
+                .collect();
+            g.sum(terms)
+        })
+        .collect();
+    let dn_max = bound_matrix_norm(&g, &dn, n, 1, region, opts)?;
     let dzeta_c = bound_coriolis(&g, &dc, region, opts)?;
     let dg_max = bound_matrix_norm(&g, &dgv, n, 1, region, opts)?;
     let df_max = bound_matrix_norm(&g, &dfv, n, 1, region, opts)?;
@@ -83,6 +100,7 @@ pub fn model_error_bounds(
         beta,
         mu1,
         minv_norm,
+        dn_max,
         dzeta_c,
         dg_max,
         df_max,
@@ -138,7 +156,22 @@ pub fn relative_inertia_error(
     region: &VarBox,
     opts: &Options,
 ) -> Result<Bound, BoundsError> {
-    let (est, witness, samples) = sampled_sup(g, mass, dm, n, region, opts)?;
+    model_inverse_gain(g, mass, dm, n, n, region, opts)
+}
+
+/// Certified enclosure of `sup ‖M̂⁻¹D‖₂` for an n×m expression matrix D (row-major; a vector
+/// when m = 1) through `[[sM̂², D], [Dᵀ, sI]] ⪰ 0 ⟺ DᵀM̂⁻²D ⪯ s²I` (see the module docs).
+/// `mass` (M̂) must not depend on θ; D may, affinely for the θ corners to apply.
+pub fn model_inverse_gain(
+    g: &mut Graph,
+    mass: &[Ex],
+    dm: &[Ex],
+    n: usize,
+    m: usize,
+    region: &VarBox,
+    opts: &Options,
+) -> Result<Bound, BoundsError> {
+    let (est, witness, samples) = sampled_sup(g, mass, dm, n, m, region, opts)?;
     let method_base = "sup ‖M̂⁻¹ΔM‖₂ via [[β̂M̂², ΔM], [ΔM, β̂I]] ⪰ 0 (congruence and Schur complement; affine in θ, \
                        so the θ corners suffice), each trial β̂ certified by the branch and bound of its inf λ_min > 0";
     if est == 0.0 && dm.iter().all(|&e| g.is_const(e, 0.0)) {
@@ -154,13 +187,14 @@ pub fn relative_inertia_error(
         });
     }
     let m2 = mat_mul(g, mass, mass, n);
+    let k = n + m;
     let schur = |beta: f64, m2: &DMatrix<f64>, d: &DMatrix<f64>| {
-        let mut s = DMatrix::zeros(2 * n, 2 * n);
+        let mut s = DMatrix::zeros(k, k);
         s.view_mut((0, 0), (n, n)).copy_from(&(m2 * beta));
-        s.view_mut((0, n), (n, n)).copy_from(d);
-        s.view_mut((n, 0), (n, n)).copy_from(d);
-        s.view_mut((n, n), (n, n)).fill_with_identity();
-        s.view_mut((n, n), (n, n)).scale_mut(beta);
+        s.view_mut((0, n), (n, m)).copy_from(d);
+        s.view_mut((n, 0), (m, n)).copy_from(&d.transpose());
+        s.view_mut((n, n), (m, m)).fill_with_identity();
+        s.view_mut((n, n), (m, m)).scale_mut(beta);
         s
     };
     // The smallest sampled λ_min(S): the search only has to prove the infimum positive, so it
@@ -178,14 +212,18 @@ pub fn relative_inertia_error(
         };
         let b = g.constant(beta);
         let zero = g.zero();
-        let mut s = vec![zero; 4 * n * n];
+        let mut s = vec![zero; k * k];
         for i in 0..n {
             for j in 0..n {
-                s[i * 2 * n + j] = g.mul(b, m2[i * n + j]);
-                s[i * 2 * n + n + j] = dm[i * n + j];
-                s[(n + i) * 2 * n + j] = dm[i * n + j];
+                s[i * k + j] = g.mul(b, m2[i * n + j]);
             }
-            s[(n + i) * 2 * n + n + i] = b;
+            for j in 0..m {
+                s[i * k + n + j] = dm[i * m + j];
+                s[(n + j) * k + i] = dm[i * m + j];
+            }
+        }
+        for j in 0..m {
+            s[(n + j) * k + n + j] = b;
         }
         Ok(bound_eigs_sym(g, &s, region, &trial)?.0)
     };
@@ -249,6 +287,7 @@ fn sampled_sup(
     mass: &[Ex],
     dm: &[Ex],
     n: usize,
+    m: usize,
     region: &VarBox,
     opts: &Options,
 ) -> Result<(f64, Vec<(String, f64)>, Vec<(DMatrix<f64>, DMatrix<f64>)>), BoundsError> {
@@ -296,7 +335,7 @@ fn sampled_sup(
             .collect();
         let v = tape.eval_f64(&x);
         let mm = DMatrix::from_row_slice(n, n, &v[..n * n]);
-        let dd = DMatrix::from_row_slice(n, n, &v[n * n..]);
+        let dd = DMatrix::from_row_slice(n, m, &v[n * n..]);
         let Some(minv) = mm.clone().try_inverse() else {
             continue;
         };

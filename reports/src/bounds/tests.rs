@@ -547,7 +547,10 @@ fn relative_inertia_error_of_two_link() {
             b.beta_hat
         );
         let truth = two_link_beta_truth(hat, lo, hi, false);
-        println!("beta: truth {truth}, bound {}", b.beta.certified[1]);
+        println!(
+            "beta: truth {truth}, bound {}; dn_max {:?}",
+            b.beta.certified[1], b.dn_max.certified
+        );
         assert!(truth <= b.beta.certified[1]);
         // ΔG at q = 0 with both masses at +ε: g·ε·√((m1 + 2 m2)² + m2²) is attained.
         let dg = 9.8 * eps * ((M1 + 2.0 * M2).powi(2) + M2 * M2).sqrt();
