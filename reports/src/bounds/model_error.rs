@@ -44,6 +44,11 @@ pub struct ModelErrorBounds {
     /// (The sharper sup ‖M̂⁻¹ΔN‖₂ by the matrix inequality of β̂ costs ~40 s on the two-link arm
     /// for a factor-2 enclosure, because q̇ must be branched on too; not worth it yet.)
     pub dn_max: Bound,
+    /// ν_G = sup ‖M̂⁻¹ΔG‖₂ over q and Θ, rad/s² (certified like β̂).
+    pub nu_g: Bound,
+    /// ν_C = sup ‖M̂⁻¹D_C‖₂ with ΔC(q, q̇)q̇ = D_C(q)(q̇ ⊗ q̇), D_C n×n² (half the Hessian in q̇),
+    /// so ‖M̂⁻¹ΔC(q, q̇)q̇‖ ≤ ν_C‖q̇‖², 1 (rad⁻¹; certified like β̂).
+    pub nu_c: Bound,
     /// ζ_Δc with ‖ΔC(q, x)y‖ ≤ ζ_Δc‖x‖‖y‖, kg·m².
     pub dzeta_c: Bound,
     /// sup ‖G(q,θ) − G(q,θ̂)‖₂, N·m.
@@ -92,6 +97,31 @@ pub fn model_error_bounds(
         })
         .collect();
     let dn_max = bound_matrix_norm(&g, &dn, n, 1, region, opts)?;
+    let nu_g = model_inverse_gain(&mut g, &m_hat, &dgv, n, 1, region, opts)?;
+    // D_C[i, (j, k)] = ½ ∂²(ΔC q̇)_i/∂q̇_j∂q̇_k: (ΔC q̇)_i is a quadratic form in q̇.
+    let cq: Vec<Ex> = (0..n)
+        .map(|i| {
+            let terms: Vec<Ex> = (0..n)
+                .map(|j| {
+                    let qd = g.var(Var::Qd(j as u16));
+                    g.mul(dc[i * n + j], qd)
+                })
+                .collect();
+            g.sum(terms)
+        })
+        .collect();
+    let half = g.constant(0.5);
+    let mut d_c = vec![g.zero(); n * n * n];
+    for j in 0..n {
+        let dj = g.diff_all(&cq, Var::Qd(j as u16));
+        for k in 0..n {
+            let djk = g.diff_all(&dj, Var::Qd(k as u16));
+            for i in 0..n {
+                d_c[i * n * n + j * n + k] = g.mul(half, djk[i]);
+            }
+        }
+    }
+    let nu_c = model_inverse_gain(&mut g, &m_hat, &d_c, n, n * n, region, opts)?;
     let dzeta_c = bound_coriolis(&g, &dc, region, opts)?;
     let dg_max = bound_matrix_norm(&g, &dgv, n, 1, region, opts)?;
     let df_max = bound_matrix_norm(&g, &dfv, n, 1, region, opts)?;
@@ -101,11 +131,25 @@ pub fn model_error_bounds(
         mu1,
         minv_norm,
         dn_max,
+        nu_g,
+        nu_c,
         dzeta_c,
         dg_max,
         df_max,
     })
 }
+
+/// Trial bounds, as multiples of the (pattern-searched) sampled supremum, with the
+/// branch-and-bound budget of each: close trials are cheap to give up on, wide ones get more.
+const TRIALS: [(f64, usize); 7] = [
+    (1.005, 2_000),
+    (1.02, 4_000),
+    (1.05, 4_000),
+    (1.2, 20_000),
+    (1.5, 20_000),
+    (2.0, 50_000),
+    (3.0, 50_000),
+];
 
 /// Row-major product of two n×n expression matrices.
 fn mat_mul(g: &mut Graph, a: &[Ex], b: &[Ex], n: usize) -> Vec<Ex> {
@@ -172,8 +216,8 @@ pub fn model_inverse_gain(
     opts: &Options,
 ) -> Result<Bound, BoundsError> {
     let (est, witness, samples) = sampled_sup(g, mass, dm, n, m, region, opts)?;
-    let method_base = "sup ‖M̂⁻¹ΔM‖₂ via [[β̂M̂², ΔM], [ΔM, β̂I]] ⪰ 0 (congruence and Schur complement; affine in θ, \
-                       so the θ corners suffice), each trial β̂ certified by the branch and bound of its inf λ_min > 0";
+    let method_base = "sup ‖M̂⁻¹D‖₂ via [[sM̂², D], [Dᵀ, sI]] ⪰ 0 (congruence and Schur complement; affine in θ, \
+                       so the θ corners suffice), each trial s certified by the branch and bound of its inf λ_min > 0";
     if est == 0.0 && dm.iter().all(|&e| g.is_const(e, 0.0)) {
         return Ok(Bound {
             sense: Sense::Max,
@@ -205,9 +249,12 @@ pub fn model_inverse_gain(
             .map(|(mm, dd)| schur(beta, &(mm * mm), dd).symmetric_eigenvalues().min())
             .fold(f64::INFINITY, f64::min)
     };
-    let gap_of = |g: &mut Graph, beta: f64| -> Result<Bound, BoundsError> {
+    let gap_of = |g: &mut Graph, beta: f64, budget: usize| -> Result<Bound, BoundsError> {
         let trial = Options {
             abs_tol: (0.5 * sampled_lambda(beta)).max(opts.abs_tol),
+            // A trial too close to the supremum cannot be decided; a small budget moves on to
+            // the next, wider one sooner.
+            max_boxes: opts.max_boxes.min(budget),
             ..opts.clone()
         };
         let b = g.constant(beta);
@@ -231,15 +278,15 @@ pub fn model_inverse_gain(
     // Certified lower end: a trial just under the estimate whose λ_min is certified negative
     // somewhere (a Rayleigh quotient at a point) proves the supremum exceeds it.
     let below = base * (1.0 - 1e-6);
-    let lower = if gap_of(g, below)?.certified[1] < 0.0 {
+    let lower = if gap_of(g, below, 2_000)?.certified[1] < 0.0 {
         below
     } else {
         0.0
     };
     let mut boxes = 0;
-    for k in 0..10 {
-        let beta = base * (1.0 + 0.005 * 2f64.powi(k));
-        let b = gap_of(g, beta)?;
+    for (k, &(factor, budget)) in TRIALS.iter().enumerate() {
+        let beta = base * factor;
+        let b = gap_of(g, beta, budget)?;
         boxes += b.boxes_explored;
         if b.certified[0] > 0.0 {
             let certified = [lower, beta];
@@ -251,7 +298,7 @@ pub fn model_inverse_gain(
                 boxes_explored: boxes,
                 converged: true,
                 method: format!(
-                    "{method_base}; certified at β = {beta:.6e} (trial {k}: λ_min ≥ {:.3e}); lower end: {}",
+                    "{method_base}; certified at s = {beta:.6e} (trial {k}, {factor}× the sampled sup: λ_min ≥ {:.3e}); lower end: {}",
                     b.certified[0],
                     if lower > 0.0 {
                         "a trial below the estimate with a certified negative eigenvalue at a point"
@@ -272,7 +319,7 @@ pub fn model_inverse_gain(
         converged: false,
         method: format!(
             "{method_base}; no trial up to {:.3e} was certified",
-            base * 3.56
+            base * TRIALS[TRIALS.len() - 1].0
         ),
         witness,
     })
@@ -345,6 +392,31 @@ fn sampled_sup(
             at = x;
         }
         kept.push((mm, dd));
+    }
+    // Pattern search from the best sample: the trials should start just above the supremum.
+    let value = |x: &[f64]| {
+        let v = tape.eval_f64(x);
+        let mm = DMatrix::from_row_slice(n, n, &v[..n * n]);
+        let dd = DMatrix::from_row_slice(n, m, &v[n * n..]);
+        mm.try_inverse()
+            .map_or(0.0, |minv| (minv * dd).singular_values().max())
+    };
+    let mut step: Vec<f64> = root.iter().map(|iv| 0.05 * (iv.hi() - iv.lo())).collect();
+    for _ in 0..40 {
+        let mut improved = false;
+        for k in 0..d {
+            for sgn in [-1.0, 1.0] {
+                let mut y = at.clone();
+                y[k] = (y[k] + sgn * step[k]).clamp(root[k].lo(), root[k].hi());
+                let v = value(&y);
+                if v > best {
+                    (best, at, improved) = (v, y, true);
+                }
+            }
+        }
+        if !improved {
+            step.iter_mut().for_each(|s| *s *= 0.5);
+        }
     }
     let witness = dims
         .iter()

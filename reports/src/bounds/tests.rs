@@ -552,6 +552,23 @@ fn relative_inertia_error_of_two_link() {
             b.beta.certified[1], b.dn_max.certified
         );
         assert!(truth <= b.beta.certified[1]);
+        // ν_G ≥ ‖M̂⁻¹ΔG‖ at q = 0 with both masses at +ε (closed form), and not far above it.
+        let mh = [(M1 + M2) + M2 + 2.0 * M2, M2 + M2, M2 + M2, M2];
+        let dg = [9.8 * eps * (M1 + 2.0 * M2), 9.8 * eps * M2];
+        let det = mh[0] * mh[3] - mh[1] * mh[2];
+        let y = [
+            (mh[3] * dg[0] - mh[1] * dg[1]) / det,
+            (-mh[2] * dg[0] + mh[0] * dg[1]) / det,
+        ];
+        let at_zero = (y[0] * y[0] + y[1] * y[1]).sqrt();
+        println!(
+            "nu_g {:?} (at q = 0: {at_zero}); nu_c {:?}",
+            b.nu_g.certified, b.nu_c.certified
+        );
+        assert!(
+            at_zero <= b.nu_g.certified[1]
+                && b.nu_g.certified[1] < 3.0 * at_zero.max(b.nu_g.sampled[1])
+        );
         // ΔG at q = 0 with both masses at +ε: g·ε·√((m1 + 2 m2)² + m2²) is attained.
         let dg = 9.8 * eps * ((M1 + 2.0 * M2).powi(2) + M2 * M2).sqrt();
         assert!(
