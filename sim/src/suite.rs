@@ -286,6 +286,15 @@ macro_rules! dispatch {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
+            "approximate-ct" => {
+                let mut c = a::controllers::approximate_ct::ApproximateCt::new(
+                    a::controllers::approximate_ct::Gains::from_fn(lookup),
+                    theta_hat,
+                );
+                record(&plant, &mut c, $sc, $adaptive, |c| {
+                    c.theta_hat.as_slice().to_vec()
+                })
+            }
             _ => None,
         }
     }};

@@ -273,6 +273,15 @@ const AF_SPR: GainSpec = GainSpec {
     doc: "pole of the SPR filter Λ(s) = k_v + k_f a_f/(s + a_f)",
 };
 
+const THETA_ERROR: GainSpec = GainSpec {
+    name: "theta_error",
+    symbol: "ε_θ",
+    shape: Shape::Scalar,
+    sign: Sign::NonNegative,
+    unit: "1 (relative)",
+    doc: "design assumption, not used at run time: the plant's θ is within |θ_i − θ̂_i| ≤ ε_θ|θ̂_i|",
+};
+
 /// The catalogue, in the order of DESIGN §5.
 pub static CATALOGUE: &[ControllerSpec] = &[
     ControllerSpec {
@@ -370,6 +379,18 @@ pub static CATALOGUE: &[ControllerSpec] = &[
         adaptive: false,
         needs: Needs::Rigid,
         template: include_str!("templates/passive_spr.rs.tera"),
+    },
+    ControllerSpec {
+        slug: "approximate-ct",
+        type_name: "ApproximateCt",
+        title: "Approximate computed-torque control (model with parameter error)",
+        family: "adaptive, ch. 6",
+        source: "Lewis, Dawson, Abdallah (2004), §6.2; explicit UUB bound derived by armgen",
+        doc_page: "approximate-ct.md",
+        gains: &[KP, KV, THETA_ERROR],
+        adaptive: false,
+        needs: Needs::Rigid,
+        template: include_str!("templates/approximate_ct.rs.tera"),
     },
 ];
 

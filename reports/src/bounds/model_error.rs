@@ -83,7 +83,9 @@ pub fn model_error_bounds(
     let (mu1, _) = bound_eigs_sym(&g, m.mass_matrix, region, opts)?;
     let minv_norm = inverse_norm(&mu1);
     let beta_hat = relative_inertia_error(&mut g, &m_hat, &dm, n, region, opts)?;
-    let beta = through_inverse(&beta_hat);
+    // The sampled sup of ‖M⁻¹ΔM‖ itself (M at θ), to show beside the bound.
+    let (beta_est, _, _) = sampled_sup(&g, m.mass_matrix, &dm, n, n, region, opts)?;
+    let beta = through_inverse(&beta_hat, beta_est);
     let dn: Vec<Ex> = (0..n)
         .map(|i| {
             let terms: Vec<Ex> = (0..n)
@@ -164,7 +166,7 @@ fn mat_mul(g: &mut Graph, a: &[Ex], b: &[Ex], n: usize) -> Vec<Ex> {
 }
 
 /// `β ≤ β̂/(1 − β̂)` from a bound of β̂ (unbounded unless β̂ < 1).
-fn through_inverse(beta_hat: &Bound) -> Bound {
+fn through_inverse(beta_hat: &Bound, sampled: f64) -> Bound {
     let f = |b: f64| {
         if b < 1.0 {
             // Round up: the bound must stay a bound.
@@ -174,12 +176,11 @@ fn through_inverse(beta_hat: &Bound) -> Bound {
         }
     };
     let [lo, hi] = beta_hat.certified;
-    let est = beta_hat.sampled[1];
     Bound {
         sense: Sense::Max,
         // The lower end of β is not implied by β̂'s; the trivially valid 0 is reported.
         certified: [0.0, f(hi)],
-        sampled: [0.0, if est < 1.0 { est / (1.0 + est) } else { est }],
+        sampled: [0.0, sampled],
         gap: 1.0,
         boxes_explored: beta_hat.boxes_explored,
         converged: beta_hat.converged && hi < 1.0,

@@ -41,3 +41,8 @@ pub use rcl::Rcl;
 #[rustfmt::skip]
 pub mod passive_spr;
 pub use passive_spr::PassiveSpr;
+
+/// Approximate computed-torque control (model with parameter error) (`approximate-ct`).
+#[rustfmt::skip]
+pub mod approximate_ct;
+pub use approximate_ct::ApproximateCt;
