@@ -392,6 +392,18 @@ pub static CATALOGUE: &[ControllerSpec] = &[
         needs: Needs::Rigid,
         template: include_str!("templates/approximate_ct.rs.tera"),
     },
+    ControllerSpec {
+        slug: "craig-small-gain",
+        type_name: "CraigSmallGain",
+        title: "Craig's input-output design (nominal computed torque, small gain in ∞-norms)",
+        family: "robust, ch. 5",
+        source: "Craig (1988); Lewis, Dawson, Abdallah (2004), Theorem 5.2-2; condition derived by armgen",
+        doc_page: "craig-small-gain.md",
+        gains: &[KP, KV, THETA_ERROR],
+        adaptive: false,
+        needs: Needs::Rigid,
+        template: include_str!("templates/craig_small_gain.rs.tera"),
+    },
 ];
 
 /// The catalogue entry with this slug.

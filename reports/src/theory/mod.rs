@@ -9,6 +9,7 @@
 pub mod approximate_ct;
 pub mod common;
 pub mod computed_torque;
+pub mod craig_small_gain;
 pub mod dcal;
 pub mod passive_spr;
 pub mod pd_gravity;
@@ -119,6 +120,7 @@ pub fn all() -> Vec<&'static dyn Theory> {
         &rcl::Rcl,
         &passive_spr::PassiveSpr,
         &approximate_ct::ApproximateCt,
+        &craig_small_gain::CraigSmallGain,
     ]
 }
 

@@ -46,3 +46,8 @@ pub use passive_spr::PassiveSpr;
 #[rustfmt::skip]
 pub mod approximate_ct;
 pub use approximate_ct::ApproximateCt;
+
+/// Craig's input-output design (nominal computed torque, small gain in ∞-norms) (`craig-small-gain`).
+#[rustfmt::skip]
+pub mod craig_small_gain;
+pub use craig_small_gain::CraigSmallGain;
