@@ -273,6 +273,39 @@ const AF_SPR: GainSpec = GainSpec {
     doc: "pole of the SPR filter Λ(s) = k_v + k_f a_f/(s + a_f)",
 };
 
+const PSI: GainSpec = GainSpec {
+    name: "psi",
+    symbol: "Ψ",
+    shape: Shape::Diagonal,
+    sign: Sign::Any,
+    unit: "1/s",
+    doc: "zero of the adaptation filter E₁ = ė + Ψe; (s + ψ_i)/(s² + k_v,i s + k_p,i) is SPR iff 0 < ψ_i < k_v,i",
+};
+const GAMMA_BOUND: GainSpec = GainSpec {
+    name: "gamma",
+    symbol: "γ",
+    shape: Shape::Scalar,
+    sign: Sign::Positive,
+    unit: "(N·m)²/J per unit of S",
+    doc: "adaptation gain of the bounding-constant estimates δ̂ = [δ̂₀, δ̂₁, δ̂₂]",
+};
+const KEPS: GainSpec = GainSpec {
+    name: "keps",
+    symbol: "k_ε",
+    shape: Shape::Scalar,
+    sign: Sign::NonNegative,
+    unit: "1/s",
+    doc: "decay rate of the boundary layer: ε̇ = −k_ε ε (the theorem needs k_ε > 0)",
+};
+const EPS0: GainSpec = GainSpec {
+    name: "eps0",
+    symbol: "ε(0)",
+    shape: Shape::Scalar,
+    sign: Sign::NonNegative,
+    unit: "W (N·m·rad/s)",
+    doc: "initial boundary layer of v_R = ρ̂² r/(ρ̂‖r‖ + ε) (the theorem needs ε(0) > 0)",
+};
+
 /// The catalogue, in the order of DESIGN §5.
 pub static CATALOGUE: &[ControllerSpec] = &[
     ControllerSpec {
@@ -370,6 +403,30 @@ pub static CATALOGUE: &[ControllerSpec] = &[
         adaptive: false,
         needs: Needs::Rigid,
         template: include_str!("templates/passive_spr.rs.tera"),
+    },
+    ControllerSpec {
+        slug: "adaptive-ct",
+        type_name: "AdaptiveCt",
+        title: "Adaptive computed-torque controller with parameter projection (Craig, Hsu, Sastry)",
+        family: "adaptive, ch. 6",
+        source: "Craig, Hsu & Sastry (1987), IJRR 6(2); Lewis, Dawson, Abdallah (2004), §6.2; projection and conditions derived by armgen",
+        doc_page: "adaptive-ct.md",
+        gains: &[KP, KV, PSI, GAMMA],
+        adaptive: true,
+        needs: Needs::Rigid,
+        template: include_str!("templates/adaptive_ct.rs.tera"),
+    },
+    ControllerSpec {
+        slug: "adaptive-robust",
+        type_name: "AdaptiveRobust",
+        title: "Adaptive robust controller with an estimated quadratic bound (Table 7.3.1 type)",
+        family: "advanced, ch. 7",
+        source: "Lewis, Dawson, Abdallah (2004), §7.3, Table 7.3.1 (structure); law and conditions derived by armgen after Corless & Leitmann (1981/1983) and Qu & Dawson",
+        doc_page: "adaptive-robust.md",
+        gains: &[KV_TORQUE, LAMBDA, GAMMA_BOUND, KEPS, EPS0],
+        adaptive: true,
+        needs: Needs::Rigid,
+        template: include_str!("templates/adaptive_robust.rs.tera"),
     },
 ];
 
