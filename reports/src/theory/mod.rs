@@ -6,6 +6,8 @@
 //! bounds of an arm, computed once and reused by every controller; the sound three-valued
 //! comparison of interval-valued sides) is here and in [`common`].
 
+pub mod adaptive_ct;
+pub mod adaptive_robust;
 pub mod common;
 pub mod computed_torque;
 pub mod dcal;
@@ -117,6 +119,8 @@ pub fn all() -> Vec<&'static dyn Theory> {
         &dcal::Dcal,
         &rcl::Rcl,
         &passive_spr::PassiveSpr,
+        &adaptive_ct::AdaptiveCt,
+        &adaptive_robust::AdaptiveRobust,
     ]
 }
 
