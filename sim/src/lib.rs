@@ -7,6 +7,8 @@
 //!
 //! * [`simulate`]: RK4 with a zero-order-held controller, disturbances, failure detection.
 //! * [`suite`]: one report per (bundled arm, controller).
+//! * [`friction`]: a plant wrapper adding friction the controller does not know.
 
+pub mod friction;
 pub mod simulate;
 pub mod suite;

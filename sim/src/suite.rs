@@ -286,6 +286,26 @@ macro_rules! dispatch {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
+            "adaptive-ct" => {
+                let mut c = a::controllers::adaptive_ct::AdaptiveCt::new(
+                    a::controllers::adaptive_ct::Gains::from_fn(lookup),
+                    theta_hat,
+                );
+                record(&plant, &mut c, $sc, $adaptive, |c| {
+                    c.theta_hat.as_slice().to_vec()
+                })
+            }
+            "adaptive-robust" => {
+                let mut c = a::controllers::adaptive_robust::AdaptiveRobust::new(
+                    a::controllers::adaptive_robust::Gains::from_fn(lookup),
+                    theta_hat,
+                );
+                let (fv, fc) = armgen_reports::theory::adaptive_robust::plant_friction(a::DOF);
+                let plant = crate::friction::WithFriction::<_, { a::DOF }>::new(plant, &fv, &fc);
+                record(&plant, &mut c, $sc, $adaptive, |c| {
+                    c.delta_hat.as_slice().to_vec()
+                })
+            }
             _ => None,
         }
     }};
