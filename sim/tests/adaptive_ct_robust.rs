@@ -241,7 +241,8 @@ fn adaptive_robust_pass_converges_and_lyapunov_decreases() {
         let r = ed + lam.component_mul(&e);
         let m = tl::mass_matrix(&s.state.q, &theta);
         let dd = delta - prev_delta;
-        let v = 0.5 * (r.transpose() * m * r)[0] + dd.norm_squared() / (2.0 * gamma) + prev_eps / keps;
+        let v =
+            0.5 * (r.transpose() * m * r)[0] + dd.norm_squared() / (2.0 * gamma) + prev_eps / keps;
         rows.push((s.t, v, r.component_mul(&kv).dot(&r), e.norm()));
         held.push((r.norm(), *s.tau));
         prev_delta = ctl.delta_hat;
@@ -281,12 +282,18 @@ fn adaptive_robust_pass_converges_and_lyapunov_decreases() {
             .map(|r| r.3)
             .fold(0.0, f64::max)
     };
-    let (first, last) = (max_in(0.0, 2.0), max_in(sc.duration - 2.0, sc.duration + 1.0));
+    let (first, last) = (
+        max_in(0.0, 2.0),
+        max_in(sc.duration - 2.0, sc.duration + 1.0),
+    );
     eprintln!(
         "adaptive-robust two_link: δ {:?}, sup ‖χ‖/Sᵀδ {chi_ratio}; Lyapunov slack {worst}; max ‖e‖ first period {first}, last period {last}; δ̂ {prev_delta:?}, ε {prev_eps}",
         d.delta
     );
-    assert!(chi_ratio <= 1.0, "‖χ‖ exceeds its certified bound: {chi_ratio}");
+    assert!(
+        chi_ratio <= 1.0,
+        "‖χ‖ exceeds its certified bound: {chi_ratio}"
+    );
     assert!(worst <= 0.0, "V̇ ≤ −rᵀK_v r violated by {worst}");
     // The conclusion is asymptotic and the convergence slow (δ̂ must grow to the size of ‖χ‖):
     // over 20 s the error must shrink by 4× and keep shrinking period over period at the end.

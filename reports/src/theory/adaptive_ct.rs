@@ -23,12 +23,14 @@ use nalgebra::DMatrix;
 /// The adaptive computed-torque theory.
 pub struct AdaptiveCt;
 
-const SOURCE: &str = "Craig, Hsu & Sastry (1987); Lewis et al. (2004) §6.2; SPR/projection form derived by armgen";
+const SOURCE: &str =
+    "Craig, Hsu & Sastry (1987); Lewis et al. (2004) §6.2; SPR/projection form derived by armgen";
 
 /// Name of the lower SPR condition.
 pub const SPR_LOW: &str = "min_i ψ_i > 0 (SPR of (s + ψ_i)/(s² + k_v,i s + k_p,i), lower end)";
 /// Name of the upper SPR condition.
-pub const SPR_HIGH: &str = "min_i (k_v,i − ψ_i) > 0 (SPR of (s + ψ_i)/(s² + k_v,i s + k_p,i), upper end)";
+pub const SPR_HIGH: &str =
+    "min_i (k_v,i − ψ_i) > 0 (SPR of (s + ψ_i)/(s² + k_v,i s + k_p,i), upper end)";
 /// Name of the projection condition.
 pub const PROJ_CONDITION: &str =
     "μ1 > 0 over the parameter box (M(θ̂) ≻ 0 for every θ̂ the projection allows)";
@@ -140,7 +142,10 @@ impl Theory for AdaptiveCt {
                     p.name,
                     num(p.min),
                     num(p.nominal),
-                    num(((p.min - p.nominal) / p.nominal.abs().max(f64::MIN_POSITIVE) * 100.0).round())
+                    num(
+                        ((p.min - p.nominal) / p.nominal.abs().max(f64::MIN_POSITIVE) * 100.0)
+                            .round()
+                    )
                 )
             })
             .collect();
@@ -192,32 +197,51 @@ impl Theory for AdaptiveCt {
         out.conditions
             .push(common::exact(SPR_HIGH, SOURCE, high, Relation::Gt, 0.0));
 
-        // KYP certificate of the whole (block-diagonal) filter.
-        let spr_ok = match filter_system(&kp, &kv, &psi) {
-            Some(sys) => {
-                let entry = spr_entry(&sys);
-                let ok = entry.verdict == Verdict::Pass;
-                out.lmis.push(entry);
-                ok
+        // KYP certificate per distinct joint filter (the filter is diagonal, so it is SPR iff every
+        // diagonal entry is; per-joint 2-state LMIs are also better conditioned than one 2n-state
+        // LMI).
+        let mut groups: Vec<((f64, f64, f64), Vec<usize>)> = Vec::new();
+        for i in 0..n {
+            let key = (kp[i], kv[i], psi[i]);
+            match groups.iter_mut().find(|(k, _)| *k == key) {
+                Some((_, js)) => js.push(i + 1),
+                None => groups.push((key, vec![i + 1])),
             }
-            None => {
-                out.lmis.push(LmiEntry {
-                    name: "SPR of the error filter (KYP)".into(),
-                    kind: LmiKind::Spr,
-                    a: None,
-                    b: None,
-                    c: None,
-                    d: None,
-                    p: None,
-                    value: None,
-                    verdict: Verdict::Inconclusive,
-                    min_eig: None,
-                    tolerance: None,
-                    note: Some("the filter's realisation has non-finite entries".into()),
-                });
-                false
+        }
+        let mut spr_ok = true;
+        for ((p_, v_, s_), joints) in &groups {
+            let name = format!(
+                "SPR of (s + ψ)/(s² + k_v s + k_p), ψ = {}, k_v = {}, k_p = {} (joints {:?}; KYP, D = 0)",
+                num(*s_),
+                num(*v_),
+                num(*p_),
+                joints
+            );
+            match filter_system(&[*p_], &[*v_], &[*s_]) {
+                Some(sys) => {
+                    let entry = spr_entry(&name, &sys);
+                    spr_ok &= entry.verdict == Verdict::Pass;
+                    out.lmis.push(entry);
+                }
+                None => {
+                    spr_ok = false;
+                    out.lmis.push(LmiEntry {
+                        name,
+                        kind: LmiKind::Spr,
+                        a: None,
+                        b: None,
+                        c: None,
+                        d: None,
+                        p: None,
+                        value: None,
+                        verdict: Verdict::Inconclusive,
+                        min_eig: None,
+                        tolerance: None,
+                        note: Some("the filter's realisation has non-finite entries".into()),
+                    });
+                }
             }
-        };
+        }
         // The Lyapunov matrix of the theorem, by LMI, with the Q the KYP choice gives.
         let a = common::pd_error_system(&kp, &kv);
         let q_ok = low > 0.0 && high > 0.0;
@@ -276,10 +300,7 @@ impl Theory for AdaptiveCt {
         } else {
             f64::NAN
         };
-        let c_e = psi
-            .iter()
-            .map(|p| (1.0 + p * p).sqrt())
-            .fold(0.0, f64::max);
+        let c_e = psi.iter().map(|p| (1.0 + p * p).sqrt()).fold(0.0, f64::max);
         let pert = match mub {
             Some((mu1, mu2)) if mu1[0] > 0.0 => {
                 let a_f = 2.0 * c_e * (mu2[1] - mu1[0]) / mu1[0];
@@ -332,8 +353,7 @@ impl Theory for AdaptiveCt {
 /// The adaptation gain of the example (per unit of the largest parameter).
 pub const GAMMA: f64 = 2.0;
 
-fn spr_entry(sys: &StateSpace) -> LmiEntry {
-    let name = "SPR of the error filter diag((s + ψ_i)/(s² + k_v,i s + k_p,i)) (KYP, D = 0)";
+fn spr_entry(name: &str, sys: &StateSpace) -> LmiEntry {
     match certify_spr(sys) {
         Ok(r) => LmiEntry {
             name: name.into(),

@@ -70,20 +70,11 @@ pub fn deltas(ctx: &Context<'_>, gains: &Gains, sc: &Scenario) -> Result<Deltas,
     let up = |x: f64| x * (1.0 + 1e-12) + f64::MIN_POSITIVE;
     let qd = up(vd.iter().map(|x| x * x).sum::<f64>().sqrt());
     let qdd = up(ad.iter().map(|x| x * x).sum::<f64>().sqrt());
-    let lambda = gains
-        .diagonal("lambda")
-        .iter()
-        .copied()
-        .fold(0.0, f64::max);
+    let lambda = gains.diagonal("lambda").iter().copied().fold(0.0, f64::max);
     let (fv, fc) = plant_friction(ctx.n());
     let fvb = fv.iter().copied().fold(0.0, f64::max);
     let fcb = up(fc.iter().map(|x| x * x).sum::<f64>().sqrt());
-    let db = up(sc
-        .disturbance
-        .iter()
-        .map(|x| x * x)
-        .sum::<f64>()
-        .sqrt());
+    let db = up(sc.disturbance.iter().map(|x| x * x).sum::<f64>().sqrt());
     let [mu2, zc, g, f] = [
         mb.mu2.certified[1],
         mb.zeta_c.certified[1],
@@ -243,9 +234,17 @@ impl Theory for AdaptiveRobust {
             Ok(d) => {
                 if let Ok(mb) = ctx.bounds(ThetaRange::Uncertain) {
                     for (k, b, what) in [
-                        ("zeta_c", &mb.zeta_c, "ζ_c: ‖C(q, x)y‖ ≤ ζ_c‖x‖‖y‖, every θ in its range"),
+                        (
+                            "zeta_c",
+                            &mb.zeta_c,
+                            "ζ_c: ‖C(q, x)y‖ ≤ ζ_c‖x‖‖y‖, every θ in its range",
+                        ),
                         ("g_max", &mb.g_max, "sup ‖G(q)‖, every θ in its range, N·m"),
-                        ("f_max", &mb.f_max, "sup ‖F(q̇)‖ of the description's friction over the q̇ box, N·m"),
+                        (
+                            "f_max",
+                            &mb.f_max,
+                            "sup ‖F(q̇)‖ of the description's friction over the q̇ box, N·m",
+                        ),
                     ] {
                         out.bounds.insert(k.into(), common::bound_entry(b, what));
                     }
@@ -269,7 +268,10 @@ impl Theory for AdaptiveRobust {
                         },
                     );
                     let mut c = common::exact(
-                        &format!("δ{} certified finite (‖χ‖ ≤ δ₀ + δ₁‖x‖ + δ₂‖x‖² exists)", ["₀", "₁", "₂"][k]),
+                        &format!(
+                            "δ{} certified finite (‖χ‖ ≤ δ₀ + δ₁‖x‖ + δ₂‖x‖² exists)",
+                            ["₀", "₁", "₂"][k]
+                        ),
                         SOURCE,
                         d.delta[k],
                         Relation::Ge,
