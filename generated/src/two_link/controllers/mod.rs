@@ -41,3 +41,13 @@ pub use rcl::Rcl;
 #[rustfmt::skip]
 pub mod passive_spr;
 pub use passive_spr::PassiveSpr;
+
+/// Adaptive computed-torque controller with parameter projection (Craig, Hsu, Sastry) (`adaptive-ct`).
+#[rustfmt::skip]
+pub mod adaptive_ct;
+pub use adaptive_ct::AdaptiveCt;
+
+/// Adaptive robust controller with an estimated quadratic bound (Table 7.3.1 type) (`adaptive-robust`).
+#[rustfmt::skip]
+pub mod adaptive_robust;
+pub use adaptive_robust::AdaptiveRobust;
