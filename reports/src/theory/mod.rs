@@ -6,6 +6,8 @@
 //! bounds of an arm, computed once and reused by every controller; the sound three-valued
 //! comparison of interval-valued sides) is here and in [`common`].
 
+pub mod adaptive_ct;
+pub mod adaptive_robust;
 pub mod approximate_ct;
 pub mod common;
 pub mod computed_torque;
@@ -121,6 +123,8 @@ pub fn all() -> Vec<&'static dyn Theory> {
         &passive_spr::PassiveSpr,
         &approximate_ct::ApproximateCt,
         &craig_small_gain::CraigSmallGain,
+        &adaptive_ct::AdaptiveCt,
+        &adaptive_robust::AdaptiveRobust,
     ]
 }
 
