@@ -3,6 +3,8 @@
 //! * [`Dynamics`]: the interface every generated arm model implements (M, C, G, F, τ, Y).
 //! * [`Controller`]: a control law stepping from time, measured state and desired sample to
 //!   torques, updating its internal state without allocation.
+//! * [`ActuatedController`]: the same for arms with actuator dynamics (RLED voltages, RLFJ motor
+//!   torques), reading the actuator state too.
 //! * [`State`], [`Desired`]: joint-space state and desired-trajectory samples.
 //! * [`integrate`]: fixed-step integrators for closed-loop simulation.
 //! * [`math`]: the few scalar functions generated code needs in `no_std`.
@@ -105,4 +107,27 @@ pub trait Controller<const N: usize> {
     /// Computes the actuator command at time `t` (s) from the measured state and the desired
     /// sample, and advances the controller's internal state (estimates, filters, memory) by `dt`.
     fn step(&mut self, t: f64, dt: f64, state: &State<N>, desired: &Desired<N>) -> Vector<N>;
+}
+
+/// A control law for an `N`-joint arm whose actuators have dynamics of their own (DESIGN §5:
+/// voltages for electrically driven (RLED) arms, motor torques for flexible-joint (RLFJ) arms).
+///
+/// [`Controller`] maps the link state to a joint torque; these laws also read the measured
+/// actuator state and command the actuator's input. The actuator state is an associated type so
+/// each law says what it measures: motor currents `I` ([`Vector<N>`], A) for the RLED corrective
+/// controller, motor positions and velocities `q_m, q̇_m` ([`State<N>`], link side) for the RLFJ
+/// one. Same contract as [`Controller::step`]: no allocation, internal state advanced by `dt`.
+pub trait ActuatedController<const N: usize> {
+    /// The measured actuator state.
+    type Actuator;
+    /// Computes the actuator command at time `t` (s) from the link state, the actuator state and
+    /// the desired sample, and advances the controller's internal state by `dt`.
+    fn step(
+        &mut self,
+        t: f64,
+        dt: f64,
+        state: &State<N>,
+        actuator: &Self::Actuator,
+        desired: &Desired<N>,
+    ) -> Vector<N>;
 }
