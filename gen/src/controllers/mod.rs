@@ -273,6 +273,29 @@ const AF_SPR: GainSpec = GainSpec {
     doc: "pole of the SPR filter Λ(s) = k_v + k_f a_f/(s + a_f)",
 };
 
+// The backstepping laws' gains are only required non-negative here: their theorems need them
+// strictly positive, and a zero gain gets a FAIL report naming that condition (not a gain error).
+const KV_BACKSTEP: GainSpec = GainSpec {
+    sign: Sign::NonNegative,
+    ..KV_TORQUE
+};
+const KETA_RLED: GainSpec = GainSpec {
+    name: "keta",
+    symbol: "K_η",
+    shape: Shape::Diagonal,
+    sign: Sign::NonNegative,
+    unit: "V/A",
+    doc: "current-error gain of the voltage law (u_E ∋ K_η η, η = I_d − I)",
+};
+const KS_RLFJ: GainSpec = GainSpec {
+    name: "ks",
+    symbol: "K_s",
+    shape: Shape::Diagonal,
+    sign: Sign::NonNegative,
+    unit: "N·m·s/rad",
+    doc: "gain of the second backstepping error s = η̇ + η + K r in the motor torque",
+};
+
 /// The catalogue, in the order of DESIGN §5.
 pub static CATALOGUE: &[ControllerSpec] = &[
     ControllerSpec {
@@ -370,6 +393,30 @@ pub static CATALOGUE: &[ControllerSpec] = &[
         adaptive: false,
         needs: Needs::Rigid,
         template: include_str!("templates/passive_spr.rs.tera"),
+    },
+    ControllerSpec {
+        slug: "rled-corrective",
+        type_name: "RledCorrective",
+        title: "Corrective (backstepping) controller for an electrically driven arm (RLED)",
+        family: "advanced, ch. 7",
+        source: "Lewis, Dawson, Abdallah (2004), §7.4, Table 7.4.1 (setting); the law and its Lyapunov function derived by armgen after Dawson, Carroll & Schneider (1994), IEEE TCST 2(3)",
+        doc_page: "rled-corrective.md",
+        gains: &[KV_BACKSTEP, KETA_RLED],
+        adaptive: false,
+        needs: Needs::Motors,
+        template: include_str!("templates/rled_corrective.rs.tera"),
+    },
+    ControllerSpec {
+        slug: "rlfj-corrective",
+        type_name: "RlfjCorrective",
+        title: "Corrective (backstepping) controller for a flexible-joint arm (RLFJ)",
+        family: "advanced, ch. 7",
+        source: "Lewis, Dawson, Abdallah (2004), §7.4, Table 7.4.2 (setting); the law and its Lyapunov function derived by armgen after Spong (1987), Lozano & Brogliato (1992), Nicosia & Tomei (1990)",
+        doc_page: "rlfj-corrective.md",
+        gains: &[KV_BACKSTEP, KS_RLFJ],
+        adaptive: false,
+        needs: Needs::Elasticity,
+        template: include_str!("templates/rlfj_corrective.rs.tera"),
     },
 ];
 
