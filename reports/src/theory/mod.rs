@@ -12,6 +12,8 @@ pub mod dcal;
 pub mod passive_spr;
 pub mod pd_gravity;
 pub mod rcl;
+pub mod rled_corrective;
+pub mod rlfj_corrective;
 pub mod sliding_mode;
 pub mod slotine_li;
 pub mod spong_saturation;
@@ -117,6 +119,8 @@ pub fn all() -> Vec<&'static dyn Theory> {
         &dcal::Dcal,
         &rcl::Rcl,
         &passive_spr::PassiveSpr,
+        &rled_corrective::RledCorrective,
+        &rlfj_corrective::RlfjCorrective,
     ]
 }
 
