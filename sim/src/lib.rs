@@ -7,6 +7,8 @@
 //!
 //! * [`simulate`]: RK4 with a zero-order-held controller, disturbances, failure detection.
 //! * [`suite`]: one report per (bundled arm, controller).
+//! * [`actuated`]: the same for arms with motor (RLED) or joint-elasticity (RLFJ) dynamics.
 
+pub mod actuated;
 pub mod simulate;
 pub mod suite;

@@ -41,6 +41,16 @@ pub const BUNDLED: &[BundledArm] = &[
         source: "generated/src/panda/arm.urdf",
         text: include_str!("../../generated/src/panda/arm.urdf"),
     },
+    BundledArm {
+        name: "rled_one_link",
+        source: "generated/src/rled_one_link/arm.toml",
+        text: include_str!("../../generated/src/rled_one_link/arm.toml"),
+    },
+    BundledArm {
+        name: "rlfj_one_link",
+        source: "generated/src/rlfj_one_link/arm.toml",
+        text: include_str!("../../generated/src/rlfj_one_link/arm.toml"),
+    },
 ];
 
 impl BundledArm {
@@ -323,6 +333,8 @@ fn simulate_bundled(
         "two_link" => dispatch!(two_link, slug, gains, sc, adaptive),
         "puma560" => dispatch!(puma560, slug, gains, sc, adaptive),
         "panda" => dispatch!(panda, slug, gains, sc, adaptive),
+        "rled_one_link" => crate::actuated::rled_one_link(slug, |n, i, j| gains.get(n, i, j), sc),
+        "rlfj_one_link" => crate::actuated::rlfj_one_link(slug, |n, i, j| gains.get(n, i, j), sc),
         _ => None,
     }
 }

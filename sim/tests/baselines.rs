@@ -235,7 +235,10 @@ fn checked_in_reports_are_fresh() {
     let p = prepared();
     let ctx = Context::new(&p.arm, &p.dynamics);
     let out = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../reports/out");
-    for th in theory::all() {
+    for th in theory::all()
+        .into_iter()
+        .filter(|t| t.spec().applies_to(&p.arm))
+    {
         let mut r = suite::report(&p, &ctx, th.spec().slug, None).unwrap();
         r.timing = None;
         for (path, contents) in armgen_reports::render::report_files(&r) {

@@ -1,0 +1,280 @@
+//! Closed-loop simulation of arms whose actuators have dynamics of their own: the rigid links
+//! driven by armature-controlled DC motors (RLED) or through elastic joints (RLFJ), with an
+//! [`armgen::ActuatedController`].
+//!
+//! Plants (the rigid part is the generated [`armgen::Dynamics`], the actuators diagonal):
+//!
+//! * RLED: M(q)q̈ + C q̇ + G + F + τ_d = K_T I, L İ + R I + K_B q̇ = u_E (state q, q̇, I);
+//! * RLFJ: M(q)q̈ + C q̇ + G + F + τ_d = K(q_m − q), J q̈_m + B q̇_m + K(q_m − q) = τ
+//!   (state q, q̇, q_m, q̇_m).
+//!
+//! Same integration as [`crate::simulate::run`]: classical RK4 at step `dt` on the whole state,
+//! the controller's command held over each step.
+
+use crate::simulate::{desired, Recorder, SimFailure, Step};
+use armgen::{ActuatedController, Desired, Dynamics, State, Vector};
+use armgen_reports::render::Simulation;
+use armgen_reports::scenario::Scenario;
+
+/// An arm driven by DC motors (RLED).
+#[derive(Clone, Copy, Debug)]
+pub struct MotorPlant<D, const N: usize> {
+    /// The rigid links.
+    pub rigid: D,
+    /// Armature inductance L, H.
+    pub inductance: Vector<N>,
+    /// Armature resistance R, Ω.
+    pub resistance: Vector<N>,
+    /// Back-EMF constant K_B, V·s/rad.
+    pub back_emf: Vector<N>,
+    /// Torque constant K_T, N·m/A.
+    pub torque_constant: Vector<N>,
+}
+
+/// An arm with elastic joints (RLFJ).
+#[derive(Clone, Copy, Debug)]
+pub struct FlexiblePlant<D, const N: usize> {
+    /// The rigid links.
+    pub rigid: D,
+    /// Joint stiffness K, N·m/rad.
+    pub stiffness: Vector<N>,
+    /// Rotor inertia J, kg·m².
+    pub rotor_inertia: Vector<N>,
+    /// Motor damping B, N·m·s/rad.
+    pub damping: Vector<N>,
+}
+
+/// One step as an observer sees it.
+pub struct ActuatedStep<'a, const N: usize, A> {
+    /// Time, s.
+    pub t: f64,
+    /// Link state at `t`.
+    pub state: &'a State<N>,
+    /// Actuator state at `t` (currents, or motor positions and velocities).
+    pub actuator: &'a A,
+    /// Desired sample at `t`.
+    pub desired: &'a Desired<N>,
+    /// Command applied over [t, t + dt) (voltages, or motor torques).
+    pub u: &'a Vector<N>,
+    /// Disturbance at `t` (link side).
+    pub tau_d: &'a Vector<N>,
+}
+
+type Deriv<'a, const N: usize, const K: usize> =
+    dyn Fn(&[Vector<N>; K], &Vector<N>, &Vector<N>) -> Option<[Vector<N>; K]> + 'a;
+
+/// RK4 on a state of `K` joint vectors; `split` gives the link and actuator states.
+fn run_generic<const N: usize, const K: usize, C>(
+    controller: &mut C,
+    sc: &Scenario,
+    x0: [Vector<N>; K],
+    f: &Deriv<'_, N, K>,
+    split: impl Fn(&[Vector<N>; K]) -> (State<N>, C::Actuator),
+    mut observe: impl FnMut(&ActuatedStep<'_, N, C::Actuator>, &C),
+) -> Result<(), SimFailure>
+where
+    C: ActuatedController<N>,
+{
+    let mut x = x0;
+    let steps = (sc.duration / sc.dt).round() as usize;
+    let h = sc.dt;
+    let add = |x: &[Vector<N>; K], k: &[Vector<N>; K], s: f64| -> [Vector<N>; K] {
+        core::array::from_fn(|i| x[i] + k[i] * s)
+    };
+    for k in 0..=steps {
+        let t = k as f64 * h;
+        let d: Desired<N> = desired(&sc.trajectory, t);
+        let (state, act) = split(&x);
+        let u = controller.step(t, h, &state, &act, &d);
+        if !u.iter().all(|v| v.is_finite()) {
+            return Err(SimFailure {
+                t,
+                why: "the controller's command is not finite".into(),
+            });
+        }
+        let tau_d = Vector::<N>::from_fn(|i, _| sc.tau_d(i, t));
+        observe(
+            &ActuatedStep {
+                t,
+                state: &state,
+                actuator: &act,
+                desired: &d,
+                u: &u,
+                tau_d: &tau_d,
+            },
+            controller,
+        );
+        if k == steps {
+            break;
+        }
+        let fail = |t: f64| SimFailure {
+            t,
+            why: "the mass matrix is not positive definite (or the state is not finite)".into(),
+        };
+        let k1 = f(&x, &u, &tau_d).ok_or_else(|| fail(t))?;
+        let k2 = f(&add(&x, &k1, 0.5 * h), &u, &tau_d).ok_or_else(|| fail(t))?;
+        let k3 = f(&add(&x, &k2, 0.5 * h), &u, &tau_d).ok_or_else(|| fail(t))?;
+        let k4 = f(&add(&x, &k3, h), &u, &tau_d).ok_or_else(|| fail(t))?;
+        x = core::array::from_fn(|i| {
+            x[i] + (k1[i] + k2[i] * 2.0 + k3[i] * 2.0 + k4[i]) * (h / 6.0)
+        });
+        if !x.iter().all(|v| v.iter().all(|c| c.is_finite())) {
+            return Err(SimFailure {
+                t: t + h,
+                why: "the state is not finite (the closed loop diverged)".into(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Runs an RLED closed loop from `(sc.q0, sc.qd0)` and motor currents `i0`.
+pub fn run_rled<const N: usize, const P: usize, D, C>(
+    plant: &MotorPlant<D, N>,
+    controller: &mut C,
+    sc: &Scenario,
+    i0: Vector<N>,
+    observe: impl FnMut(&ActuatedStep<'_, N, Vector<N>>, &C),
+) -> Result<(), SimFailure>
+where
+    D: Dynamics<N, P>,
+    C: ActuatedController<N, Actuator = Vector<N>>,
+{
+    let f = |x: &[Vector<N>; 3], u: &Vector<N>, tau_d: &Vector<N>| {
+        let [q, qd, i] = x;
+        let tau = plant.torque_constant.component_mul(i) - tau_d;
+        let qdd = plant.rigid.forward_dynamics(q, qd, &tau)?;
+        let di = (u - plant.resistance.component_mul(i) - plant.back_emf.component_mul(qd))
+            .component_div(&plant.inductance);
+        Some([*qd, qdd, di])
+    };
+    let x0 = [
+        Vector::<N>::from_fn(|i, _| sc.q0[i]),
+        Vector::<N>::from_fn(|i, _| sc.qd0[i]),
+        i0,
+    ];
+    run_generic(
+        controller,
+        sc,
+        x0,
+        &f,
+        |[q, qd, i]| (State { q: *q, qd: *qd }, *i),
+        observe,
+    )
+}
+
+/// Runs an RLFJ closed loop from `(sc.q0, sc.qd0)` and motor state `motor0` (q_m, q̇_m).
+pub fn run_rlfj<const N: usize, const P: usize, D, C>(
+    plant: &FlexiblePlant<D, N>,
+    controller: &mut C,
+    sc: &Scenario,
+    motor0: State<N>,
+    observe: impl FnMut(&ActuatedStep<'_, N, State<N>>, &C),
+) -> Result<(), SimFailure>
+where
+    D: Dynamics<N, P>,
+    C: ActuatedController<N, Actuator = State<N>>,
+{
+    let f = |x: &[Vector<N>; 4], u: &Vector<N>, tau_d: &Vector<N>| {
+        let [q, qd, qm, qmd] = x;
+        let spring = plant.stiffness.component_mul(&(qm - q));
+        let qdd = plant.rigid.forward_dynamics(q, qd, &(spring - tau_d))?;
+        let qmdd =
+            (u - plant.damping.component_mul(qmd) - spring).component_div(&plant.rotor_inertia);
+        Some([*qd, qdd, *qmd, qmdd])
+    };
+    let x0 = [
+        Vector::<N>::from_fn(|i, _| sc.q0[i]),
+        Vector::<N>::from_fn(|i, _| sc.qd0[i]),
+        motor0.q,
+        motor0.qd,
+    ];
+    run_generic(
+        controller,
+        sc,
+        x0,
+        &f,
+        |[q, qd, qm, qmd]| (State { q: *q, qd: *qd }, State { q: *qm, qd: *qmd }),
+        observe,
+    )
+}
+
+fn recorded<const N: usize, A>(rec: &mut Recorder, s: &ActuatedStep<'_, N, A>) {
+    rec.record(
+        &Step {
+            t: s.t,
+            state: s.state,
+            desired: s.desired,
+            tau: s.u,
+            tau_d: s.tau_d,
+        },
+        None,
+    );
+}
+
+/// The report simulation of `rled-corrective` on the bundled `rled_one_link`: the generated
+/// plant and controller, the description's motor in both, I(0) = 0.
+pub fn rled_one_link(
+    slug: &str,
+    lookup: impl Fn(&str, usize, usize) -> f64,
+    sc: &Scenario,
+) -> Option<Simulation> {
+    use armgen_arms::rled_one_link as a;
+    if slug != "rled-corrective" {
+        return None;
+    }
+    let c0 = a::controllers::rled_corrective::RledCorrective::new(
+        a::controllers::rled_corrective::Gains::from_fn(lookup),
+        Vector::from_fn(|i, _| sc.theta_hat[i]),
+    );
+    let m = c0.motors;
+    let plant = MotorPlant {
+        rigid: a::Model {
+            theta: Vector::from_fn(|i, _| sc.theta_plant[i]),
+        },
+        inductance: m.inductance,
+        resistance: m.resistance,
+        back_emf: m.back_emf,
+        torque_constant: m.torque_constant,
+    };
+    let mut c = c0;
+    let mut rec = Recorder::new(sc.record_every, sc.description.clone());
+    let out = run_rled(&plant, &mut c, sc, Vector::zeros(), |s, _| {
+        recorded(&mut rec, s)
+    });
+    Some(rec.finish(&out))
+}
+
+/// The report simulation of `rlfj-corrective` on the bundled `rlfj_one_link`: the generated
+/// plant and controller, the description's joint in both, q_m(0) = q(0), q̇_m(0) = q̇(0).
+pub fn rlfj_one_link(
+    slug: &str,
+    lookup: impl Fn(&str, usize, usize) -> f64,
+    sc: &Scenario,
+) -> Option<Simulation> {
+    use armgen_arms::rlfj_one_link as a;
+    if slug != "rlfj-corrective" {
+        return None;
+    }
+    let c0 = a::controllers::rlfj_corrective::RlfjCorrective::new(
+        a::controllers::rlfj_corrective::Gains::from_fn(lookup),
+        Vector::from_fn(|i, _| sc.theta_hat[i]),
+    );
+    let j = c0.joints;
+    let plant = FlexiblePlant {
+        rigid: a::Model {
+            theta: Vector::from_fn(|i, _| sc.theta_plant[i]),
+        },
+        stiffness: j.stiffness,
+        rotor_inertia: j.rotor_inertia,
+        damping: j.damping,
+    };
+    let mut c = c0;
+    let mut rec = Recorder::new(sc.record_every, sc.description.clone());
+    let motor0 = State {
+        q: Vector::from_fn(|i, _| sc.q0[i]),
+        qd: Vector::from_fn(|i, _| sc.qd0[i]),
+    };
+    let out = run_rlfj(&plant, &mut c, sc, motor0, |s, _| recorded(&mut rec, s));
+    Some(rec.finish(&out))
+}
