@@ -386,3 +386,80 @@ fn the_theorems_do_not_apply_to_a_rigid_arm() {
         assert!(!theory::theory(slug).unwrap().spec().applies_to(&p.arm));
     }
 }
+
+// Allocation counting for the generated controllers' `step` (per thread, so parallel tests do
+// not interfere); the same counting allocator as tests/tests/no_alloc.rs.
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
+fn bump() {
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
+
+// SAFETY: every call is forwarded unchanged to `System`; the counter is a plain thread-local cell.
+unsafe impl std::alloc::GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
+        bump();
+        unsafe { std::alloc::System.alloc(layout) }
+    }
+    unsafe fn alloc_zeroed(&self, layout: std::alloc::Layout) -> *mut u8 {
+        bump();
+        unsafe { std::alloc::System.alloc_zeroed(layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: std::alloc::Layout, new_size: usize) -> *mut u8 {
+        bump();
+        unsafe { std::alloc::System.realloc(ptr, layout, new_size) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
+        unsafe { std::alloc::System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn the_generated_steps_do_not_allocate() {
+    use armgen::ActuatedController;
+    use std::hint::black_box;
+    let count = |f: &mut dyn FnMut()| {
+        let before = ALLOCATIONS.with(std::cell::Cell::get);
+        f();
+        ALLOCATIONS.with(std::cell::Cell::get) - before
+    };
+    assert!(
+        count(&mut || drop(black_box(vec![1u8; 8]))) >= 1,
+        "the counter works"
+    );
+    let p = prepared("rled_one_link");
+    let mut c = rled_controller(&default_gains(&p, "rled-corrective"));
+    let st = State {
+        q: v(0.3),
+        qd: v(-0.7),
+    };
+    let d = Desired {
+        q: v(0.1),
+        qd: v(0.2),
+        qdd: v(0.3),
+        qddd: v(0.4),
+        qdddd: v(0.5),
+    };
+    let (st, d) = (black_box(st), black_box(d));
+    let n = count(&mut || {
+        black_box(c.step(0.0, 1e-3, &st, &v(1.0), &d));
+    });
+    assert_eq!(n, 0, "RledCorrective::step allocated");
+    let p = prepared("rlfj_one_link");
+    let mut c = rlfj_controller(&default_gains(&p, "rlfj-corrective"));
+    let motor = State {
+        q: v(0.35),
+        qd: v(-0.5),
+    };
+    let n = count(&mut || {
+        black_box(c.step(0.0, 1e-3, &st, &motor, &d));
+    });
+    assert_eq!(n, 0, "RlfjCorrective::step allocated");
+}
