@@ -8,7 +8,9 @@
 //! * [`simulate`]: RK4 with a zero-order-held controller, disturbances, failure detection.
 //! * [`suite`]: one report per (bundled arm, controller).
 //! * [`friction`]: a plant wrapper adding friction the controller does not know.
+//! * [`actuated`]: the same for arms with motor (RLED) or joint-elasticity (RLFJ) dynamics.
 
+pub mod actuated;
 pub mod friction;
 pub mod simulate;
 pub mod suite;

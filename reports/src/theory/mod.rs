@@ -16,6 +16,8 @@ pub mod dcal;
 pub mod passive_spr;
 pub mod pd_gravity;
 pub mod rcl;
+pub mod rled_corrective;
+pub mod rlfj_corrective;
 pub mod sliding_mode;
 pub mod slotine_li;
 pub mod spong_saturation;
@@ -125,6 +127,8 @@ pub fn all() -> Vec<&'static dyn Theory> {
         &craig_small_gain::CraigSmallGain,
         &adaptive_ct::AdaptiveCt,
         &adaptive_robust::AdaptiveRobust,
+        &rled_corrective::RledCorrective,
+        &rlfj_corrective::RlfjCorrective,
     ]
 }
 
