@@ -273,6 +273,31 @@ const AF_SPR: GainSpec = GainSpec {
     doc: "pole of the SPR filter Λ(s) = k_v + k_f a_f/(s + a_f)",
 };
 
+const Q1_CB: GainSpec = GainSpec {
+    name: "q1",
+    symbol: "Q_1",
+    shape: Shape::Diagonal,
+    sign: Sign::Positive,
+    unit: "1 (design weight)",
+    doc: "weight of the Lyapunov equation K_p R_1 + R_1 K_p = Q_1 (20a)",
+};
+const Q2_CB: GainSpec = GainSpec {
+    name: "q2",
+    symbol: "Q_2",
+    shape: Shape::Diagonal,
+    sign: Sign::Positive,
+    unit: "s² (design weight)",
+    doc: "weight of the Lyapunov equation K_v R_2 + R_2 K_v = Q_2 + 2R_1 (20b)",
+};
+const SIGMA_CB: GainSpec = GainSpec {
+    name: "sigma",
+    symbol: "Σ = diag(σᵢ²)",
+    shape: Shape::ParamDiagonal,
+    sign: Sign::Positive,
+    unit: "design units (p̂̇ᵢ = σᵢ² φᵢᵀ(R₁e + R₂ė))",
+    doc: "adaptation gains σᵢ² of the estimates p̂ (18a)",
+};
+
 /// The catalogue, in the order of DESIGN §5.
 pub static CATALOGUE: &[ControllerSpec] = &[
     ControllerSpec {
@@ -370,6 +395,18 @@ pub static CATALOGUE: &[ControllerSpec] = &[
         adaptive: false,
         needs: Needs::Rigid,
         template: include_str!("templates/passive_spr.rs.tera"),
+    },
+    ControllerSpec {
+        slug: "campion-bastin",
+        type_name: "CampionBastin",
+        title: "Adaptive computed torque with parameter projection (Campion-Bastin)",
+        family: "adaptive, Campion-Bastin",
+        source: "Campion & Bastin (1989), Systems & Control Letters 12, eqs. (17)-(21); robustness analysis of sec. 5 made computable by armgen",
+        doc_page: "campion-bastin.md",
+        gains: &[KP, KV, Q1_CB, Q2_CB, SIGMA_CB],
+        adaptive: true,
+        needs: Needs::Rigid,
+        template: include_str!("templates/campion_bastin.rs.tera"),
     },
 ];
 
