@@ -6,6 +6,7 @@
 //! bounds of an arm, computed once and reused by every controller; the sound three-valued
 //! comparison of interval-valued sides) is here and in [`common`].
 
+pub mod campion_bastin;
 pub mod common;
 pub mod computed_torque;
 pub mod dcal;
@@ -117,6 +118,7 @@ pub fn all() -> Vec<&'static dyn Theory> {
         &dcal::Dcal,
         &rcl::Rcl,
         &passive_spr::PassiveSpr,
+        &campion_bastin::CampionBastin,
     ]
 }
 
