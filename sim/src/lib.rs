@@ -7,6 +7,8 @@
 //!
 //! * [`simulate`]: RK4 with a zero-order-held controller, disturbances, failure detection.
 //! * [`suite`]: one report per (bundled arm, controller).
+//! * [`flexible`]: the flexible-joint model of Campion & Bastin (1989) and its μ sweep.
 
+pub mod flexible;
 pub mod simulate;
 pub mod suite;

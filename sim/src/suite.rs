@@ -149,6 +149,12 @@ pub fn report(
         Some(b) => simulate_bundled(b.name, th, &gains, &scenario),
         None => None,
     };
+    // Campion-Bastin: the flexible-model μ sweep beside the computed μ* (sim/src/flexible.rs).
+    if slug == "campion-bastin" {
+        if let Some(b) = prep.bundled {
+            crate::flexible::side_by_side(b.name, &gains, &scenario, &mut checks);
+        }
+    }
     let t_sim = t1.elapsed().as_secs_f64();
     Ok(assemble(
         prep,
@@ -280,6 +286,15 @@ macro_rules! dispatch {
             "passive-spr" => {
                 let mut c = a::controllers::passive_spr::PassiveSpr::new(
                     a::controllers::passive_spr::Gains::from_fn(lookup),
+                    theta_hat,
+                );
+                record(&plant, &mut c, $sc, $adaptive, |c| {
+                    c.theta_hat.as_slice().to_vec()
+                })
+            }
+            "campion-bastin" => {
+                let mut c = a::controllers::campion_bastin::CampionBastin::new(
+                    a::controllers::campion_bastin::Gains::from_fn(lookup),
                     theta_hat,
                 );
                 record(&plant, &mut c, $sc, $adaptive, |c| {

@@ -1,0 +1,332 @@
+//! The flexible robot model of Campion & Bastin (1989), (6)-(7), closed with a generated
+//! controller, and the μ sweep that finds where tracking is actually lost.
+//!
+//! Plant: M(q, p) q̈ + f(q, q̇, p) = v + μC1 v̇ (6), μ²C2 v̈ + μC1 v̇ + v = u (7), with diagonal
+//! C1 = c1·I, C2 = c2·I (the numbers of `armgen_reports::theory::campion_bastin::FLEX_C1/C2`). The
+//! controller runs once per step `dt` and its command u is held over the step (as in
+//! [`crate::simulate::run`]); the plant is integrated by RK4 with `m` sub-steps per step, m chosen
+//! so that ω h ≤ 0.25 for the parasitic mode ω = 1/(μ√c2). v(0) = u(0), v̇(0) = 0 (y(0) = 0 in the
+//! paper's variables), q(0), q̇(0) from the scenario.
+
+use crate::simulate::{desired, Scenario, SimFailure};
+use armgen::{Controller, Desired, Dynamics, State, Vector};
+use armgen_reports::render::fmt_num;
+use armgen_reports::theory::campion_bastin::{FLEX_C1, FLEX_C2};
+use armgen_reports::theory::Checks;
+
+/// What one flexible run did.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FlexRun {
+    /// μ.
+    pub mu: f64,
+    /// sup over the run of ‖x‖ = ‖[e; ė]‖.
+    pub max_x: f64,
+    /// max |eᵢ| over the last period (the tail), rad.
+    pub tail_err: f64,
+    /// The run stopped early (diverged), with why.
+    pub failure: Option<SimFailure>,
+}
+
+/// Tracking counts as lost when the run diverges or max |eᵢ| over the last period exceeds this, rad.
+pub const LOST_TOL: f64 = 0.05;
+
+impl FlexRun {
+    /// Whether tracking was kept.
+    pub fn kept(&self) -> bool {
+        self.failure.is_none() && self.tail_err <= LOST_TOL
+    }
+}
+
+/// Runs the flexible closed loop for `duration` s; `observe(t, state, desired, controller)` sees
+/// every controller step. The tail is the last `tail` seconds.
+#[allow(clippy::too_many_arguments)]
+pub fn run_flexible<const N: usize, const P: usize, D, C>(
+    plant: &D,
+    controller: &mut C,
+    sc: &Scenario,
+    mu: f64,
+    duration: f64,
+    tail: f64,
+    mut observe: impl FnMut(f64, &State<N>, &Desired<N>, &C),
+) -> FlexRun
+where
+    D: Dynamics<N, P>,
+    C: Controller<N>,
+{
+    let (c1, c2) = (FLEX_C1, FLEX_C2);
+    let mut q = Vector::<N>::from_fn(|i, _| sc.q0[i]);
+    let mut qd = Vector::<N>::from_fn(|i, _| sc.qd0[i]);
+    let mut v = Vector::<N>::zeros();
+    let mut w = Vector::<N>::zeros();
+    let h = sc.dt;
+    let steps = (duration / h).round() as usize;
+    let omega = 1.0 / (mu * c2.sqrt());
+    let m = ((h * omega / 0.25).ceil() as usize).max(1);
+    let hs = h / m as f64;
+    let mut out = FlexRun {
+        mu,
+        max_x: 0.0,
+        tail_err: 0.0,
+        failure: None,
+    };
+    for k in 0..=steps {
+        let t = k as f64 * h;
+        let des: Desired<N> = desired(&sc.trajectory, t);
+        let state = State { q, qd };
+        let u = controller.step(t, h, &state, &des);
+        if k == 0 {
+            v = u;
+        }
+        observe(t, &state, &des, controller);
+        let e = des.q - q;
+        let ed = des.qd - qd;
+        out.max_x = out.max_x.max((e.norm_squared() + ed.norm_squared()).sqrt());
+        if t >= duration - tail - 1e-12 {
+            out.tail_err = out.tail_err.max(e.amax());
+        }
+        let bad = !u.iter().all(|x| x.is_finite()) || qd.amax() > 1e3;
+        if bad {
+            out.failure = Some(SimFailure {
+                t,
+                why: "the closed loop diverged (|q̇| > 1000 rad/s or a non-finite command)".into(),
+            });
+            return out;
+        }
+        if k == steps {
+            break;
+        }
+        let f = |q: &Vector<N>, qd: &Vector<N>, v: &Vector<N>, w: &Vector<N>| {
+            let qdd = plant.forward_dynamics(q, qd, &(v + w * (mu * c1)))?;
+            let wd = (u - v - w * (mu * c1)) / (mu * mu * c2);
+            Some((qdd, wd))
+        };
+        for _ in 0..m {
+            let Some((a1, b1)) = f(&q, &qd, &v, &w) else {
+                out.failure = Some(SimFailure {
+                    t,
+                    why: "the mass matrix is not positive definite (or the state is not finite)"
+                        .into(),
+                });
+                return out;
+            };
+            let s2 = (
+                q + qd * (0.5 * hs),
+                qd + a1 * (0.5 * hs),
+                v + w * (0.5 * hs),
+                w + b1 * (0.5 * hs),
+            );
+            let Some((a2, b2)) = f(&s2.0, &s2.1, &s2.2, &s2.3) else {
+                out.failure = Some(SimFailure {
+                    t,
+                    why: "non-finite state".into(),
+                });
+                return out;
+            };
+            let s3 = (
+                q + s2.1 * (0.5 * hs),
+                qd + a2 * (0.5 * hs),
+                v + s2.3 * (0.5 * hs),
+                w + b2 * (0.5 * hs),
+            );
+            let Some((a3, b3)) = f(&s3.0, &s3.1, &s3.2, &s3.3) else {
+                out.failure = Some(SimFailure {
+                    t,
+                    why: "non-finite state".into(),
+                });
+                return out;
+            };
+            let s4 = (q + s3.1 * hs, qd + a3 * hs, v + s3.3 * hs, w + b3 * hs);
+            let Some((a4, b4)) = f(&s4.0, &s4.1, &s4.2, &s4.3) else {
+                out.failure = Some(SimFailure {
+                    t,
+                    why: "non-finite state".into(),
+                });
+                return out;
+            };
+            q += (qd + s2.1 * 2.0 + s3.1 * 2.0 + s4.1) * (hs / 6.0);
+            qd += (a1 + a2 * 2.0 + a3 * 2.0 + a4) * (hs / 6.0);
+            v += (w + s2.3 * 2.0 + s3.3 * 2.0 + s4.3) * (hs / 6.0);
+            w += (b1 + b2 * 2.0 + b3 * 2.0 + b4) * (hs / 6.0);
+        }
+        if !(q
+            .iter()
+            .chain(qd.iter())
+            .chain(v.iter())
+            .all(|x| x.is_finite()))
+        {
+            out.failure = Some(SimFailure {
+                t: t + h,
+                why: "the state is not finite (the closed loop diverged)".into(),
+            });
+            return out;
+        }
+    }
+    out
+}
+
+/// Duration of each sweep run, s (five periods of the book trajectory).
+pub const SWEEP_DURATION: f64 = 10.0;
+/// Smallest μ of the sweep.
+pub const SWEEP_START: f64 = 1e-3;
+
+/// The sweep: μ = SWEEP_START·2^k until tracking is lost (or μ > 10), then 8 bisections between
+/// the last kept and the first lost μ. `run(μ)` simulates one μ. Returns the runs in order and the
+/// bracket [last kept, first lost] (`None` if tracking was never lost or lost at the start).
+pub fn sweep(mut run: impl FnMut(f64) -> FlexRun) -> (Vec<FlexRun>, Option<[f64; 2]>) {
+    let mut runs = Vec::new();
+    let mut mu = SWEEP_START;
+    let mut last_ok = None;
+    let mut first_lost = None;
+    while mu <= 10.0 {
+        let r = run(mu);
+        let kept = r.kept();
+        runs.push(r);
+        if kept {
+            last_ok = Some(mu);
+            mu *= 2.0;
+        } else {
+            first_lost = Some(mu);
+            break;
+        }
+    }
+    let (Some(mut lo), Some(mut hi)) = (last_ok, first_lost) else {
+        return (runs, None);
+    };
+    for _ in 0..8 {
+        let mid = (lo * hi).sqrt();
+        let r = run(mid);
+        let kept = r.kept();
+        runs.push(r);
+        if kept {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    (runs, Some([lo, hi]))
+}
+
+macro_rules! sweep_arm {
+    ($arm:ident, $gains:expr, $sc:expr) => {{
+        use a::controllers::campion_bastin as cb;
+        use armgen_arms::$arm as a;
+        let theta_hat =
+            armgen::nalgebra::SVector::<f64, { a::PARAMS }>::from_fn(|i, _| $sc.theta_hat[i]);
+        let plant = a::Model {
+            theta: armgen::nalgebra::SVector::from_fn(|i, _| $sc.theta_plant[i]),
+        };
+        let gains = cb::Gains::from_fn(|name: &str, i: usize, j: usize| $gains.get(name, i, j));
+        let tail = $sc.trajectory.period().unwrap_or(2.0);
+        Some(sweep(|mu| {
+            let mut c = cb::CampionBastin::new(gains, theta_hat);
+            run_flexible(
+                &plant,
+                &mut c,
+                $sc,
+                mu,
+                SWEEP_DURATION,
+                tail,
+                |_, _, _, _| {},
+            )
+        }))
+    }};
+}
+
+/// Runs the sweep for a bundled arm with the generated controller, `None` for other arms.
+pub fn sweep_bundled(
+    arm: &str,
+    gains: &armgen_gen::controllers::Gains,
+    sc: &Scenario,
+) -> Option<(Vec<FlexRun>, Option<[f64; 2]>)> {
+    match arm {
+        "two_link" => sweep_arm!(two_link, gains, sc),
+        "puma560" => sweep_arm!(puma560, gains, sc),
+        "panda" => sweep_arm!(panda, gains, sc),
+        _ => None,
+    }
+}
+
+/// Appends the simulated sweep to the report beside the computed μ* (bound `mu_star`).
+pub fn side_by_side(
+    arm: &str,
+    gains: &armgen_gen::controllers::Gains,
+    sc: &Scenario,
+    checks: &mut Checks,
+) {
+    let mu_star = checks
+        .bounds
+        .get("mu_star")
+        .and_then(|b| b.certified)
+        .map(|c| c[0]);
+    let t0 = std::time::Instant::now();
+    let Some((runs, bracket)) = sweep_bundled(arm, gains, sc) else {
+        return;
+    };
+    let secs = t0.elapsed().as_secs_f64();
+    let mut s = format!(
+        "\n\n**Computed μ* beside the simulated limit (flexible model (6)-(7), C1 = {} s·I, C2 = {} s²·I).** \
+         Each run: {} s of the scenario above with the flexible plant, RK4 with sub-steps (ω h ≤ 0.25), \
+         the same generated controller; tracking counts as lost when the run diverges or max |eᵢ| over the last \
+         period exceeds {} rad. Sweep μ = {}·2^k, then 8 geometric bisections ({} runs, {} s).\n\n\
+         | μ | sup ‖x‖ | max |e| over the last period (rad) | tracking |\n|---|---|---|---|\n",
+        fmt_num(FLEX_C1),
+        fmt_num(FLEX_C2),
+        fmt_num(SWEEP_DURATION),
+        fmt_num(LOST_TOL),
+        fmt_num(SWEEP_START),
+        runs.len(),
+        fmt_num(secs)
+    );
+    let mut sorted = runs.clone();
+    sorted.sort_by(|a, b| a.mu.total_cmp(&b.mu));
+    for r in &sorted {
+        s.push_str(&format!(
+            "| {} | {} | {} | {} |\n",
+            fmt_num(r.mu),
+            fmt_num(r.max_x),
+            fmt_num(r.tail_err),
+            match &r.failure {
+                Some(f) => format!("lost (diverged at t = {} s)", fmt_num(f.t)),
+                None if r.kept() => "kept".into(),
+                None => "lost".into(),
+            }
+        ));
+    }
+    let sim = match bracket {
+        Some([lo, hi]) => {
+            checks.bounds.insert(
+                "mu_sim".into(),
+                armgen_reports::render::BoundEntry {
+                    certified: None,
+                    sampled: Some([lo, hi]),
+                    method: format!(
+                        "simulation sweep of the flexible model: tracking kept at μ = {}, lost at μ = {}",
+                        fmt_num(lo),
+                        fmt_num(hi)
+                    ),
+                    description: Some(
+                        "simulated flexibility limit μ_sim (sampled: one trajectory, one initial condition; not a bound)"
+                            .into(),
+                    ),
+                },
+            );
+            format!("between {} and {}", fmt_num(lo), fmt_num(hi))
+        }
+        None => "not found in the sweep range".into(),
+    };
+    let ratio = match (mu_star, bracket) {
+        (Some(m), Some([lo, _])) if m > 0.0 => format!(
+            " The certified μ* is {} times smaller than the simulated limit: the sufficient condition is conservative \
+             by that factor (the sweep is one trajectory and one initial condition, so μ_sim is not a bound; μ* is).",
+            fmt_num(lo / m)
+        ),
+        _ => String::new(),
+    };
+    s.push_str(&format!(
+        "\n| | μ |\n|---|---|\n| computed μ* (certified, Theorem 1 as derived by armgen) | {} |\n| simulated limit μ_sim | {} |\n\n{}",
+        mu_star.map(fmt_num).unwrap_or_else(|| "not computed".into()),
+        sim,
+        ratio
+    ));
+    checks.certificates.push_str(&s);
+}
