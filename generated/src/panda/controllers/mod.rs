@@ -41,3 +41,8 @@ pub use rcl::Rcl;
 #[rustfmt::skip]
 pub mod passive_spr;
 pub use passive_spr::PassiveSpr;
+
+/// Adaptive computed torque with parameter projection (Campion-Bastin) (`campion-bastin`).
+#[rustfmt::skip]
+pub mod campion_bastin;
+pub use campion_bastin::CampionBastin;
