@@ -167,9 +167,9 @@ where
 /// Duration of each sweep run, s (five periods of the book trajectory).
 pub const SWEEP_DURATION: f64 = 10.0;
 /// Smallest μ of the sweep.
-pub const SWEEP_START: f64 = 1e-3;
+pub const SWEEP_START: f64 = 1e-2;
 
-/// The sweep: μ = SWEEP_START·2^k until tracking is lost (or μ > 10), then 8 bisections between
+/// The sweep: μ = SWEEP_START·2^k until tracking is lost (or μ > 10), then 6 bisections between
 /// the last kept and the first lost μ. `run(μ)` simulates one μ. Returns the runs in order and the
 /// bracket [last kept, first lost] (`None` if tracking was never lost or lost at the start).
 pub fn sweep(mut run: impl FnMut(f64) -> FlexRun) -> (Vec<FlexRun>, Option<[f64; 2]>) {
@@ -192,7 +192,7 @@ pub fn sweep(mut run: impl FnMut(f64) -> FlexRun) -> (Vec<FlexRun>, Option<[f64;
     let (Some(mut lo), Some(mut hi)) = (last_ok, first_lost) else {
         return (runs, None);
     };
-    for _ in 0..8 {
+    for _ in 0..6 {
         let mid = (lo * hi).sqrt();
         let r = run(mid);
         let kept = r.kept();
@@ -267,7 +267,7 @@ pub fn side_by_side(
         "\n\n**Computed μ* beside the simulated limit (flexible model (6)-(7), C1 = {} s·I, C2 = {} s²·I).** \
          Each run: {} s of the scenario above with the flexible plant, RK4 with sub-steps (ω h ≤ 0.25), \
          the same generated controller; tracking counts as lost when the run diverges or max |eᵢ| over the last \
-         period exceeds {} rad. Sweep μ = {}·2^k, then 8 geometric bisections ({} runs, {} s).\n\n\
+         period exceeds {} rad. Sweep μ = {}·2^k, then 6 geometric bisections ({} runs, {} s).\n\n\
          | μ | sup ‖x‖ | max |e| over the last period (rad) | tracking |\n|---|---|---|---|\n",
         fmt_num(FLEX_C1),
         fmt_num(FLEX_C2),
@@ -321,6 +321,16 @@ pub fn side_by_side(
             fmt_num(lo / m)
         ),
         _ => String::new(),
+    };
+    let ratio = match mu_star {
+        Some(m) if m < 1e-6 => format!(
+            "{ratio} **In practice the certified result is vacuous for this arm and these gains**: μ* = {} is far below \
+             any physical transmission (and below what an explicit simulation resolves). The causes are visible in the \
+             bounds: k1 (Lemma 1) is dominated by products of worst-case norms over D(c) (see its breakdown), and in \
+             armgen's Lemma 3 the bound on ‖x‖ grows like √μ·‖P‖k1, so μ* scales like δ*²α1α2/(2(‖P‖k1)²).",
+            fmt_num(m)
+        ),
+        _ => ratio,
     };
     s.push_str(&format!(
         "\n| | μ |\n|---|---|\n| computed μ* (certified, Theorem 1 as derived by armgen) | {} |\n| simulated limit μ_sim | {} |\n\n{}",
