@@ -528,9 +528,9 @@ pub fn analysis(ctx: &Context<'_>, gains: &Gains, sc: &Scenario) -> Result<Analy
     for j in 0..n {
         let col = g.diff_all(&d.inverse_dynamics, Var::Q(j as u16));
         let qdj = g.var(Var::Qd(j as u16));
-        for i in 0..n {
-            let t = g.mul(col[i], qdj);
-            w[i] = g.add(w[i], t);
+        for (wi, &ci) in w.iter_mut().zip(&col) {
+            let t = g.mul(ci, qdj);
+            *wi = g.add(*wi, t);
         }
     }
     region.qdd = abox.iter().map(|&a| Interval::symmetric(a)).collect();
@@ -577,7 +577,7 @@ pub fn analysis(ctx: &Context<'_>, gains: &Gains, sc: &Scenario) -> Result<Analy
     // ‖p̂̇‖ ≤ ‖Σ‖ ‖M⁻¹‖ Ȳ_reg ‖[R1 R2]‖ X̄.
     let r12 = {
         let blk = r.rows(n, n).into_owned();
-        blk.clone().svd(false, false).singular_values.max() * (1.0 + 1e-9)
+        blk.svd(false, false).singular_values.max() * (1.0 + 1e-9)
     };
     let sig_n = sigma.iter().copied().fold(0.0, f64::max);
     let pdot = Interval::point(sig_n) * minv * yr * Interval::point(r12) * Interval::point(x_bar);
