@@ -468,7 +468,7 @@ pub fn analysis(ctx: &Context<'_>, gains: &Gains, sc: &Scenario) -> Result<Analy
             ));
         }
     }
-    for i in 0..n {
+    for (i, (v, vmax)) in vd.iter().zip(&ctx.arm.region.qd).enumerate() {
         conditions.push(common::exact(
             &format!(
                 "D(c) inside the operating region: sup |q̇_d,{}| + X̄ ≤ q̇_max,{}",
@@ -476,9 +476,9 @@ pub fn analysis(ctx: &Context<'_>, gains: &Gains, sc: &Scenario) -> Result<Analy
                 i + 1
             ),
             SOURCE_SEC5,
-            vd[i] + x_bar,
+            v + x_bar,
             Relation::Le,
-            ctx.arm.region.qd[i].abs(),
+            vmax.abs(),
         ));
     }
     let mb = ctx
