@@ -9,8 +9,10 @@
 //! * [`suite`]: one report per (bundled arm, controller).
 //! * [`friction`]: a plant wrapper adding friction the controller does not know.
 //! * [`actuated`]: the same for arms with motor (RLED) or joint-elasticity (RLFJ) dynamics.
+//! * [`flexible`]: the flexible-joint model of Campion & Bastin (1989) and its μ sweep.
 
 pub mod actuated;
+pub mod flexible;
 pub mod friction;
 pub mod simulate;
 pub mod suite;

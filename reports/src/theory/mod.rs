@@ -9,6 +9,7 @@
 pub mod adaptive_ct;
 pub mod adaptive_robust;
 pub mod approximate_ct;
+pub mod campion_bastin;
 pub mod common;
 pub mod computed_torque;
 pub mod craig_small_gain;
@@ -129,6 +130,7 @@ pub fn all() -> Vec<&'static dyn Theory> {
         &adaptive_robust::AdaptiveRobust,
         &rled_corrective::RledCorrective,
         &rlfj_corrective::RlfjCorrective,
+        &campion_bastin::CampionBastin,
     ]
 }
 

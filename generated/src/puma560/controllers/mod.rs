@@ -61,3 +61,8 @@ pub use approximate_ct::ApproximateCt;
 #[rustfmt::skip]
 pub mod craig_small_gain;
 pub use craig_small_gain::CraigSmallGain;
+
+/// Adaptive computed torque with parameter projection (Campion-Bastin) (`campion-bastin`).
+#[rustfmt::skip]
+pub mod campion_bastin;
+pub use campion_bastin::CampionBastin;

@@ -68,3 +68,8 @@ pub use craig_small_gain::CraigSmallGain;
 #[rustfmt::skip]
 pub mod rled_corrective;
 pub use rled_corrective::RledCorrective;
+
+/// Adaptive computed torque with parameter projection (Campion-Bastin) (`campion-bastin`).
+#[rustfmt::skip]
+pub mod campion_bastin;
+pub use campion_bastin::CampionBastin;
