@@ -1,10 +1,17 @@
-//! `armgen`: describe an arm, generate its code, evaluate its model.
+//! `armgen`: describe an arm, generate its code, evaluate its model, verify and simulate its
+//! controllers.
 //!
 //! Exit codes: 0 success, 2 bad input (one diagnostic on stderr, nothing written), 1 any other
-//! failure (e.g. an I/O error while writing).
+//! failure (e.g. an I/O error while writing). With `--json` the diagnostic is one JSON object
+//! `{"error": {"message", "file", "line", "column", "hint"}}` on stderr instead.
 
+mod crate_gen;
 mod eval;
+mod list;
+mod new;
+mod progress;
 mod report;
+mod simulate;
 
 use armgen_gen::diag::Diagnostic;
 use clap::{Parser, Subcommand};
@@ -15,21 +22,53 @@ use std::process::ExitCode;
 #[derive(Parser)]
 #[command(version, about, long_about = None)]
 struct Cli {
+    /// Print errors as one JSON object on stderr:
+    /// `{"error": {"message", "file", "line", "column", "hint"}}`.
+    #[arg(long, global = true)]
+    json: bool,
     #[command(subcommand)]
     command: Option<Command>,
 }
 
 #[derive(Subcommand)]
 enum Command {
+    /// Write a commented starter description (a 3-link arm) to start from.
+    ///
+    /// Every section is explained in comments: kinematics, known and uncertain inertia, friction,
+    /// motor, operating region and desired trajectory. The file is refused if it exists.
+    #[command(
+        after_help = "Examples:\n  armgen new my_arm                 # writes my_arm.toml\n  armgen new my_arm -o arms/my_arm.toml\n  armgen check my_arm.toml          # the starter is valid as written"
+    )]
+    New {
+        /// The arm's name: a Rust identifier in snake case (`my_arm`); it names the generated module.
+        name: String,
+        /// The file to write (default `NAME.toml`); never overwritten.
+        #[arg(short, long)]
+        out: Option<PathBuf>,
+    },
+    /// List the catalogue controllers with their gains and theorems, or one in detail.
+    #[command(
+        after_help = "Examples:\n  armgen list\n  armgen list dcal\n  armgen --json list dcal   # errors as JSON"
+    )]
+    List {
+        /// A controller slug, for its details (gains with symbol, shape, sign and unit; theorem).
+        controller: Option<String>,
+    },
     /// Validate a description (`.toml` or `.urdf`): exit 0 if valid, 2 with a diagnostic if not.
     #[command(after_help = "Example:\n  armgen check generated/src/two_link/arm.toml")]
     Check {
         /// The description file.
         file: PathBuf,
     },
-    /// Generate the arm's dynamics module into a directory (`mod.rs`, `dynamics.rs`).
+    /// Generate the arm's code: a ready-to-build crate into a new or empty directory, else
+    /// (or with `--module`) the module files (`mod.rs`, `dynamics.rs`, `controllers/`).
+    ///
+    /// The crate has `Cargo.toml` (depending on the armgen runtime of this checkout by path),
+    /// `src/lib.rs` with the arm's module (dynamics and the chosen controllers) and
+    /// `examples/simulate.rs`, which simulates each controller's closed loop (the scenario of its
+    /// report) and prints the errors: `cd DIR && cargo run --release --example simulate`.
     #[command(
-        after_help = "Example:\n  armgen generate generated/src/two_link/arm.toml -o generated/src/two_link"
+        after_help = "Examples:\n  armgen generate my_arm.toml -o my_arm_crate                     # a crate, every controller\n  armgen generate my_arm.toml -o my_arm_crate --controllers dcal,slotine-li\n  armgen generate generated/src/two_link/arm.toml -o generated/src/two_link   # the module files"
     )]
     Generate {
         /// The description file.
@@ -37,6 +76,38 @@ enum Command {
         /// Output directory (created if missing; files are replaced atomically, only if changed).
         #[arg(short, long)]
         out: PathBuf,
+        /// Controllers to include, comma-separated slugs (default: every applicable one).
+        #[arg(long, value_delimiter = ',')]
+        controllers: Option<Vec<String>>,
+        /// Write only the module files, even into a new or empty directory.
+        #[arg(long)]
+        module: bool,
+    },
+    /// Simulate a controller's closed loop with the generated plant and controller code.
+    ///
+    /// Runs the simulation of the controller's report (its scenario: trajectory, initial error,
+    /// parameter error, disturbance) and prints the final and maximum tracking error and the torque
+    /// peak; `-o DIR` also writes the samples as CSV. The simulation runs compiled generated code,
+    /// which this binary contains for the bundled arms only; for your own arm, `armgen generate`
+    /// a crate and run its `simulate` example (the command says so).
+    #[command(
+        after_help = "Examples:\n  armgen simulate generated/src/two_link/arm.toml --controller dcal\n  armgen simulate generated/src/two_link/arm.toml --controller computed-torque --gains kp=100,kv=20 --duration 5 -o /tmp/sim"
+    )]
+    Simulate {
+        /// The description file.
+        file: PathBuf,
+        /// Controller slug (see `armgen list`).
+        #[arg(long)]
+        controller: String,
+        /// Gains: `k=v,...` or a TOML gain file; default: the controller's example gains.
+        #[arg(long)]
+        gains: Option<String>,
+        /// Simulated time, s (default: the report's).
+        #[arg(long)]
+        duration: Option<f64>,
+        /// Write `<arm>_<controller>.csv` (t, q, q_d, e, τ per joint) into this directory.
+        #[arg(short, long)]
+        out: Option<PathBuf>,
     },
     /// Verify controllers for an arm and write their reports (Markdown, JSON, SVG) and an index.
     ///
@@ -87,21 +158,33 @@ enum Command {
 }
 
 /// A failure: bad input (exit 2) or anything else (exit 1).
-enum Failure {
+pub(crate) enum Failure {
     Input(Box<Diagnostic>, Option<String>),
     Other(String),
 }
 
+impl Failure {
+    /// Bad input on the command line, with its fix.
+    pub(crate) fn arg(label: &str, message: impl Into<String>, help: impl Into<String>) -> Failure {
+        Failure::Input(Box::new(Diagnostic::file(label, message).help(help)), None)
+    }
+}
+
 fn load(file: &Path) -> Result<(armgen_gen::model::Arm, String), Failure> {
-    armgen_gen::describe::load(file).map_err(|d| {
+    let spin = progress::Progress::spinner(format!("reading {}", file.display()));
+    let r = armgen_gen::describe::load(file).map_err(|d| {
         let src = std::fs::read_to_string(file).ok();
         Failure::Input(Box::new(d), src)
-    })
+    });
+    spin.finish();
+    r
 }
 
 fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
         None => demo(),
+        Some(Command::New { name, out }) => new::run(&name, out.as_deref()),
+        Some(Command::List { controller }) => list::run(controller.as_deref()),
         Some(Command::Check { file }) => {
             let (arm, _) = load(&file)?;
             println!(
@@ -113,16 +196,43 @@ fn run(cli: Cli) -> Result<(), Failure> {
             );
             Ok(())
         }
-        Some(Command::Generate { file, out }) => {
+        Some(Command::Generate {
+            file,
+            out,
+            controllers,
+            module,
+        }) => {
             check_out_dir(&out)?;
-            let (arm, _) = load(&file)?;
+            let (arm, text) = load(&file)?;
+            let selected = crate_gen::select(&arm, controllers.as_deref())?;
+            let as_crate = !module && crate_gen::is_new_or_empty(&out);
+            if !as_crate && controllers.is_some() {
+                return Err(Failure::arg(
+                    "--controllers",
+                    format!(
+                        "`--controllers` selects the controllers of a new crate, but `{}` is not empty, so only the module files would be written (with every controller)",
+                        out.display()
+                    ),
+                    "give `-o` a new or empty directory, or drop `--controllers`",
+                ));
+            }
             let started = std::time::Instant::now();
             let cmd = armgen_gen::generate::command(
                 &file.display().to_string(),
                 &out.display().to_string(),
             );
-            let g = armgen_gen::generate::generate(&arm, &cmd);
-            let written = armgen_gen::write::write_all(&out, &g.files)
+            let spin = progress::Progress::spinner(format!(
+                "deriving the dynamics of `{}` ({} DOF)",
+                arm.name,
+                arm.dof()
+            ));
+            let files = if as_crate {
+                crate_gen::crate_files(&arm, &file, &text, &cmd, &selected)
+            } else {
+                armgen_gen::generate::generate(&arm, &cmd).files
+            };
+            spin.finish();
+            let written = armgen_gen::write::write_all(&out, &files)
                 .map_err(|e| Failure::Other(format!("cannot write to `{}`: {e}", out.display())))?;
             eprintln!(
                 "generated `{}` ({} DOF) in {:.2} s: {} file(s) written, {} unchanged",
@@ -130,10 +240,30 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 arm.dof(),
                 started.elapsed().as_secs_f64(),
                 written.len(),
-                g.files.len() - written.len()
+                files.len() - written.len()
             );
+            if as_crate {
+                eprintln!(
+                    "a crate with {} controller(s); build and simulate it with:\n  cd {} && cargo run --release --example simulate",
+                    selected.len(),
+                    out.display()
+                );
+            }
             Ok(())
         }
+        Some(Command::Simulate {
+            file,
+            controller,
+            gains,
+            duration,
+            out,
+        }) => simulate::run(
+            &file,
+            &controller,
+            gains.as_deref(),
+            duration,
+            out.as_deref(),
+        ),
         Some(Command::Report {
             file,
             controller,
@@ -192,7 +322,7 @@ fn report_cmd(
 
 /// `-o` must name a directory or a path that can become one: no part of it may be an existing
 /// non-directory. Checked before the (possibly long) derivation; bad input, exit 2.
-fn check_out_dir(out: &Path) -> Result<(), Failure> {
+pub(crate) fn check_out_dir(out: &Path) -> Result<(), Failure> {
     for p in out.ancestors().filter(|p| !p.as_os_str().is_empty()) {
         match std::fs::metadata(p) {
             Ok(m) if m.is_dir() => return Ok(()),
@@ -251,15 +381,65 @@ fn demo() -> Result<(), Failure> {
     Ok(())
 }
 
+/// The error as the JSON object of `--json`.
+fn json_error(message: &str, d: Option<&Diagnostic>) -> String {
+    let v = serde_json::json!({
+        "error": {
+            "message": message,
+            "file": d.map(|d| d.file.clone()),
+            "line": d.and_then(|d| d.location).map(|l| l.line),
+            "column": d.and_then(|d| d.location).map(|l| l.column),
+            "hint": d.and_then(|d| d.help.clone()),
+        }
+    });
+    v.to_string()
+}
+
 fn main() -> ExitCode {
-    match run(Cli::parse()) {
+    // `--json` must also apply to usage errors, which clap reports before `Cli` exists.
+    let json = std::env::args_os()
+        .skip(1)
+        .take_while(|a| a != "--")
+        .any(|a| a == "--json");
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            let usage = !matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion);
+            if json && usage {
+                let msg = e
+                    .render()
+                    .to_string()
+                    .lines()
+                    .next()
+                    .unwrap_or("invalid arguments")
+                    .trim_start_matches("error: ")
+                    .to_string();
+                let d = Diagnostic::file("<command line>", msg.clone())
+                    .help("see `armgen --help` or `armgen COMMAND --help`");
+                eprintln!("{}", json_error(&msg, Some(&d)));
+                return ExitCode::from(2);
+            }
+            e.exit();
+        }
+    };
+    let json = cli.json;
+    match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(Failure::Input(d, src)) => {
-            eprint!("{}", d.render(src.as_deref()));
+            if json {
+                eprintln!("{}", json_error(&d.message, Some(&d)));
+            } else {
+                eprint!("{}", d.render(src.as_deref()));
+            }
             ExitCode::from(2)
         }
         Err(Failure::Other(msg)) => {
-            eprintln!("error: {msg}");
+            if json {
+                eprintln!("{}", json_error(&msg, None));
+            } else {
+                eprintln!("error: {msg}");
+            }
             ExitCode::from(1)
         }
     }

@@ -10,7 +10,6 @@ use armgen_reports::theory::Context;
 use armgen_reports::verdict::Verdict;
 use armgen_sim::suite::{self, Prepared, SuiteError};
 use std::path::Path;
-use std::time::Instant;
 
 /// Where the gains come from.
 pub enum GainsArg<'a> {
@@ -21,7 +20,7 @@ pub enum GainsArg<'a> {
 }
 
 /// Reads `--gains`: a file if such a file exists, else `k=v,...`.
-fn read_gains(arg: &str) -> Result<GainInput, Failure> {
+pub(crate) fn read_gains(arg: &str) -> Result<GainInput, Failure> {
     let path = Path::new(arg);
     let (label, text, parsed) = if path.is_file() {
         let text = std::fs::read_to_string(path)
@@ -39,7 +38,7 @@ fn read_gains(arg: &str) -> Result<GainInput, Failure> {
 }
 
 /// The first gain error as a diagnostic (with the count of the others in the help).
-fn gain_failure(label: &str, text: &str, errs: &[GainError]) -> Failure {
+pub(crate) fn gain_failure(label: &str, text: &str, errs: &[GainError]) -> Failure {
     let e = &errs[0];
     let mut d = match e.span {
         Some(span) => Diagnostic::at(label, text, span, e.message.clone()),
@@ -74,8 +73,10 @@ pub fn run(
         "{:<18} {:<13} {:>10} {:>9} {:>9}",
         "controller", "verdict", "conditions", "checks s", "sim s"
     );
-    for slug in slugs {
-        let started = Instant::now();
+    let pb = crate::progress::Progress::bar(slugs.len() as u64, "reports");
+    for (k, slug) in slugs.iter().enumerate() {
+        pb.set(k as u64);
+        pb.message(format!("{slug}: model bounds, LMIs, simulation"));
         let mut r = suite::report(prep, &ctx, slug, given.as_ref()).map_err(|e| match e {
             SuiteError::UnknownController(s) => Failure::Input(
                 Box::new(
@@ -98,15 +99,16 @@ pub fn run(
         })?;
         let timing = r.timing.take().unwrap_or_default();
         let summary = ReportSummary::from(&r);
-        println!(
-            "{:<18} {:<13} {:>10} {:>9.2} {:>9.2}",
-            slug,
-            r.verdict().as_str(),
-            format!("{}/{}", summary.passed, summary.total),
-            timing.get("check_s").copied().unwrap_or(0.0),
-            timing.get("simulate_s").copied().unwrap_or(0.0),
-        );
-        let _ = started;
+        pb.suspend(|| {
+            println!(
+                "{:<18} {:<13} {:>10} {:>9.2} {:>9.2}",
+                slug,
+                r.verdict().as_str(),
+                format!("{}/{}", summary.passed, summary.total),
+                timing.get("check_s").copied().unwrap_or(0.0),
+                timing.get("simulate_s").copied().unwrap_or(0.0),
+            )
+        });
         files.extend(
             report_files(&r)
                 .into_iter()
@@ -114,6 +116,7 @@ pub fn run(
         );
         reports.push(r);
     }
+    pb.finish();
     let summaries = index_entries(out, &prep.arm.name, &reports);
     let (path, contents) = index_file(&prep.arm.name, &summaries);
     files.push(OutFile { path, contents });

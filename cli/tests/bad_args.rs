@@ -56,6 +56,15 @@ fn sandbox() -> Sandbox {
     copy(&root.join("generated/src/two_link/arm.toml"), "arm.toml");
     copy(&bad.join("04-negative-mass.toml"), "bad.toml");
     copy(&bad.join("24-malformed-xml.urdf"), "bad.urdf");
+    // A valid arm that is not bundled (the starter of `armgen new user_arm`).
+    let starter = std::fs::read_to_string(root.join("cli/src/starter.toml")).unwrap();
+    std::fs::write(
+        dir.join("user.toml"),
+        starter
+            .replace("{{name}}", "user_arm")
+            .replace("{{file}}", "user.toml"),
+    )
+    .unwrap();
     std::fs::write(dir.join("empty.toml"), "").unwrap();
     std::fs::write(dir.join("binary.toml"), b"name = \"x\"\n\xff\xfe\x00 = 1\n").unwrap();
     let huge = std::fs::File::create(dir.join("huge.toml")).unwrap();

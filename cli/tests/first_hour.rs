@@ -1,0 +1,264 @@
+//! The new user's first hour: `new`, `list`, `simulate`, `generate` of a crate, `--json`,
+//! `--help` examples, and quiet progress bars when stderr is not a terminal.
+
+mod common;
+
+use common::{armgen, snapshot, Sandbox};
+use std::path::Path;
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+#[test]
+fn new_writes_a_starter_that_check_accepts_and_never_overwrites() {
+    let sb = Sandbox::new("new");
+    let out = armgen(sb.path(), &["new", "my_arm"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(text(&out.stdout).contains("wrote my_arm.toml"));
+    let starter = std::fs::read_to_string(sb.path().join("my_arm.toml")).unwrap();
+    for section in [
+        "Kinematics",
+        "KNOWN",
+        "UNCERTAIN",
+        "Friction",
+        "Motor",
+        "Operating region",
+        "Desired trajectory",
+    ] {
+        assert!(starter.contains(section), "the starter lacks `{section}`");
+    }
+    let out = armgen(sb.path(), &["check", "my_arm.toml"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stdout).contains("arm `my_arm`, 3 DOF, 3 uncertain parameters"),
+        "{}",
+        text(&out.stdout)
+    );
+    // Refuses to overwrite, leaves the file as it was.
+    std::fs::write(sb.path().join("my_arm.toml"), "# edited\n").unwrap();
+    let out = armgen(sb.path(), &["new", "my_arm"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("already exists"));
+    assert_eq!(
+        std::fs::read_to_string(sb.path().join("my_arm.toml")).unwrap(),
+        "# edited\n"
+    );
+    // `-o` into a new folder.
+    let out = armgen(sb.path(), &["new", "second", "-o", "arms/second.toml"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let out = armgen(sb.path(), &["check", "arms/second.toml"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+}
+
+#[test]
+fn list_shows_every_controller_with_gains_and_theorem() {
+    let sb = Sandbox::new("list");
+    let out = armgen(sb.path(), &["list"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    for spec in armgen_gen::controllers::CATALOGUE {
+        assert!(stdout.contains(spec.slug), "`{}` missing", spec.slug);
+        for g in spec.gains {
+            assert!(stdout.contains(g.symbol), "{}: {}", spec.slug, g.symbol);
+        }
+    }
+    assert!(stdout.contains("theorem:"));
+    let out = armgen(sb.path(), &["list", "dcal"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    for want in [
+        "K_v",
+        "k_a",
+        "Γ",
+        "1/s",
+        "> 0",
+        "theorem: DCAL",
+        "example gains",
+    ] {
+        assert!(
+            stdout.contains(want),
+            "`list dcal` lacks `{want}`:\n{stdout}"
+        );
+    }
+}
+
+#[test]
+fn simulate_runs_the_generated_code_of_a_bundled_arm_and_writes_csv() {
+    let sb = Sandbox::new("simulate");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let arm = root.join("generated/src/two_link/arm.toml");
+    let arm = arm.to_str().unwrap();
+    let out = armgen(
+        sb.path(),
+        &[
+            "simulate",
+            arm,
+            "--controller",
+            "computed-torque",
+            "--duration",
+            "0.5",
+            "-o",
+            "sim",
+        ],
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    assert!(stdout.contains("with its generated code"), "{stdout}");
+    assert!(stdout.contains("peak |τ|"), "{stdout}");
+    assert!(stdout.contains("joint2"), "{stdout}");
+    let csv = std::fs::read_to_string(sb.path().join("sim/two_link_computed_torque.csv")).unwrap();
+    assert!(csv.starts_with("t,q_joint1,q_joint2,q_des_joint1"), "{csv}");
+    assert!(csv.lines().count() > 10);
+    // Progress bars are hidden when stderr is not a terminal.
+    assert!(!out.stderr.contains(&b'\r') && !out.stderr.contains(&0x1b));
+}
+
+#[test]
+fn simulate_says_plainly_that_a_new_arm_needs_its_crate() {
+    let sb = Sandbox::new("simulate-user");
+    assert!(armgen(sb.path(), &["new", "user_arm"]).status.success());
+    let before = snapshot(sb.path());
+    let out = armgen(
+        sb.path(),
+        &[
+            "simulate",
+            "user_arm.toml",
+            "--controller",
+            "dcal",
+            "-o",
+            "sim",
+        ],
+    );
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = text(&out.stderr);
+    assert!(stderr.contains("is not a bundled arm"), "{stderr}");
+    assert!(stderr.contains("armgen generate user_arm.toml"), "{stderr}");
+    assert_eq!(before, snapshot(sb.path()));
+}
+
+/// The file set of a generated crate, with the chosen controllers only.
+#[test]
+fn generate_into_a_new_directory_writes_a_crate() {
+    let sb = Sandbox::new("crate");
+    assert!(armgen(sb.path(), &["new", "user_arm"]).status.success());
+    let out = armgen(
+        sb.path(),
+        &[
+            "generate",
+            "user_arm.toml",
+            "-o",
+            "user_crate",
+            "--controllers",
+            "slotine-li,dcal",
+        ],
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let files: Vec<String> = snapshot(&sb.path().join("user_crate"))
+        .into_iter()
+        .filter(|(_, v)| v.is_some())
+        .map(|(k, _)| k.display().to_string())
+        .collect();
+    assert_eq!(
+        files,
+        [
+            "Cargo.toml",
+            "README.md",
+            "arm.toml",
+            "examples/simulate.rs",
+            "src/lib.rs",
+            "src/user_arm/controllers/dcal.rs",
+            "src/user_arm/controllers/mod.rs",
+            "src/user_arm/controllers/slotine_li.rs",
+            "src/user_arm/dynamics.rs",
+            "src/user_arm/mod.rs",
+        ]
+    );
+    let cargo = std::fs::read_to_string(sb.path().join("user_crate/Cargo.toml")).unwrap();
+    assert!(cargo.contains("armgen = { path = "), "{cargo}");
+    assert!(cargo.contains("[workspace]"), "{cargo}");
+    let example =
+        std::fs::read_to_string(sb.path().join("user_crate/examples/simulate.rs")).unwrap();
+    assert!(example.contains("fn dcal()") && example.contains("fn slotine_li()"));
+    assert!(!example.contains("fn rcl()"));
+    // A second run into the now non-empty directory writes the module files only.
+    let out = armgen(
+        sb.path(),
+        &["generate", "user_arm.toml", "-o", "user_crate/src/user_arm"],
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+}
+
+/// The generated crate builds (`cargo check`, offline, against the runtime of this checkout).
+/// Slow (tens of seconds: nalgebra is checked in a target directory of its own); set
+/// `ARMGEN_SKIP_CRATE_BUILD=1` to skip.
+#[test]
+fn the_generated_crate_builds() {
+    if std::env::var_os("ARMGEN_SKIP_CRATE_BUILD").is_some() {
+        return;
+    }
+    let sb = Sandbox::new("crate-build");
+    assert!(armgen(sb.path(), &["new", "user_arm"]).status.success());
+    let out = armgen(
+        sb.path(),
+        &["generate", "user_arm.toml", "-o", "user_crate"],
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let target = Path::new(env!("CARGO_TARGET_TMPDIR")).join("generated-crate");
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let out = std::process::Command::new(cargo)
+        .args(["check", "--offline", "--all-targets", "--quiet"])
+        .current_dir(sb.path().join("user_crate"))
+        .env("CARGO_TARGET_DIR", &target)
+        .env_remove("RUSTFLAGS")
+        .output()
+        .expect("run cargo");
+    assert!(
+        out.status.success(),
+        "the generated crate does not build:\n{}",
+        text(&out.stderr)
+    );
+    let stderr = text(&out.stderr);
+    assert!(!stderr.contains("warning"), "{stderr}");
+}
+
+#[test]
+fn json_errors_are_one_object_with_location_and_hint() {
+    let sb = Sandbox::new("json");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    std::fs::copy(
+        root.join("gen/tests/bad-input/04-negative-mass.toml"),
+        sb.path().join("bad.toml"),
+    )
+    .unwrap();
+    let out = armgen(sb.path(), &["--json", "check", "bad.toml"]);
+    assert_eq!(out.status.code(), Some(2));
+    let v: serde_json::Value = serde_json::from_slice(&out.stderr).expect("one JSON object");
+    let e = &v["error"];
+    assert!(e["message"].as_str().unwrap().contains("mass"));
+    assert_eq!(e["file"], "bad.toml");
+    assert!(e["line"].as_u64().unwrap() > 0);
+    assert!(e["column"].as_u64().unwrap() > 0);
+    assert!(e["hint"].is_string());
+    let out = armgen(sb.path(), &["--json", "simulate"]);
+    assert_eq!(out.status.code(), Some(2));
+    let v: serde_json::Value = serde_json::from_slice(&out.stderr).expect("one JSON object");
+    assert!(v["error"]["message"].is_string());
+}
+
+#[test]
+fn every_subcommand_help_has_examples() {
+    let sb = Sandbox::new("help");
+    for cmd in [
+        "new", "list", "check", "generate", "simulate", "report", "eval",
+    ] {
+        let out = armgen(sb.path(), &[cmd, "--help"]);
+        assert!(out.status.success(), "{cmd}");
+        let stdout = text(&out.stdout);
+        assert!(
+            stdout.contains("Example"),
+            "`armgen {cmd} --help` has no example"
+        );
+        assert!(stdout.contains(&format!("armgen {cmd}")), "{cmd}");
+    }
+}
