@@ -68,7 +68,7 @@ enum Command {
     /// `examples/simulate.rs`, which simulates each controller's closed loop (the scenario of its
     /// report) and prints the errors: `cd DIR && cargo run --release --example simulate`.
     #[command(
-        after_help = "Examples:\n  armgen generate my_arm.toml -o my_arm_crate                     # a crate, every controller\n  armgen generate my_arm.toml -o my_arm_crate --controllers dcal,slotine-li\n  armgen generate generated/src/two_link/arm.toml -o generated/src/two_link   # the module files"
+        after_help = "Examples:\n  armgen generate my_arm.toml -o my_arm_crate                     # a crate, every controller\n  armgen generate my_arm.toml -o my_arm_crate --controllers dcal,slotine-li\n  armgen generate my_arm.toml -o my_arm_crate --controllers dcal --gains kv=30,kp=20,ka=10,gamma=5\n  armgen generate generated/src/two_link/arm.toml -o generated/src/two_link   # the module files"
     )]
     Generate {
         /// The description file.
@@ -79,6 +79,10 @@ enum Command {
         /// Controllers to include, comma-separated slugs (default: every applicable one).
         #[arg(long, value_delimiter = ',')]
         controllers: Option<Vec<String>>,
+        /// Gains of the crate's example (`k=v,...` or a TOML gain file), with exactly one
+        /// controller in `--controllers`; default: each controller's example gains.
+        #[arg(long)]
+        gains: Option<String>,
         /// Write only the module files, even into a new or empty directory.
         #[arg(long)]
         module: bool,
@@ -200,20 +204,47 @@ fn run(cli: Cli) -> Result<(), Failure> {
             file,
             out,
             controllers,
+            gains,
             module,
         }) => {
             check_out_dir(&out)?;
+            let given = gains.as_deref().map(report::read_gains).transpose()?;
             let (arm, text) = load(&file)?;
             let selected = crate_gen::select(&arm, controllers.as_deref())?;
             let as_crate = !module && crate_gen::is_new_or_empty(&out);
-            if !as_crate && controllers.is_some() {
+            if let Some(g) = &given {
+                let [spec] = selected[..] else {
+                    return Err(Failure::arg(
+                        "--gains",
+                        format!(
+                            "`--gains` sets the gains of one controller, but {} are selected",
+                            selected.len()
+                        ),
+                        "choose the controller too: `--controllers dcal --gains kv=30,...`",
+                    ));
+                };
+                let label = gains.as_deref().unwrap_or("--gains");
+                armgen_gen::controllers::Gains::resolve(spec, arm.dof(), arm.params.len(), g)
+                    .map_err(|errs| {
+                        let (label, text) = if Path::new(label).is_file() {
+                            (
+                                label.to_string(),
+                                std::fs::read_to_string(label).unwrap_or_default(),
+                            )
+                        } else {
+                            ("--gains".to_string(), label.to_string())
+                        };
+                        report::gain_failure(&label, &text, &errs)
+                    })?;
+            }
+            if !as_crate && (controllers.is_some() || given.is_some()) {
                 return Err(Failure::arg(
                     "--controllers",
                     format!(
-                        "`--controllers` selects the controllers of a new crate, but `{}` is not empty, so only the module files would be written (with every controller)",
+                        "`--controllers` and `--gains` choose the controllers of a new crate, but `{}` is not empty (or `--module` is given), so only the module files would be written, with every controller",
                         out.display()
                     ),
-                    "give `-o` a new or empty directory, or drop `--controllers`",
+                    "give `-o` a new or empty directory, or drop `--controllers` and `--gains`",
                 ));
             }
             let started = std::time::Instant::now();
@@ -227,7 +258,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 arm.dof()
             ));
             let files = if as_crate {
-                crate_gen::crate_files(&arm, &file, &text, &cmd, &selected)
+                crate_gen::crate_files(&arm, &file, &text, &cmd, &selected, given.as_ref())
             } else {
                 armgen_gen::generate::generate(&arm, &cmd).files
             };

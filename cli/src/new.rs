@@ -100,7 +100,21 @@ pub fn run(name: &str, out: Option<&Path>) -> Result<(), Failure> {
             ))
         }
     };
-    crate::check_out_dir(dir)?;
+    if let Some(file) = dir
+        .ancestors()
+        .filter(|p| !p.as_os_str().is_empty())
+        .find(|p| std::fs::metadata(p).is_ok_and(|m| !m.is_dir()))
+    {
+        return Err(Failure::arg(
+            "--out",
+            format!(
+                "`{}` is under `{}`, which is a file, not a directory",
+                path.display(),
+                file.display()
+            ),
+            "give `-o` a path in a directory (missing directories are created)",
+        ));
+    }
     let text = starter(name, &path.display().to_string());
     // The starter must be valid as written (its own test checks it too).
     if let Err(d) = armgen_gen::describe::parse_toml(&path.display().to_string(), &text) {

@@ -71,7 +71,7 @@ fn list_shows_every_controller_with_gains_and_theorem() {
         "K_v",
         "k_a",
         "Γ",
-        "1/s",
+        "N·m/rad",
         "> 0",
         "theorem: DCAL",
         "example gains",
