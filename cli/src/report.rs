@@ -67,6 +67,29 @@ pub fn run(
         GainsArg::Given(arg) => Some(read_gains(arg)?),
     };
     let ctx = Context::new(&prep.arm, &prep.dynamics);
+    // Unknown controllers and bad gains are refused before anything is printed.
+    for slug in slugs {
+        let th = armgen_reports::theory::theory(slug).ok_or_else(|| {
+            Failure::Input(
+                Box::new(
+                    Diagnostic::file("--controller", format!("unknown controller `{slug}`"))
+                        .help(format!("one of: {}", controllers::slugs().join(", "))),
+                ),
+                None,
+            )
+        })?;
+        if let (Some(g), GainsArg::Given(arg)) = (&given, &gains) {
+            controllers::Gains::resolve(th.spec(), prep.arm.dof(), prep.arm.params.len(), g)
+                .map_err(|errs| {
+                    if Path::new(arg).is_file() {
+                        let text = std::fs::read_to_string(arg).unwrap_or_default();
+                        gain_failure(arg, &text, &errs)
+                    } else {
+                        gain_failure("--gains", arg, &errs)
+                    }
+                })?;
+        }
+    }
     let mut reports = Vec::new();
     let mut files = Vec::new();
     println!(

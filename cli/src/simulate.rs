@@ -74,7 +74,7 @@ where
         }
         o.final_norm = e.norm();
         o.max_norm = o.max_norm.max(o.final_norm);
-        if o.steps % every == 0 {
+        if o.steps.is_multiple_of(every) {
             let mut row = vec![format!("{}", s.t)];
             for v in [&s.state.q, &s.desired.q, &e, s.tau] {
                 row.extend(v.iter().map(|x| format!("{x}")));
