@@ -262,3 +262,33 @@ fn every_subcommand_help_has_examples() {
         assert!(stdout.contains(&format!("armgen {cmd}")), "{cmd}");
     }
 }
+
+/// The tutorial's claim: DCAL verifies on the starter arm, with the example gains and with the
+/// tuned ones (`docs/tutorial.md`, steps 4 and 6).
+#[test]
+fn dcal_passes_on_the_starter_arm() {
+    let sb = Sandbox::new("tutorial");
+    assert!(armgen(sb.path(), &["new", "my_arm"]).status.success());
+    for gains in [None, Some("kv=30,kp=20,ka=10,gamma=5")] {
+        let mut args = vec![
+            "report",
+            "my_arm.toml",
+            "--controller",
+            "dcal",
+            "-o",
+            "reports",
+            "--deny-fail",
+        ];
+        if let Some(g) = gains {
+            args.extend(["--gains", g]);
+        }
+        let out = armgen(sb.path(), &args);
+        assert!(
+            out.status.success(),
+            "{gains:?}: {}{}",
+            text(&out.stdout),
+            text(&out.stderr)
+        );
+        assert!(text(&out.stdout).contains("PASS"));
+    }
+}
