@@ -9,163 +9,70 @@
 use crate::progress::Progress;
 use crate::report::{gain_failure, read_gains};
 use crate::Failure;
-use armgen::nalgebra::SVector;
-use armgen::{Controller, Dynamics};
 use armgen_gen::controllers::Gains;
 use armgen_gen::write::{write_all, OutFile};
+use armgen_reports::render::Simulation;
 use armgen_reports::theory::{self, Context};
-use armgen_sim::simulate::{self, Scenario, SimFailure};
+use armgen_sim::simulate::Scenario;
 use armgen_sim::suite::Prepared;
 use std::path::Path;
 use std::time::Instant;
 
-/// What a run gives.
+/// What a run gives, from the report's simulation samples.
 struct Outcome {
     steps: usize,
-    failure: Option<SimFailure>,
     final_e: Vec<f64>,
     max_e: Vec<f64>,
     peak_tau: Vec<f64>,
     final_norm: f64,
     max_norm: f64,
-    csv: String,
 }
 
-fn run_loop<const N: usize, const P: usize, D, C>(
-    plant: &D,
-    c: &mut C,
-    sc: &Scenario,
-    joints: &[&str],
-    pb: &Progress,
-) -> Outcome
-where
-    D: Dynamics<N, P>,
-    C: Controller<N>,
-{
-    let mut o = Outcome {
-        steps: 0,
-        failure: None,
-        final_e: vec![0.0; N],
-        max_e: vec![0.0; N],
-        peak_tau: vec![0.0; N],
-        final_norm: 0.0,
-        max_norm: 0.0,
-        csv: String::new(),
-    };
-    let cols = |p: &str| {
-        joints
-            .iter()
-            .map(|j| format!("{p}_{j}"))
-            .collect::<Vec<_>>()
-    };
+impl Outcome {
+    fn of(sim: &Simulation, n: usize) -> Outcome {
+        let mut o = Outcome {
+            steps: sim.t.len().saturating_sub(1),
+            final_e: vec![0.0; n],
+            max_e: vec![0.0; n],
+            peak_tau: vec![0.0; n],
+            final_norm: 0.0,
+            max_norm: 0.0,
+        };
+        for (e, tau) in sim.e.iter().zip(&sim.tau) {
+            for i in 0..n {
+                let ei = e.get(i).copied().unwrap_or(f64::NAN).abs();
+                o.max_e[i] = o.max_e[i].max(ei);
+                o.final_e[i] = ei;
+                o.peak_tau[i] = o.peak_tau[i].max(tau.get(i).copied().unwrap_or(f64::NAN).abs());
+            }
+            o.final_norm = e.iter().map(|x| x * x).sum::<f64>().sqrt();
+            o.max_norm = o.max_norm.max(o.final_norm);
+        }
+        o
+    }
+}
+
+/// The samples as CSV: t, q, q_des, e, τ per joint.
+fn csv(sim: &Simulation, joints: &[&str]) -> String {
     let mut header = vec!["t".to_string()];
     for p in ["q", "q_des", "e", "tau"] {
-        header.extend(cols(p));
+        header.extend(joints.iter().map(|j| format!("{p}_{j}")));
     }
-    o.csv.push_str(&header.join(","));
-    o.csv.push('\n');
-    let every = sc.record_every.max(1);
-    let result = simulate::run(plant, c, sc, |s, _| {
-        let e = s.desired.q - s.state.q;
-        for i in 0..N {
-            o.max_e[i] = o.max_e[i].max(e[i].abs());
-            o.peak_tau[i] = o.peak_tau[i].max(s.tau[i].abs());
-            o.final_e[i] = e[i].abs();
-        }
-        o.final_norm = e.norm();
-        o.max_norm = o.max_norm.max(o.final_norm);
-        if o.steps.is_multiple_of(every) {
-            let mut row = vec![format!("{}", s.t)];
-            for v in [&s.state.q, &s.desired.q, &e, s.tau] {
-                row.extend(v.iter().map(|x| format!("{x}")));
+    let mut out = header.join(",");
+    out.push('\n');
+    for k in 0..sim.t.len() {
+        let mut row = vec![format!("{}", sim.t[k])];
+        for m in [&sim.q, &sim.q_des, &sim.e, &sim.tau] {
+            if let Some(r) = m.get(k) {
+                row.extend(r.iter().map(|x| format!("{x}")));
             }
-            o.csv.push_str(&row.join(","));
-            o.csv.push('\n');
-            pb.set(o.steps as u64);
         }
-        o.steps += 1;
-    });
-    o.failure = result.err();
-    o
+        out.push_str(&row.join(","));
+        out.push('\n');
+    }
+    out
 }
 
-/// The generated controller `slug` of arm module `$arm`, run on the generated plant.
-macro_rules! dispatch {
-    ($arm:ident, $slug:expr, $gains:expr, $sc:expr, $pb:expr) => {{
-        use armgen_arms::$arm as a;
-        let theta_hat = SVector::<f64, { a::PARAMS }>::from_fn(|i, _| $sc.theta_hat[i]);
-        let plant = a::Model {
-            theta: SVector::from_fn(|i, _| $sc.theta_plant[i]),
-        };
-        let lookup = |name: &str, i: usize, j: usize| $gains.get(name, i, j);
-        let joints = &a::JOINT_NAMES;
-        use a::controllers as c;
-        match $slug {
-            "computed-torque" => Some(run_loop(
-                &plant,
-                &mut c::ComputedTorque::new(c::computed_torque::Gains::from_fn(lookup), theta_hat),
-                $sc,
-                joints,
-                $pb,
-            )),
-            "pd-gravity" => Some(run_loop(
-                &plant,
-                &mut c::PdGravity::new(c::pd_gravity::Gains::from_fn(lookup), theta_hat),
-                $sc,
-                joints,
-                $pb,
-            )),
-            "slotine-li" => Some(run_loop(
-                &plant,
-                &mut c::SlotineLi::new(c::slotine_li::Gains::from_fn(lookup), theta_hat),
-                $sc,
-                joints,
-                $pb,
-            )),
-            "spong-saturation" => Some(run_loop(
-                &plant,
-                &mut c::SpongSaturation::new(
-                    c::spong_saturation::Gains::from_fn(lookup),
-                    theta_hat,
-                ),
-                $sc,
-                joints,
-                $pb,
-            )),
-            "sliding-mode" => Some(run_loop(
-                &plant,
-                &mut c::SlidingMode::new(c::sliding_mode::Gains::from_fn(lookup), theta_hat),
-                $sc,
-                joints,
-                $pb,
-            )),
-            "dcal" => Some(run_loop(
-                &plant,
-                &mut c::Dcal::new(c::dcal::Gains::from_fn(lookup), theta_hat),
-                $sc,
-                joints,
-                $pb,
-            )),
-            "rcl" => {
-                let mut ctl = Box::new(c::rcl::Rcl::<{ theory::rcl::MEMORY_SLOTS }>::new(
-                    c::rcl::Gains::from_fn(lookup),
-                    theta_hat,
-                ));
-                Some(run_loop(&plant, ctl.as_mut(), $sc, joints, $pb))
-            }
-            "passive-spr" => Some(run_loop(
-                &plant,
-                &mut c::PassiveSpr::new(c::passive_spr::Gains::from_fn(lookup), theta_hat),
-                $sc,
-                joints,
-                $pb,
-            )),
-            _ => None,
-        }
-    }};
-}
-
-/// Runs `armgen simulate`.
 pub fn run(
     file: &Path,
     controller: &str,
@@ -227,8 +134,13 @@ pub fn run(
         let d = armgen_gen::diag::Diagnostic::file(
             &file.display().to_string(),
             format!(
-                "`{}` is not a bundled arm, and this armgen binary can only simulate compiled generated code, which it contains for the bundled arms (two_link, puma560, panda); it does not simulate another model in its place",
-                prep.arm.name
+                "`{}` is not a bundled arm, and this armgen binary can only simulate compiled generated code, which it contains for the bundled arms ({}); it does not simulate another model in its place",
+                prep.arm.name,
+                armgen_sim::suite::BUNDLED
+                    .iter()
+                    .map(|b| b.name)
+                    .collect::<Vec<_>>()
+                    .join(", ")
             ),
         )
         .help(format!(
@@ -243,41 +155,46 @@ pub fn run(
     if let Some(d) = duration {
         sc.duration = d;
     }
-    let steps = (sc.duration / sc.dt).round() as u64;
-    let pb = Progress::bar(steps + 1, format!("simulating {controller}"));
+    // Every step, so that the summary's maxima are over the whole run.
+    sc.record_every = 1;
+    let spin = Progress::spinner(format!("simulating {controller}"));
     let started = Instant::now();
-    let outcome = match bundled.name {
-        "two_link" => dispatch!(two_link, controller, resolved, &sc, &pb),
-        "puma560" => dispatch!(puma560, controller, resolved, &sc, &pb),
-        "panda" => dispatch!(panda, controller, resolved, &sc, &pb),
-        _ => None,
-    };
-    pb.finish();
-    let Some(o) = outcome else {
+    let sim = armgen_sim::suite::simulate_bundled(bundled.name, th, &resolved, &sc);
+    spin.finish();
+    let Some(sim) = sim else {
         return Err(Failure::Other(format!(
-            "`armgen simulate` has no dispatch for `{controller}` on `{}` yet; `armgen report` simulates it",
+            "`{controller}` has no simulation on `{}`",
             bundled.name
         )));
     };
     let elapsed = started.elapsed().as_secs_f64();
+    let o = Outcome::of(&sim, prep.arm.dof());
     print_summary(&prep, controller, &sc, &o, elapsed);
     if let Some(out) = out {
+        let joints: Vec<&str> = prep
+            .arm
+            .bodies
+            .iter()
+            .map(|b| b.joint_name.as_str())
+            .collect();
         let name = format!("{}_{}.csv", prep.arm.name, controller.replace('-', "_"));
         write_all(
             out,
             &[OutFile {
                 path: name.clone().into(),
-                contents: o.csv,
+                contents: csv(&sim, &joints),
             }],
         )
         .map_err(|e| Failure::Other(format!("cannot write to `{}`: {e}", out.display())))?;
         println!("samples written to {}", out.join(name).display());
     }
-    if let Some(f) = &o.failure {
-        return Err(Failure::Other(format!(
-            "the simulation stopped at t = {} s: {}",
-            f.t, f.why
-        )));
+    if let Some(i) = sim.description.find("The simulation stopped at") {
+        return Err(Failure::Other(
+            sim.description[i..]
+                .trim_end_matches("**")
+                .trim_end_matches('.')
+                .to_string(),
+        ));
     }
     Ok(())
 }

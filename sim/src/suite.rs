@@ -373,8 +373,9 @@ where
     Some(rec.finish(&out))
 }
 
-/// Simulates the generated plant and controller of a bundled arm.
-fn simulate_bundled(
+/// Simulates the generated plant and controller of the bundled arm `arm` with checked gains, as
+/// the report does (`None` if the arm is not bundled or the controller does not apply to it).
+pub fn simulate_bundled(
     arm: &str,
     th: &dyn Theory,
     gains: &Gains,
