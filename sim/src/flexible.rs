@@ -258,24 +258,21 @@ pub fn side_by_side(
         .get("mu_star")
         .and_then(|b| b.certified)
         .map(|c| c[0]);
-    let t0 = std::time::Instant::now();
     let Some((runs, bracket)) = sweep_bundled(arm, gains, sc) else {
         return;
     };
-    let secs = t0.elapsed().as_secs_f64();
     let mut s = format!(
         "\n\n**Computed μ* beside the simulated limit (flexible model (6)-(7), C1 = {} s·I, C2 = {} s²·I).** \
          Each run: {} s of the scenario above with the flexible plant, RK4 with sub-steps (ω h ≤ 0.25), \
          the same generated controller; tracking counts as lost when the run diverges or max |eᵢ| over the last \
-         period exceeds {} rad. Sweep μ = {}·2^k, then 6 geometric bisections ({} runs, {} s).\n\n\
+         period exceeds {} rad. Sweep μ = {}·2^k, then 6 geometric bisections ({} runs).\n\n\
          | μ | sup ‖x‖ | max |e| over the last period (rad) | tracking |\n|---|---|---|---|\n",
         fmt_num(FLEX_C1),
         fmt_num(FLEX_C2),
         fmt_num(SWEEP_DURATION),
         fmt_num(LOST_TOL),
         fmt_num(SWEEP_START),
-        runs.len(),
-        fmt_num(secs)
+        runs.len()
     );
     let mut sorted = runs.clone();
     sorted.sort_by(|a, b| a.mu.total_cmp(&b.mu));
