@@ -4,7 +4,7 @@
 //! (validated kinematic tree, affine inertial parameters) → [`sym`] (hash-consed expression DAG)
 //! → [`dynamics`] (RNEA, Christoffel, regressors, base parameters) → [`emit`] (Rust source);
 //! [`controllers`]: the controller catalogue, gain checks and templates.
-//! Generation is pure: functions return file contents; only [`write`] touches the file system.
+//! Generation is pure: functions return file contents; only [`mod@write`] touches the file system.
 
 pub mod controllers;
 pub mod describe;

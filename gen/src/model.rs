@@ -179,7 +179,7 @@ pub const INERTIAL_NAMES: [&str; 10] = [
 pub struct Body {
     /// Body (link) name as written in the description.
     pub name: String,
-    /// Joint name as written in the description (free text; see [`Arm::ident`]).
+    /// Joint name as written in the description (free text; see [`ident`]).
     pub joint_name: String,
     /// Index of the parent body, or `None` for the fixed base.
     pub parent: Option<usize>,
@@ -211,13 +211,27 @@ pub struct Body {
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum ParamKind {
     /// The mass of a body (its CoM and CoM-inertia held at their known values).
-    Mass { body: usize },
+    Mass {
+        /// Body index (0-based, description order).
+        body: usize,
+    },
     /// One of the ten standard inertial parameters of a body (index into [`INERTIAL_NAMES`]).
-    Inertial { body: usize, which: usize },
+    Inertial {
+        /// Body index (0-based, description order).
+        body: usize,
+        /// Index into [`INERTIAL_NAMES`].
+        which: usize,
+    },
     /// Viscous friction of a joint.
-    Viscous { joint: usize },
+    Viscous {
+        /// Joint index (0-based).
+        joint: usize,
+    },
     /// Coulomb friction of a joint.
-    Coulomb { joint: usize },
+    Coulomb {
+        /// Joint index (0-based).
+        joint: usize,
+    },
 }
 
 /// One entry of the uncertain parameter vector θ.
@@ -279,7 +293,7 @@ pub struct TrajectoryBounds {
 pub struct Region {
     /// Joint position box `[min, max]` per joint (defaults from joint limits, else a full turn).
     pub q: Vec<[f64; 2]>,
-    /// Speed bound |q̇_i| ≤ qd[i] per joint.
+    /// Speed bound |q̇_i| ≤ `qd[i]` per joint.
     pub qd: Vec<f64>,
     /// Desired trajectory bounds.
     pub trajectory: TrajectoryBounds,

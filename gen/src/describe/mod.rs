@@ -1,4 +1,4 @@
-//! Reading arm descriptions: the native TOML format and URDF, into a validated [`model::Arm`].
+//! Reading arm descriptions: the native TOML format and URDF, into a validated [`crate::model::Arm`].
 //!
 //! Every error is one [`Diagnostic`] with the file, line and column of the offending key, value or
 //! element, what is wrong and what would be right. The formats are documented in

@@ -127,7 +127,7 @@ pub(crate) struct JointFrames {
 }
 
 /// Re-expresses the ten parameters `[m, h, I]` given in frame B in frame A, where `a_X_b` maps
-/// B coordinates to A coordinates: h' = R h + m t, I' = R I Rᵀ − m[t]×[t]× − [t]×[Rh]× − [Rh]×[t]×.
+/// B coordinates to A coordinates: h' = R h + m t, I' = R I Rᵀ − m `[t]×[t]×` − `[t]×[Rh]×` − `[Rh]×[t]×`.
 pub fn transform_inertia(a_x_b: &Pose, p: &[Affine; 10]) -> [Affine; 10] {
     let r = a_x_b.rot;
     let t = a_x_b.trans;

@@ -255,7 +255,7 @@ pub struct LmiEntry {
 /// Closed-loop simulation samples, time-major.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Simulation {
-    /// Sample times [s].
+    /// Sample times (s).
     pub t: Vec<f64>,
     /// Joint positions `q[k][j]`.
     pub q: Matrix,

@@ -1,7 +1,7 @@
 //! SVG plots of the simulated signals (plotters, SVG backend into a string).
 //!
 //! Output is deterministic: no timestamps, fixed size, fixed palette, and
-//! axis labels formatted by [`fmt_num`](super::fmt_num). Long signals are
+//! axis labels formatted by [`super::fmt_num`]. Long signals are
 //! decimated per series to at most [`MAX_POINTS`] points by keeping, in each
 //! bucket of samples, both the minimum and the maximum, so peaks stay visible.
 //! Non-finite samples break the line instead of being drawn.

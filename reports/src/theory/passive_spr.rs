@@ -1,6 +1,6 @@
 //! The passive controller with an SPR filter Λ_f(s) (Lewis et al. Theorem 5.3-1, after Ortega &
 //! Spong 1988): the nominal Slotine-Li feedforward plus a user-chosen strictly positive real
-//! filter of the filtered error, u_f = Λ_f(s)[r]. The robot closed loop M ṙ + C r = w − u_f is
+//! filter of the filtered error, u_f = Λ_f(s) r (the filter applied to r). The robot closed loop M ṙ + C r = w − u_f is
 //! passive from (w − u_f) to r; the SPR filter, certified by the KYP lemma, closes the loop
 //! strictly passively, so V = ½rᵀMr + ½x_fᵀPx_f obeys V̇ ≤ −(κ/2)(‖r‖² + ‖x_f‖²) + rᵀw with the
 //! model error w = Y_sl(θ − θ̂) + τ_d. The precise statement and its constants are armgen's

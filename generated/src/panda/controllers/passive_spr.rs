@@ -2,7 +2,7 @@
 //! Passive controller with an SPR filter Λ(s) (Theorem 5.3-1) for the arm `panda` (7 DOF), from the armgen template `passive-spr`.
 //!
 //! With e = q_d − q, r = ė + Λe, q̇_r = q̇_d + Λe, q̈_r = q̈_d + Λė:
-//! τ = Y_sl(q, q̇, q̇_r, q̈_r) θ̂ + τ₀ + Λ_f(s)[r], where Λ_f(s) = diag(k_v + k_f a_f/(s + a_f)) is the
+//! τ = Y_sl(q, q̇, q̇_r, q̈_r) θ̂ + τ₀ + Λ_f(s) ∗ r, where Λ_f(s) = diag(k_v + k_f a_f/(s + a_f)) is the
 //! user's SPR filter, realised per joint as ẋ_f = a_f(r − x_f), u_f = k_v r + k_f x_f (x_f advanced
 //! by the exact zero-order-hold rule over each step `dt`). θ̂ is the constant nominal model.
 //! Theorem and conditions: `docs/controllers/passive-spr.md`. Source: Lewis, Dawson, Abdallah (2004), Theorem 5.3-1 (structure); conditions derived by armgen after Ortega & Spong (1988), Brogliato, Landau & Lozano (1991).

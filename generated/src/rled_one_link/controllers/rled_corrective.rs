@@ -12,7 +12,7 @@
 //!
 //! İ_d is the derivative of I_d along the model's flow (q̈ from the model with the measured
 //! current) and the desired trajectory (its derivatives up to q_d⁽⁴⁾): a central difference of
-//! the generated model functions over ±[`DERIVATIVE_STEP`] along the second-order Taylor curve of
+//! the generated model functions over ±`DERIVATIVE_STEP` along the second-order Taylor curve of
 //! the state, error O(s²) (no symbolic derivative of the model is generated). Theorem and conditions: `docs/controllers/rled-corrective.md`.
 //! Source: Lewis, Dawson, Abdallah (2004), §7.4, Table 7.4.1 (setting); the law and its Lyapunov function derived by armgen after Dawson, Carroll & Schneider (1994), IEEE TCST 2(3).
 use armgen::nalgebra::{ArrayStorage, SVector};

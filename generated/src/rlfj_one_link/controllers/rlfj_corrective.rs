@@ -16,7 +16,7 @@
 //! q̈ and q⃛ come from the model (the link acceleration with the measured spring torque, and its
 //! derivative); q̇_md and q̈_md are the derivatives of q_md along the model's flow and the desired
 //! trajectory (up to q_d⁽⁴⁾), by central differences of the generated model functions over
-//! ±[`DERIVATIVE_STEP`] along the third-order Taylor curve of the state, error O(s²) (no symbolic
+//! ±`DERIVATIVE_STEP` along the third-order Taylor curve of the state, error O(s²) (no symbolic
 //! derivative of the model is generated). Theorem and conditions: `docs/controllers/rlfj-corrective.md`.
 //! Source: Lewis, Dawson, Abdallah (2004), §7.4, Table 7.4.2 (setting); the law and its Lyapunov function derived by armgen after Spong (1987), Lozano & Brogliato (1992), Nicosia & Tomei (1990).
 use armgen::nalgebra::{ArrayStorage, SVector};
