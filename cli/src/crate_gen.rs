@@ -16,6 +16,7 @@ use crate::Failure;
 use armgen_gen::controllers::{self, ControllerSpec, GainInput, Gains, Needs, Shape};
 use armgen_gen::model::Arm;
 use armgen_gen::write::OutFile;
+use armgen_reports::scenario::Scenario;
 use armgen_reports::theory::{self, Context};
 use armgen_reports::trajectory::Trajectory;
 use std::fmt::Write as _;
@@ -90,7 +91,8 @@ pub fn runtime_path() -> PathBuf {
     p.canonicalize().unwrap_or(p)
 }
 
-/// Every file of the crate for `arm`, with the controllers `selected`.
+/// Every file of the crate for `arm`, with the controllers `selected`. The example simulates
+/// each controller's report scenario, or `scenario` if given (`armgen simulate --duration`).
 pub fn crate_files(
     arm: &Arm,
     source: &Path,
@@ -98,6 +100,7 @@ pub fn crate_files(
     command: &str,
     selected: &[&'static ControllerSpec],
     gains: Option<&GainInput>,
+    scenario: Option<&Scenario>,
 ) -> Vec<OutFile> {
     let g = armgen_gen::generate::generate(arm, command);
     let name = &arm.name;
@@ -152,7 +155,7 @@ pub fn crate_files(
     let ctx = Context::new(arm, &g.dynamics);
     files.push(OutFile {
         path: "examples/simulate.rs".into(),
-        contents: example(arm, &ctx, selected, command, gains),
+        contents: example(arm, &ctx, selected, command, gains, scenario),
     });
     files.push(OutFile {
         path: "README.md".into(),
@@ -246,6 +249,7 @@ fn example(
     selected: &[&ControllerSpec],
     command: &str,
     gains: Option<&GainInput>,
+    scenario: Option<&Scenario>,
 ) -> String {
     let name = &arm.name;
     let (n, p) = (arm.dof(), arm.params.len());
@@ -274,7 +278,7 @@ fn example(
         let Ok(gains) = Gains::resolve(spec, n, p, input) else {
             continue;
         };
-        let sc = th.scenario(arm);
+        let sc = scenario.cloned().unwrap_or_else(|| th.scenario(arm));
         let (amp, off, phase, period) = match &sc.trajectory {
             Trajectory::Sinusoid {
                 amplitude,
@@ -310,6 +314,7 @@ fn {module}() -> bool {{
         qd0: {qd0},
         disturbance: {dist},
         disturbance_freq: {dfreq:?},
+        record_every: {every},
     }};
     let gains = c::{module}::Gains::from_fn(|name, i, j| lookup(GAINS, name, i, j));
     let mut controller = Box::new(c::{ty}::new(gains, Vector::<PARAMS>::from(sc.theta_hat)));
@@ -330,6 +335,7 @@ fn {module}() -> bool {{
             qd0 = f64_list(&sc.qd0),
             dist = f64_list(&sc.disturbance),
             dfreq = sc.disturbance_freq,
+            every = sc.record_every.max(1),
         );
         let _ = writeln!(calls, "    ok &= {module}();");
     }
@@ -359,6 +365,46 @@ struct Scenario {{
     qd0: [f64; DOF],
     disturbance: [f64; DOF],
     disturbance_freq: f64,
+    record_every: usize,
+}}
+
+/// Samples of a run, kept only when the environment variable `ARMGEN_SAMPLES` names a folder:
+/// `armgen report` sets it to read the closed loop of this compiled code back (`<slug>.json`).
+#[derive(Default)]
+struct Samples {{
+    t: Vec<f64>,
+    q: Vec<Vector<DOF>>,
+    q_des: Vec<Vector<DOF>>,
+    qd_des: Vec<Vector<DOF>>,
+    e: Vec<Vector<DOF>>,
+    tau: Vec<Vector<DOF>>,
+}}
+
+impl Samples {{
+    /// Writes `dir/<slug>.json` (`stopped`: when the run stopped early, s).
+    fn write(&self, dir: &std::path::Path, slug: &str, stopped: Option<f64>) -> std::io::Result<()> {{
+        let num = |x: f64| if x.is_finite() {{ format!("{{x:?}}") }} else {{ "null".to_string() }};
+        let rows = |m: &[Vector<DOF>]| {{
+            let rows: Vec<String> = m
+                .iter()
+                .map(|v| format!("[{{}}]", v.iter().map(|&x| num(x)).collect::<Vec<_>>().join(",")))
+                .collect();
+            format!("[{{}}]", rows.join(","))
+        }};
+        let t: Vec<String> = self.t.iter().map(|&x| num(x)).collect();
+        let json = format!(
+            "{{{{\"t\":[{{}}],\"q\":{{}},\"q_des\":{{}},\"qd_des\":{{}},\"e\":{{}},\"tau\":{{}},\"stopped_at\":{{}}}}}}\n",
+            t.join(","),
+            rows(&self.q),
+            rows(&self.q_des),
+            rows(&self.qd_des),
+            rows(&self.e),
+            rows(&self.tau),
+            stopped.map_or("null".to_string(), num)
+        );
+        std::fs::create_dir_all(dir)?;
+        std::fs::write(dir.join(format!("{{slug}}.json")), json)
+    }}
 }}
 
 fn lookup(table: &[(&str, usize, usize, f64)], name: &str, i: usize, j: usize) -> f64 {{
@@ -395,6 +441,9 @@ fn run(slug: &str, sc: &Scenario, controller: &mut impl Controller<DOF>) -> bool
     let steps = (sc.duration / h).round() as usize;
     let (mut max_e, mut peak_tau) = ([0.0f64; DOF], [0.0f64; DOF]);
     let mut final_e = 0.0;
+    let record = std::env::var_os("ARMGEN_SAMPLES");
+    let mut samples = Samples::default();
+    let mut stopped = None;
     let started = std::time::Instant::now();
     for k in 0..=steps {{
         let t = k as f64 * h;
@@ -406,6 +455,14 @@ fn run(slug: &str, sc: &Scenario, controller: &mut impl Controller<DOF>) -> bool
             peak_tau[i] = peak_tau[i].max(tau[i].abs());
         }}
         final_e = e.norm();
+        if record.is_some() && (k % sc.record_every == 0 || k == steps) {{
+            samples.t.push(t);
+            samples.q.push(s.q);
+            samples.q_des.push(d.q);
+            samples.qd_des.push(d.qd);
+            samples.e.push(e);
+            samples.tau.push(tau);
+        }}
         if k == steps {{
             break;
         }}
@@ -414,18 +471,28 @@ fn run(slug: &str, sc: &Scenario, controller: &mut impl Controller<DOF>) -> bool
         }});
         let u = tau - tau_d;
         let f = |q: &Vector<DOF>, qd: &Vector<DOF>| plant.forward_dynamics(q, qd, &u);
-        let Some(a1) = f(&s.q, &s.qd) else {{ return stop(slug, t) }};
+        // Classical RK4 with the command held over the step.
+        let Some(a1) = f(&s.q, &s.qd) else {{ stopped = Some(t); break }};
         let (q2, v2) = (s.q + s.qd * (0.5 * h), s.qd + a1 * (0.5 * h));
-        let Some(a2) = f(&q2, &v2) else {{ return stop(slug, t) }};
+        let Some(a2) = f(&q2, &v2) else {{ stopped = Some(t); break }};
         let (q3, v3) = (s.q + v2 * (0.5 * h), s.qd + a2 * (0.5 * h));
-        let Some(a3) = f(&q3, &v3) else {{ return stop(slug, t) }};
+        let Some(a3) = f(&q3, &v3) else {{ stopped = Some(t); break }};
         let (q4, v4) = (s.q + v3 * h, s.qd + a3 * h);
-        let Some(a4) = f(&q4, &v4) else {{ return stop(slug, t) }};
+        let Some(a4) = f(&q4, &v4) else {{ stopped = Some(t); break }};
         s.q += (s.qd + v2 * 2.0 + v3 * 2.0 + v4) * (h / 6.0);
         s.qd += (a1 + a2 * 2.0 + a3 * 2.0 + a4) * (h / 6.0);
         if !s.q.iter().chain(s.qd.iter()).all(|x| x.is_finite()) {{
-            return stop(slug, t + h);
+            stopped = Some(t + h);
+            break;
         }}
+    }}
+    if let Some(dir) = &record {{
+        if let Err(err) = samples.write(std::path::Path::new(dir), slug, stopped) {{
+            eprintln!("{{slug}}: cannot write the samples into {{dir:?}}: {{err}}");
+        }}
+    }}
+    if let Some(t) = stopped {{
+        return stop(slug, t);
     }}
     println!(
         "{{slug}}: {{}} s in {{:.2}} s; final ‖e‖ = {{final_e:.3e}}; max |e_i| = {{}}; peak |τ_i| = {{}}",

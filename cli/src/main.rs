@@ -7,6 +7,7 @@
 
 mod crate_gen;
 mod eval;
+mod generated_sim;
 mod list;
 mod new;
 mod progress;
@@ -91,9 +92,10 @@ enum Command {
     ///
     /// Runs the simulation of the controller's report (its scenario: trajectory, initial error,
     /// parameter error, disturbance) and prints the final and maximum tracking error and the torque
-    /// peak; `-o DIR` also writes the samples as CSV. The simulation runs compiled generated code,
-    /// which this binary contains for the bundled arms only; for your own arm, `armgen generate`
-    /// a crate and run its `simulate` example (the command says so).
+    /// peak; `-o DIR` also writes the samples as CSV. The simulation runs compiled generated code:
+    /// this binary contains it for the bundled arms; for any other arm it writes the crate
+    /// `armgen generate` would, builds it with cargo (release, under the temporary folder,
+    /// `armgen-report/`) and runs its `simulate` example.
     #[command(
         after_help = "Examples:\n  armgen simulate generated/src/two_link/arm.toml --controller dcal\n  armgen simulate generated/src/two_link/arm.toml --controller computed-torque --gains kp=100,kv=20 --duration 5 -o /tmp/sim"
     )]
@@ -116,8 +118,9 @@ enum Command {
     /// Verify controllers for an arm and write their reports (Markdown, JSON, SVG) and an index.
     ///
     /// Checks every condition of the controller's theorem with certified model bounds and LMIs,
-    /// simulates the closed loop of the generated plant and controller code (bundled arms), and
-    /// writes `<out>/<arm>/<controller>.md|json|svg`. Exits 0 when the reports were written,
+    /// simulates the closed loop of the generated plant and controller code (compiled into this
+    /// binary for the bundled arms; for any other arm, its generated crate is built with cargo
+    /// and run, as `armgen simulate` does), and writes `<out>/<arm>/<controller>.md|json|svg`. Exits 0 when the reports were written,
     /// whatever the verdicts, unless `--deny-fail` is given.
     #[command(
         after_help = "Examples:\n  armgen report generated/src/two_link/arm.toml --controller slotine-li -o reports/out\n  armgen report generated/src/two_link/arm.toml --controller computed-torque --gains kp=100,kv=[20,30] -o /tmp/r\n  armgen report generated/src/two_link/arm.toml --controller all -o reports/out --deny-fail"
@@ -258,7 +261,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 arm.dof()
             ));
             let files = if as_crate {
-                crate_gen::crate_files(&arm, &file, &text, &cmd, &selected, given.as_ref())
+                crate_gen::crate_files(&arm, &file, &text, &cmd, &selected, given.as_ref(), None)
             } else {
                 armgen_gen::generate::generate(&arm, &cmd).files
             };

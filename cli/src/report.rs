@@ -99,27 +99,41 @@ pub fn run(
     let pb = crate::progress::Progress::bar(slugs.len() as u64, "reports");
     for (k, slug) in slugs.iter().enumerate() {
         pb.set(k as u64);
-        pb.message(format!("{slug}: model bounds, LMIs, simulation"));
-        let mut r = suite::report(prep, &ctx, slug, given.as_ref()).map_err(|e| match e {
-            SuiteError::UnknownController(s) => Failure::Input(
-                Box::new(
-                    Diagnostic::file("--controller", format!("unknown controller `{s}`"))
-                        .help(format!("one of: {}", controllers::slugs().join(", "))),
+        let how = if prep.bundled.is_some() {
+            "simulation"
+        } else {
+            "building and running the generated crate"
+        };
+        pb.message(format!("{slug}: model bounds, LMIs, {how}"));
+        let simulate =
+            |th: &dyn armgen_reports::theory::Theory,
+             g: &controllers::Gains,
+             sc: &armgen_reports::scenario::Scenario| match prep.bundled {
+                Some(_) => suite::simulate_prepared(prep, th, g, sc),
+                None => crate::generated_sim::simulate(prep, th, g, sc),
+            };
+        let mut r = suite::report_with(prep, &ctx, slug, given.as_ref(), &simulate).map_err(
+            |e| match e {
+                SuiteError::UnknownController(s) => Failure::Input(
+                    Box::new(
+                        Diagnostic::file("--controller", format!("unknown controller `{s}`"))
+                            .help(format!("one of: {}", controllers::slugs().join(", "))),
+                    ),
+                    None,
                 ),
-                None,
-            ),
-            SuiteError::Gains(errs) => {
-                let text = match &gains {
-                    GainsArg::Given(a) if !Path::new(a).is_file() => a.to_string(),
-                    _ => String::new(),
-                };
-                let label = match &gains {
-                    GainsArg::Given(a) if Path::new(a).is_file() => a.to_string(),
-                    _ => "--gains".to_string(),
-                };
-                gain_failure(&label, &text, &errs)
-            }
-        })?;
+                SuiteError::Gains(errs) => {
+                    let text = match &gains {
+                        GainsArg::Given(a) if !Path::new(a).is_file() => a.to_string(),
+                        _ => String::new(),
+                    };
+                    let label = match &gains {
+                        GainsArg::Given(a) if Path::new(a).is_file() => a.to_string(),
+                        _ => "--gains".to_string(),
+                    };
+                    gain_failure(&label, &text, &errs)
+                }
+            },
+        )?;
         let timing = r.timing.take().unwrap_or_default();
         let summary = ReportSummary::from(&r);
         pb.suspend(|| {

@@ -1,10 +1,9 @@
 //! `armgen simulate`: the closed loop of a controller's report, run with the compiled generated
 //! plant and controller code, summarised on the terminal (and optionally as CSV).
 //!
-//! Compiled generated code exists in this binary for the bundled arms only (`armgen-arms`): the
-//! code of a new arm has to be compiled first, which `armgen generate FILE -o DIR` prepares as a
-//! crate whose `simulate` example runs the same scenario. For such an arm this command says so
-//! and exits 2; it never substitutes another model.
+//! Compiled generated code exists in this binary for the bundled arms only (`armgen-arms`); the
+//! code of any other arm is generated as a crate, built with cargo and run
+//! ([`crate::generated_sim`]). It never substitutes another model.
 
 use crate::progress::Progress;
 use crate::report::{gain_failure, read_gains};
@@ -130,43 +129,27 @@ pub fn run(
         };
         gain_failure(&label, &text, &errs)
     })?;
-    let Some(bundled) = prep.bundled else {
-        let d = armgen_gen::diag::Diagnostic::file(
-            &file.display().to_string(),
-            format!(
-                "`{}` is not a bundled arm, and this armgen binary can only simulate compiled generated code, which it contains for the bundled arms ({}); it does not simulate another model in its place",
-                prep.arm.name,
-                armgen_sim::suite::BUNDLED
-                    .iter()
-                    .map(|b| b.name)
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
-        )
-        .help(format!(
-            "generate a crate and run its example, which simulates this controller on your arm's generated code: `armgen generate {} -o {}_crate --controllers {controller}` then `cd {}_crate && cargo run --release --example simulate`",
-            file.display(),
-            prep.arm.name,
-            prep.arm.name
-        ));
-        return Err(Failure::Input(Box::new(d), None));
-    };
     let mut sc = th.scenario(&prep.arm);
     if let Some(d) = duration {
         sc.duration = d;
     }
     // Every step, so that the summary's maxima are over the whole run.
     sc.record_every = 1;
-    let spin = Progress::spinner(format!("simulating {controller}"));
-    let started = Instant::now();
-    let sim = armgen_sim::suite::simulate_bundled(bundled.name, th, &resolved, &sc);
-    spin.finish();
-    let Some(sim) = sim else {
-        return Err(Failure::Other(format!(
-            "`{controller}` has no simulation on `{}`",
-            bundled.name
-        )));
+    let what = match prep.bundled {
+        Some(_) => format!("simulating {controller}"),
+        None => format!(
+            "building the generated crate of `{}` and simulating {controller}",
+            prep.arm.name
+        ),
     };
+    let spin = Progress::spinner(what);
+    let started = Instant::now();
+    let sim = match prep.bundled {
+        Some(_) => armgen_sim::suite::simulate_prepared(&prep, th, &resolved, &sc),
+        None => crate::generated_sim::simulate(&prep, th, &resolved, &sc),
+    };
+    spin.finish();
+    let sim = sim.map_err(Failure::Other)?;
     let elapsed = started.elapsed().as_secs_f64();
     let o = Outcome::of(&sim, prep.arm.dof());
     print_summary(&prep, controller, &sc, &o, elapsed);

@@ -114,27 +114,74 @@ fn simulate_runs_the_generated_code_of_a_bundled_arm_and_writes_csv() {
     assert!(!out.stderr.contains(&b'\r') && !out.stderr.contains(&0x1b));
 }
 
+/// A new arm's closed loop is simulated by its own generated code: `simulate` and `report` build
+/// the generated crate with cargo and run it (the samples are those of the compiled example).
 #[test]
-fn simulate_says_plainly_that_a_new_arm_needs_its_crate() {
+fn a_new_arm_is_simulated_by_its_compiled_generated_crate() {
     let sb = Sandbox::new("simulate-user");
     assert!(armgen(sb.path(), &["new", "user_arm"]).status.success());
-    let before = snapshot(sb.path());
+    let tuned = "kv=30,kp=20,ka=10,gamma=5";
+    let args = [
+        "simulate",
+        "user_arm.toml",
+        "--controller",
+        "dcal",
+        "--gains",
+        tuned,
+        "--duration",
+        "2",
+        "-o",
+        "sim",
+    ];
+    let out = armgen(sb.path(), &args);
+    assert!(
+        out.status.success(),
+        "{}{}",
+        text(&out.stdout),
+        text(&out.stderr)
+    );
+    let csv = std::fs::read_to_string(sb.path().join("sim/user_arm_dcal.csv")).unwrap();
+    // Every step of 0.1 ms over 2 s, and the DCAL error decays from the 0.05 rad initial offset.
+    assert_eq!(
+        csv.lines().count(),
+        1 + 20_001,
+        "one header and one row per step"
+    );
+    let last: Vec<f64> = csv
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert!((last[0] - 2.0).abs() < 1e-9, "t = {}", last[0]);
+    // Columns: t, q (3), q_des (3), e (3), τ (3).
+    let e: f64 = last[7..10].iter().map(|x| x * x).sum::<f64>().sqrt();
+    assert!(e < 0.05 && e.is_finite(), "‖e(2 s)‖ = {e}");
+    // The report says where its samples come from.
     let out = armgen(
         sb.path(),
         &[
-            "simulate",
+            "report",
             "user_arm.toml",
             "--controller",
             "dcal",
+            "--gains",
+            tuned,
             "-o",
-            "sim",
+            "reports",
         ],
     );
-    assert_eq!(out.status.code(), Some(2));
-    let stderr = text(&out.stderr);
-    assert!(stderr.contains("is not a bundled arm"), "{stderr}");
-    assert!(stderr.contains("armgen generate user_arm.toml"), "{stderr}");
-    assert_eq!(before, snapshot(sb.path()));
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let md = std::fs::read_to_string(sb.path().join("reports/user_arm/dcal.md")).unwrap();
+    assert!(
+        md.contains("The samples come from the compiled generated code"),
+        "{md}"
+    );
+    assert!(
+        md.contains("20001 samples") || md.contains("samples, t ∈ [0, 20] s"),
+        "{md}"
+    );
 }
 
 /// The file set of a generated crate, with the chosen controllers only.

@@ -86,6 +86,8 @@ pub struct Prepared {
     pub source: String,
     /// The bundled arm whose generated code is this arm's (same description text), if any.
     pub bundled: Option<&'static BundledArm>,
+    /// The description's text.
+    pub text: String,
 }
 
 impl Prepared {
@@ -98,6 +100,7 @@ impl Prepared {
             dynamics,
             source: b.source.into(),
             bundled: Some(b),
+            text: b.text.into(),
         }
     }
 
@@ -113,6 +116,7 @@ impl Prepared {
             dynamics,
             source: source.into(),
             bundled,
+            text: text.into(),
         }
     }
 }
@@ -128,11 +132,52 @@ pub enum SuiteError {
 
 /// Checks and simulates `slug` on the prepared arm with `gains` (the theory's defaults when
 /// `None`) and returns the report. `ctx` must be built from `prep` (it caches the model bounds).
+/// The simulation runs the compiled generated code of the bundled arms ([`simulate_bundled`]);
+/// other arms get none (see [`report_with`]).
 pub fn report(
     prep: &Prepared,
     ctx: &Context<'_>,
     slug: &str,
     gains: Option<&GainInput>,
+) -> Result<Report, SuiteError> {
+    report_with(prep, ctx, slug, gains, &|th, gains, sc| {
+        simulate_prepared(prep, th, gains, sc)
+    })
+}
+
+/// The report's simulation of `th` on `prep`: the compiled generated code of a bundled arm, or
+/// why there is none.
+pub fn simulate_prepared(
+    prep: &Prepared,
+    th: &dyn Theory,
+    gains: &Gains,
+    sc: &Scenario,
+) -> Result<armgen_reports::render::Simulation, String> {
+    match prep.bundled {
+        Some(b) => simulate_bundled(b.name, th, gains, sc)
+            .ok_or_else(|| format!("`{}` has no simulation on `{}`", th.spec().slug, b.name)),
+        None => Err(
+            "the closed loop is simulated with the compiled generated code, which this program \
+             contains for the bundled arms only; for this arm, build the crate `armgen generate` \
+             writes and run its example (or use `armgen report`, which does so)"
+                .into(),
+        ),
+    }
+}
+
+/// How a report's closed loop is simulated: the samples, or why there are none (written into
+/// the report).
+pub type Simulator<'a> = dyn Fn(&dyn Theory, &Gains, &Scenario) -> Result<armgen_reports::render::Simulation, String>
+    + 'a;
+
+/// [`report`] with the simulation made by `simulate` (the CLI compiles and runs the generated
+/// crate of an arm that is not bundled).
+pub fn report_with(
+    prep: &Prepared,
+    ctx: &Context<'_>,
+    slug: &str,
+    gains: Option<&GainInput>,
+    simulate: &Simulator<'_>,
 ) -> Result<Report, SuiteError> {
     let th = theory::theory(slug).ok_or_else(|| SuiteError::UnknownController(slug.into()))?;
     let defaults = th.default_gains_for(ctx);
@@ -145,19 +190,17 @@ pub fn report(
     .map_err(SuiteError::Gains)?;
     let t0 = Instant::now();
     let mut checks = th.check(ctx, &gains);
-    if prep.bundled.is_none() {
-        checks.certificates.push_str(
-            "\n\n_No simulation: the closed loop is simulated with the compiled generated code, which \
-             exists for the bundled arms; for this arm, build the crate `armgen generate` writes and run \
-             its example._",
-        );
-    }
     let t_check = t0.elapsed().as_secs_f64();
     let scenario = th.scenario(&prep.arm);
     let t1 = Instant::now();
-    let simulation = match prep.bundled {
-        Some(b) => simulate_bundled(b.name, th, &gains, &scenario),
-        None => None,
+    let simulation = match simulate(th, &gains, &scenario) {
+        Ok(sim) => Some(sim),
+        Err(why) => {
+            checks
+                .certificates
+                .push_str(&format!("\n\n_No simulation: {why}._"));
+            None
+        }
     };
     // Campion-Bastin: the flexible-model μ sweep beside the computed μ* (sim/src/flexible.rs).
     if slug == "campion-bastin" {
