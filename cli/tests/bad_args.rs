@@ -76,6 +76,14 @@ fn sandbox() -> Sandbox {
     std::fs::create_dir(dir.join("old")).unwrap();
     std::fs::write(dir.join("old/mod.rs"), "// old mod.rs\n").unwrap();
     std::fs::write(dir.join("old/dynamics.rs"), "// old dynamics.rs\n").unwrap();
+    // The bad gain files, as `gains/NAME.toml`.
+    std::fs::create_dir(dir.join("gains")).unwrap();
+    let gains = root.join("cli/tests/bad-args/gains");
+    for entry in std::fs::read_dir(&gains).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_name().unwrap().to_str().unwrap().to_string();
+        copy(&path, &format!("gains/{name}"));
+    }
     sb
 }
 
