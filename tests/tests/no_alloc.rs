@@ -268,3 +268,111 @@ fn generated_sources_are_clean() {
     assert!(scanned >= 6, "scanned only {scanned} files");
     assert!(problems.is_empty(), "{}", problems.join("\n"));
 }
+
+/// Allocations made by three steps of `c` (after one warm-up step).
+fn step_allocations<const N: usize>(
+    c: &mut impl armgen::Controller<N>,
+    state: &armgen::State<N>,
+    desired: &armgen::Desired<N>,
+) -> usize {
+    black_box(c.step(0.0, 1e-3, state, desired));
+    allocations(|| {
+        for k in 1..4 {
+            black_box(c.step(k as f64 * 1e-3, 1e-3, black_box(state), black_box(desired)));
+        }
+    })
+}
+
+/// The controller modules `controllers/mod.rs` of the bundled arm `arm` declares.
+fn controller_modules(arm: &str) -> Vec<String> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../generated/src")
+        .join(arm)
+        .join("controllers/mod.rs");
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("pub mod "))
+        .map(|m| m.trim_end_matches(';').to_string())
+        .collect()
+}
+
+/// Every generated rigid-arm controller of an arm: three steps, no heap allocation (gains of 0.5
+/// on every diagonal: the values do not change which code runs).
+macro_rules! controller_steps_do_not_allocate {
+    ($test:ident, $arm:ident, [$($module:ident => $ty:ident $(::<$s:literal>)?),* $(,)?]) => {
+        #[test]
+        fn $test() {
+            use armgen_arms::$arm as a;
+            type V = armgen::nalgebra::SVector<f64, { a::DOF }>;
+            let theta = armgen::nalgebra::SVector::from(a::THETA_NOMINAL);
+            let state = armgen::State {
+                q: V::from_fn(|i, _| 0.3 + 0.1 * i as f64),
+                qd: V::from_fn(|i, _| -0.7 + 0.2 * i as f64),
+            };
+            let desired = armgen::Desired {
+                q: state.q * 1.01,
+                qd: state.qd * 0.9,
+                qdd: V::from_fn(|i, _| 1.1 - 0.3 * i as f64),
+                qddd: V::from_fn(|i, _| 0.5 - 0.1 * i as f64),
+                qdddd: V::from_fn(|i, _| 0.2 * i as f64),
+            };
+            let mut bad = Vec::new();
+            let mut checked: Vec<&str> = Vec::new();
+            $(
+                let gains = a::controllers::$module::Gains::from_fn(
+                    |_, i, j| if i == j { 0.5 } else { 0.0 },
+                );
+                let mut c = a::controllers::$ty $(::<$s>)? ::new(gains, theta);
+                let n = step_allocations(&mut c, &state, &desired);
+                if n != 0 {
+                    bad.push(format!("{}: {n} allocations in 3 steps", stringify!($ty)));
+                }
+                checked.push(stringify!($module));
+            )*
+            assert!(bad.is_empty(), "{}: {}", stringify!($arm), bad.join(", "));
+            // Actuated-arm laws are checked in sim/tests/corrective.rs.
+            let missing: Vec<String> = controller_modules(stringify!($arm))
+                .into_iter()
+                .filter(|m| !checked.contains(&m.as_str()))
+                .filter(|m| m != "rled_corrective" && m != "rlfj_corrective")
+                .collect();
+            assert!(
+                missing.is_empty(),
+                "add {missing:?} to `controller_steps_do_not_allocate!` in tests/tests/no_alloc.rs"
+            );
+        }
+    };
+}
+
+controller_steps_do_not_allocate!(two_link_controller_steps, two_link, [
+    computed_torque => ComputedTorque,
+    pd_gravity => PdGravity,
+    slotine_li => SlotineLi,
+    spong_saturation => SpongSaturation,
+    sliding_mode => SlidingMode,
+    dcal => Dcal,
+    rcl => Rcl::<16>,
+    passive_spr => PassiveSpr,
+    approximate_ct => ApproximateCt,
+    craig_small_gain => CraigSmallGain,
+    adaptive_ct => AdaptiveCt,
+    adaptive_robust => AdaptiveRobust,
+    campion_bastin => CampionBastin,
+]);
+
+controller_steps_do_not_allocate!(puma560_controller_steps, puma560, [
+    computed_torque => ComputedTorque,
+    pd_gravity => PdGravity,
+    slotine_li => SlotineLi,
+    spong_saturation => SpongSaturation,
+    sliding_mode => SlidingMode,
+    dcal => Dcal,
+    rcl => Rcl::<16>,
+    passive_spr => PassiveSpr,
+    approximate_ct => ApproximateCt,
+    craig_small_gain => CraigSmallGain,
+    adaptive_ct => AdaptiveCt,
+    adaptive_robust => AdaptiveRobust,
+    campion_bastin => CampionBastin,
+]);
