@@ -204,8 +204,7 @@ fn cargo_toml(name: &str, command: &str) -> String {
          # change the path if the checkout moves.\n\
          armgen = {{ path = {runtime}, default-features = false }}\n\n\
          [features]\n\
-         # Without `std` the crate is `no_std`; the `rcl` controller's template calls\n\
-         # `f64::rem_euclid`, which needs `std` (or a `libm` replacement) as of this armgen version.\n\
+         # Without `std` the crate is `no_std` (the generated code needs neither std nor a heap).\n\
          default = [\"std\"]\n\
          std = []\n\n\
          # A workspace of its own, so that the crate builds wherever it is generated.\n\

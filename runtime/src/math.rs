@@ -93,9 +93,41 @@ pub fn sqrt(x: f64) -> f64 {
     libm::sqrt(x)
 }
 
+/// The least non-negative remainder of `x` modulo `m` > 0, in [0, m): `f64::rem_euclid`, which
+/// needs `std`; `%` (IEEE fmod) is available in `core`.
+#[inline]
+pub fn rem_euclid(x: f64, m: f64) -> f64 {
+    let r = x % m;
+    if r < 0.0 {
+        r + m
+    } else {
+        r
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn rem_euclid_is_std_rem_euclid() {
+        extern crate std;
+        for &(x, m) in &[
+            (5.3, 2.0),
+            (-5.3, 2.0),
+            (0.0, 1.5),
+            (-0.0, 1.5),
+            (-2.0, 2.0),
+            (1e9 + 0.25, 0.5),
+            (-1e-300, 3.0),
+        ] {
+            assert_eq!(
+                rem_euclid(x, m),
+                std::primitive::f64::rem_euclid(x, m),
+                "{x} mod {m}"
+            );
+        }
+    }
 
     #[test]
     fn sign_of_zero_is_zero() {

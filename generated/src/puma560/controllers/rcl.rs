@@ -62,7 +62,11 @@ impl<const S: usize> Rcl<S> {
     #[inline]
     pub fn slot(&self, t: f64) -> usize {
         let period = self.gains.period;
-        let phase = if period > 0.0 { t.rem_euclid(period) / period } else { 0.0 };
+        let phase = if period > 0.0 {
+            armgen::math::rem_euclid(t, period) / period
+        } else {
+            0.0
+        };
         let k = (phase * S as f64).round() as usize;
         if S == 0 { 0 } else { k % S }
     }
