@@ -183,8 +183,14 @@ pub fn run(
 }
 
 fn print_summary(prep: &Prepared, controller: &str, sc: &Scenario, o: &Outcome, elapsed: f64) {
+    // The RLED law commands motor voltages; every other law joint torques or forces.
+    let volts = armgen_gen::controllers::CATALOGUE
+        .iter()
+        .any(|c| c.slug == controller && c.needs == armgen_gen::controllers::Needs::Motors);
     let unit = |i: usize| {
-        if prep
+        if volts {
+            ("rad", "V")
+        } else if prep
             .arm
             .bodies
             .get(i)
@@ -201,7 +207,10 @@ fn print_summary(prep: &Prepared, controller: &str, sc: &Scenario, o: &Outcome, 
     );
     println!(
         "{:<14} {:>14} {:>14} {:>14}",
-        "joint", "final |e|", "max |e|", "peak |τ|"
+        "joint",
+        "final |e|",
+        "max |e|",
+        if volts { "peak |u|" } else { "peak |τ|" }
     );
     for i in 0..prep.arm.dof() {
         let (u, t) = unit(i);
