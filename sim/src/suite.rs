@@ -331,6 +331,15 @@ macro_rules! dispatch {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
+            "lyapunov-spr" => {
+                let mut c = a::controllers::lyapunov_spr::LyapunovSpr::new(
+                    a::controllers::lyapunov_spr::Gains::from_fn(lookup),
+                    theta_hat,
+                );
+                record(&plant, &mut c, $sc, $adaptive, |c| {
+                    c.theta_hat.as_slice().to_vec()
+                })
+            }
             "craig-small-gain" => {
                 let mut c = a::controllers::craig_small_gain::CraigSmallGain::new(
                     a::controllers::craig_small_gain::Gains::from_fn(lookup),

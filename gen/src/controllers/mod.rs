@@ -306,6 +306,15 @@ const EPS0: GainSpec = GainSpec {
     doc: "initial boundary layer of v_R = ρ̂² r/(ρ̂‖r‖ + ε) (the theorem needs ε(0) > 0)",
 };
 
+const A_SPR: GainSpec = GainSpec {
+    name: "a",
+    symbol: "a",
+    shape: Shape::Scalar,
+    sign: Sign::Positive,
+    unit: "1/s (K_v = 2a I in 1/s, K_p = 4a I in 1/s²: the factor 4 carries 1/s)",
+    doc: "scalar servo gain of K_v = 2aI, K_p = 4aI: u = −2a(ė + 2e); (s + 2)/(s² + 2as + 4a) is SPR iff a > 1",
+};
+
 const THETA_ERROR: GainSpec = GainSpec {
     name: "theta_error",
     symbol: "ε_θ",
@@ -496,6 +505,18 @@ pub static CATALOGUE: &[ControllerSpec] = &[
         adaptive: false,
         needs: Needs::Rigid,
         template: include_str!("templates/approximate_ct.rs.tera"),
+    },
+    ControllerSpec {
+        slug: "lyapunov-spr",
+        type_name: "LyapunovSpr",
+        title: "Static Lyapunov design with SPR output (nominal computed torque, K_v = 2aI, K_p = 4aI)",
+        family: "robust, ch. 5",
+        source: "Lewis, Dawson, Abdallah (2004), Theorem 5.2-1 (statement not recovered); conditions derived by armgen",
+        doc_page: "lyapunov-spr.md",
+        gains: &[A_SPR, THETA_ERROR],
+        adaptive: false,
+        needs: Needs::Rigid,
+        template: include_str!("templates/lyapunov_spr.rs.tera"),
     },
     ControllerSpec {
         slug: "craig-small-gain",

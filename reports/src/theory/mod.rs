@@ -14,6 +14,7 @@ pub mod common;
 pub mod computed_torque;
 pub mod craig_small_gain;
 pub mod dcal;
+pub mod lyapunov_spr;
 pub mod passive_spr;
 pub mod pd_gravity;
 pub mod rcl;
@@ -125,6 +126,7 @@ pub fn all() -> Vec<&'static dyn Theory> {
         &rcl::Rcl,
         &passive_spr::PassiveSpr,
         &approximate_ct::ApproximateCt,
+        &lyapunov_spr::LyapunovSpr,
         &craig_small_gain::CraigSmallGain,
         &adaptive_ct::AdaptiveCt,
         &adaptive_robust::AdaptiveRobust,

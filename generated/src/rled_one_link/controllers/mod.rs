@@ -59,6 +59,11 @@ pub use adaptive_robust::AdaptiveRobust;
 pub mod approximate_ct;
 pub use approximate_ct::ApproximateCt;
 
+/// Static Lyapunov design with SPR output (nominal computed torque, K_v = 2aI, K_p = 4aI) (`lyapunov-spr`).
+#[rustfmt::skip]
+pub mod lyapunov_spr;
+pub use lyapunov_spr::LyapunovSpr;
+
 /// Craig's input-output design (nominal computed torque, small gain in ∞-norms) (`craig-small-gain`).
 #[rustfmt::skip]
 pub mod craig_small_gain;
