@@ -265,6 +265,15 @@ macro_rules! dispatch {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
+            "dawson-saturation" => {
+                let mut c = a::controllers::dawson_saturation::DawsonSaturation::new(
+                    a::controllers::dawson_saturation::Gains::from_fn(lookup),
+                    theta_hat,
+                );
+                record(&plant, &mut c, $sc, $adaptive, |c| {
+                    c.theta_hat.as_slice().to_vec()
+                })
+            }
             "sliding-mode" => {
                 let mut c = a::controllers::sliding_mode::SlidingMode::new(
                     a::controllers::sliding_mode::Gains::from_fn(lookup),

@@ -315,6 +315,39 @@ const A_SPR: GainSpec = GainSpec {
     doc: "scalar servo gain of K_v = 2aI, K_p = 4aI: u = −2a(ė + 2e); (s + 2)/(s² + 2as + 4a) is SPR iff a > 1",
 };
 
+const GAMMA0_DQLD: GainSpec = GainSpec {
+    name: "gamma0",
+    symbol: "γ₀",
+    shape: Shape::Scalar,
+    sign: Sign::Positive,
+    unit: "rad/s²",
+    doc: "constant term of the bounding function ρ(x) = γ₀ + γ₁‖x‖ + γ₂‖x‖² of v_R",
+};
+const GAMMA1_DQLD: GainSpec = GainSpec {
+    name: "gamma1",
+    symbol: "γ₁",
+    shape: Shape::Scalar,
+    sign: Sign::Positive,
+    unit: "rad/s² per unit of ‖x‖, x = [e; ė]",
+    doc: "linear term of the bounding function ρ(x) = γ₀ + γ₁‖x‖ + γ₂‖x‖² of v_R",
+};
+const GAMMA2_DQLD: GainSpec = GainSpec {
+    name: "gamma2",
+    symbol: "γ₂",
+    shape: Shape::Scalar,
+    sign: Sign::Positive,
+    unit: "rad/s² per unit of ‖x‖²",
+    doc: "quadratic term of the bounding function ρ(x) = γ₀ + γ₁‖x‖ + γ₂‖x‖² of v_R",
+};
+const EPS_DQLD: GainSpec = GainSpec {
+    name: "eps",
+    symbol: "ε",
+    shape: Shape::Scalar,
+    sign: Sign::Positive,
+    unit: "unit of w = BᵀPx (P from AᵀP + PA = −I)",
+    doc: "boundary-layer width: v_R = ρ w/‖w‖ for ‖w‖ > ε, ρ w/ε otherwise",
+};
+
 const THETA_ERROR: GainSpec = GainSpec {
     name: "theta_error",
     symbol: "ε_θ",
@@ -421,6 +454,18 @@ pub static CATALOGUE: &[ControllerSpec] = &[
         adaptive: false,
         needs: Needs::Rigid,
         template: include_str!("templates/spong_saturation.rs.tera"),
+    },
+    ControllerSpec {
+        slug: "dawson-saturation",
+        type_name: "DawsonSaturation",
+        title: "Saturation-type robust controller with a quadratic bounding function (Dawson, Qu, Lewis, Dorsey 1990)",
+        family: "robust, ch. 5",
+        source: "Dawson, Qu, Lewis, Dorsey (1990), IJC 52; Lewis, Dawson, Abdallah (2004), Theorem 5.3-5 (reconstructed, reference §2.7); conditions and bounds derived by armgen",
+        doc_page: "dawson-saturation.md",
+        gains: &[KP, KV, GAMMA0_DQLD, GAMMA1_DQLD, GAMMA2_DQLD, EPS_DQLD, THETA_ERROR],
+        adaptive: false,
+        needs: Needs::Rigid,
+        template: include_str!("templates/dawson_saturation.rs.tera"),
     },
     ControllerSpec {
         slug: "sliding-mode",

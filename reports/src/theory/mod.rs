@@ -13,6 +13,7 @@ pub mod campion_bastin;
 pub mod common;
 pub mod computed_torque;
 pub mod craig_small_gain;
+pub mod dawson_saturation;
 pub mod dcal;
 pub mod lyapunov_spr;
 pub mod passive_spr;
@@ -121,6 +122,7 @@ pub fn all() -> Vec<&'static dyn Theory> {
         &pd_gravity::PdGravity,
         &slotine_li::SlotineLi,
         &spong_saturation::SpongSaturation,
+        &dawson_saturation::DawsonSaturation,
         &sliding_mode::SlidingMode,
         &dcal::Dcal,
         &rcl::Rcl,

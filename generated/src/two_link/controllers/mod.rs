@@ -22,6 +22,11 @@ pub use slotine_li::SlotineLi;
 pub mod spong_saturation;
 pub use spong_saturation::SpongSaturation;
 
+/// Saturation-type robust controller with a quadratic bounding function (Dawson, Qu, Lewis, Dorsey 1990) (`dawson-saturation`).
+#[rustfmt::skip]
+pub mod dawson_saturation;
+pub use dawson_saturation::DawsonSaturation;
+
 /// Sliding-mode robust controller with boundary layer (Slotine) (`sliding-mode`).
 #[rustfmt::skip]
 pub mod sliding_mode;
