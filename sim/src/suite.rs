@@ -308,6 +308,15 @@ macro_rules! dispatch {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
+            "dawson-saturation" => {
+                let mut c = a::controllers::dawson_saturation::DawsonSaturation::new(
+                    a::controllers::dawson_saturation::Gains::from_fn(lookup),
+                    theta_hat,
+                );
+                record(&plant, &mut c, $sc, $adaptive, |c| {
+                    c.theta_hat.as_slice().to_vec()
+                })
+            }
             "sliding-mode" => {
                 let mut c = a::controllers::sliding_mode::SlidingMode::new(
                     a::controllers::sliding_mode::Gains::from_fn(lookup),
@@ -368,6 +377,15 @@ macro_rules! dispatch {
             "approximate-ct" => {
                 let mut c = a::controllers::approximate_ct::ApproximateCt::new(
                     a::controllers::approximate_ct::Gains::from_fn(lookup),
+                    theta_hat,
+                );
+                record(&plant, &mut c, $sc, $adaptive, |c| {
+                    c.theta_hat.as_slice().to_vec()
+                })
+            }
+            "lyapunov-spr" => {
+                let mut c = a::controllers::lyapunov_spr::LyapunovSpr::new(
+                    a::controllers::lyapunov_spr::Gains::from_fn(lookup),
                     theta_hat,
                 );
                 record(&plant, &mut c, $sc, $adaptive, |c| {

@@ -13,7 +13,9 @@ pub mod campion_bastin;
 pub mod common;
 pub mod computed_torque;
 pub mod craig_small_gain;
+pub mod dawson_saturation;
 pub mod dcal;
+pub mod lyapunov_spr;
 pub mod passive_spr;
 pub mod pd_gravity;
 pub mod rcl;
@@ -120,11 +122,13 @@ pub fn all() -> Vec<&'static dyn Theory> {
         &pd_gravity::PdGravity,
         &slotine_li::SlotineLi,
         &spong_saturation::SpongSaturation,
+        &dawson_saturation::DawsonSaturation,
         &sliding_mode::SlidingMode,
         &dcal::Dcal,
         &rcl::Rcl,
         &passive_spr::PassiveSpr,
         &approximate_ct::ApproximateCt,
+        &lyapunov_spr::LyapunovSpr,
         &craig_small_gain::CraigSmallGain,
         &adaptive_ct::AdaptiveCt,
         &adaptive_robust::AdaptiveRobust,

@@ -24,6 +24,11 @@ pub use slotine_li::SlotineLi;
 pub mod spong_saturation;
 pub use spong_saturation::SpongSaturation;
 
+/// Saturation-type robust controller with a quadratic bounding function (Dawson, Qu, Lewis, Dorsey 1990) (`dawson-saturation`).
+#[rustfmt::skip]
+pub mod dawson_saturation;
+pub use dawson_saturation::DawsonSaturation;
+
 /// Sliding-mode robust controller with boundary layer (Slotine) (`sliding-mode`).
 #[rustfmt::skip]
 pub mod sliding_mode;
@@ -58,6 +63,11 @@ pub use adaptive_robust::AdaptiveRobust;
 #[rustfmt::skip]
 pub mod approximate_ct;
 pub use approximate_ct::ApproximateCt;
+
+/// Static Lyapunov design with SPR output (nominal computed torque, K_v = 2aI, K_p = 4aI) (`lyapunov-spr`).
+#[rustfmt::skip]
+pub mod lyapunov_spr;
+pub use lyapunov_spr::LyapunovSpr;
 
 /// Craig's input-output design (nominal computed torque, small gain in ∞-norms) (`craig-small-gain`).
 #[rustfmt::skip]
