@@ -359,6 +359,8 @@ controller_steps_do_not_allocate!(two_link_controller_steps, two_link, [
     adaptive_ct => AdaptiveCt,
     adaptive_robust => AdaptiveRobust,
     campion_bastin => CampionBastin,
+    lyapunov_spr => LyapunovSpr,
+    dawson_saturation => DawsonSaturation,
 ]);
 
 controller_steps_do_not_allocate!(puma560_controller_steps, puma560, [
@@ -375,4 +377,6 @@ controller_steps_do_not_allocate!(puma560_controller_steps, puma560, [
     adaptive_ct => AdaptiveCt,
     adaptive_robust => AdaptiveRobust,
     campion_bastin => CampionBastin,
+    lyapunov_spr => LyapunovSpr,
+    dawson_saturation => DawsonSaturation,
 ]);
