@@ -340,6 +340,15 @@ macro_rules! dispatch {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
+            "imaginary-robot" => {
+                let mut c = a::controllers::imaginary_robot::ImaginaryRobot::new(
+                    a::controllers::imaginary_robot::Gains::from_fn(lookup),
+                    theta_hat,
+                );
+                record(&plant, &mut c, $sc, $adaptive, |c| {
+                    c.theta_hat.as_slice().to_vec()
+                })
+            }
             "campion-bastin" => {
                 let mut c = a::controllers::campion_bastin::CampionBastin::new(
                     a::controllers::campion_bastin::Gains::from_fn(lookup),

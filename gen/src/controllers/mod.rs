@@ -315,6 +315,15 @@ const THETA_ERROR: GainSpec = GainSpec {
     doc: "design assumption, not used at run time: the plant's θ is within |θ_i − θ̂_i| ≤ ε_θ|θ̂_i|",
 };
 
+const MBAR: GainSpec = GainSpec {
+    name: "mbar",
+    symbol: "M̄",
+    shape: Shape::Diagonal,
+    sign: Sign::Positive,
+    unit: "kg·m² (kg for prismatic joints)",
+    doc: "constant diagonal inertia of the imaginary robot (M = M̄ + M̃(q)); armgen's example is chosen for the arm",
+};
+
 // The backstepping laws' gains are only required non-negative here: their theorems need them
 // strictly positive, and a zero gain gets a FAIL report naming that condition (not a gain error).
 const KV_BACKSTEP: GainSpec = GainSpec {
@@ -508,6 +517,18 @@ pub static CATALOGUE: &[ControllerSpec] = &[
         adaptive: false,
         needs: Needs::Rigid,
         template: include_str!("templates/craig_small_gain.rs.tera"),
+    },
+    ControllerSpec {
+        slug: "imaginary-robot",
+        type_name: "ImaginaryRobot",
+        title: "Imaginary robot (constant decoupled inertia, small gain in ∞-norms)",
+        family: "robust, ch. 5",
+        source: "Gu & Loh (1988), IEEE J. Robotics & Automation; Lewis, Dawson, Abdallah (2004), §5.4, Theorem 5.4-1; condition derived by armgen",
+        doc_page: "imaginary-robot.md",
+        gains: &[KP, KV, MBAR, THETA_ERROR],
+        adaptive: false,
+        needs: Needs::Rigid,
+        template: include_str!("templates/imaginary_robot.rs.tera"),
     },
     ControllerSpec {
         slug: "rled-corrective",

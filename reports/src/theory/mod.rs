@@ -14,6 +14,7 @@ pub mod common;
 pub mod computed_torque;
 pub mod craig_small_gain;
 pub mod dcal;
+pub mod imaginary_robot;
 pub mod passive_spr;
 pub mod pd_gravity;
 pub mod rcl;
@@ -126,6 +127,7 @@ pub fn all() -> Vec<&'static dyn Theory> {
         &passive_spr::PassiveSpr,
         &approximate_ct::ApproximateCt,
         &craig_small_gain::CraigSmallGain,
+        &imaginary_robot::ImaginaryRobot,
         &adaptive_ct::AdaptiveCt,
         &adaptive_robust::AdaptiveRobust,
         &rled_corrective::RledCorrective,

@@ -62,6 +62,11 @@ pub use approximate_ct::ApproximateCt;
 pub mod craig_small_gain;
 pub use craig_small_gain::CraigSmallGain;
 
+/// Imaginary robot (constant decoupled inertia, small gain in ∞-norms) (`imaginary-robot`).
+#[rustfmt::skip]
+pub mod imaginary_robot;
+pub use imaginary_robot::ImaginaryRobot;
+
 /// Adaptive computed torque with parameter projection (Campion-Bastin) (`campion-bastin`).
 #[rustfmt::skip]
 pub mod campion_bastin;

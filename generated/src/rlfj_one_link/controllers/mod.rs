@@ -64,6 +64,11 @@ pub use approximate_ct::ApproximateCt;
 pub mod craig_small_gain;
 pub use craig_small_gain::CraigSmallGain;
 
+/// Imaginary robot (constant decoupled inertia, small gain in ∞-norms) (`imaginary-robot`).
+#[rustfmt::skip]
+pub mod imaginary_robot;
+pub use imaginary_robot::ImaginaryRobot;
+
 /// Corrective (backstepping) controller for a flexible-joint arm (RLFJ) (`rlfj-corrective`).
 #[rustfmt::skip]
 pub mod rlfj_corrective;
