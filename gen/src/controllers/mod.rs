@@ -324,6 +324,31 @@ const MBAR: GainSpec = GainSpec {
     doc: "constant diagonal inertia of the imaginary robot (M = M̄ + M̃(q)); armgen's example is chosen for the arm",
 };
 
+const KI: GainSpec = GainSpec {
+    name: "ki",
+    symbol: "K_i",
+    shape: Shape::Diagonal,
+    sign: Sign::Positive,
+    unit: "1/s³",
+    doc: "integral gain of the PID feedback K2 on the filtered error (Routh: k_v k_p > k_i)",
+};
+const WF: GainSpec = GainSpec {
+    name: "wf",
+    symbol: "ω_f",
+    shape: Shape::Diagonal,
+    sign: Sign::Positive,
+    unit: "rad/s",
+    doc: "natural frequency of the reference prefilter K1(s) = ω_f²/(s² + 2ζ_f ω_f s + ω_f²)",
+};
+const ZF: GainSpec = GainSpec {
+    name: "zf",
+    symbol: "ζ_f",
+    shape: Shape::Diagonal,
+    sign: Sign::Positive,
+    unit: "1",
+    doc: "damping ratio of the reference prefilter K1(s)",
+};
+
 // The backstepping laws' gains are only required non-negative here: their theorems need them
 // strictly positive, and a zero gain gets a FAIL report naming that condition (not a gain error).
 const KV_BACKSTEP: GainSpec = GainSpec {
@@ -529,6 +554,18 @@ pub static CATALOGUE: &[ControllerSpec] = &[
         adaptive: false,
         needs: Needs::Rigid,
         template: include_str!("templates/imaginary_robot.rs.tera"),
+    },
+    ControllerSpec {
+        slug: "two-dof",
+        type_name: "TwoDof",
+        title: "Two-degree-of-freedom robust design (reference prefilter K1, PID feedback K2)",
+        family: "robust, ch. 5",
+        source: "Sugie, Yoshikawa, Osuka et al. (1988); Lewis, Dawson, Abdallah (2004), Theorem 5.2-5; condition derived by armgen",
+        doc_page: "two-dof.md",
+        gains: &[KP, KV, KI, WF, ZF, THETA_ERROR],
+        adaptive: false,
+        needs: Needs::Rigid,
+        template: include_str!("templates/two_dof.rs.tera"),
     },
     ControllerSpec {
         slug: "rled-corrective",

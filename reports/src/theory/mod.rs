@@ -23,6 +23,7 @@ pub mod rlfj_corrective;
 pub mod sliding_mode;
 pub mod slotine_li;
 pub mod spong_saturation;
+pub mod two_dof;
 
 use crate::bounds::{arm_bounds, ModelBounds, ModelBoundsOptions, ThetaRange};
 use crate::render::{BoundEntry, Condition, LmiEntry, Theorem};
@@ -128,6 +129,7 @@ pub fn all() -> Vec<&'static dyn Theory> {
         &approximate_ct::ApproximateCt,
         &craig_small_gain::CraigSmallGain,
         &imaginary_robot::ImaginaryRobot,
+        &two_dof::TwoDof,
         &adaptive_ct::AdaptiveCt,
         &adaptive_robust::AdaptiveRobust,
         &rled_corrective::RledCorrective,

@@ -67,6 +67,11 @@ pub use craig_small_gain::CraigSmallGain;
 pub mod imaginary_robot;
 pub use imaginary_robot::ImaginaryRobot;
 
+/// Two-degree-of-freedom robust design (reference prefilter K1, PID feedback K2) (`two-dof`).
+#[rustfmt::skip]
+pub mod two_dof;
+pub use two_dof::TwoDof;
+
 /// Adaptive computed torque with parameter projection (Campion-Bastin) (`campion-bastin`).
 #[rustfmt::skip]
 pub mod campion_bastin;

@@ -69,6 +69,11 @@ pub use craig_small_gain::CraigSmallGain;
 pub mod imaginary_robot;
 pub use imaginary_robot::ImaginaryRobot;
 
+/// Two-degree-of-freedom robust design (reference prefilter K1, PID feedback K2) (`two-dof`).
+#[rustfmt::skip]
+pub mod two_dof;
+pub use two_dof::TwoDof;
+
 /// Corrective (backstepping) controller for a flexible-joint arm (RLFJ) (`rlfj-corrective`).
 #[rustfmt::skip]
 pub mod rlfj_corrective;
