@@ -8,8 +8,8 @@
 //! z = [∫e_f; e_f; ė_f], ż = Az + Bη, A Hurwitz iff k_v k_p > k_i per joint (Routh). The book's
 //! statement was not recovered (reference §2.5, NOT FOUND); the theorem here is derived by armgen
 //! like [`super::craig_small_gain`]: ‖η‖∞ ≤ √nβ‖v‖∞ + d0 + d1√n‖ė_f‖∞ + d2 n‖ė_f‖∞² with the
-//! certified bounds of [`super::approximate_ct::error_terms`] and d0 = βQ_f + (ν_G + ν_C V_f²)/(1 − β̂)
-//! + ΔF/μ1, where V_f, Q_f bound the prefilter's sup ‖q̇_f‖, ‖q̈_f‖ for the scenario's trajectory
+//! certified bounds of [`super::approximate_ct::error_terms`] and
+//! d0 = βQ_f + (ν_G + ν_C V_f²)/(1 − β̂) + ΔF/μ1, where V_f, Q_f bound the prefilter's sup ‖q̇_f‖, ‖q̈_f‖ for the scenario's trajectory
 //! (certified L1 norms of K1 and sK1), and the certified L∞ gains γ_v, γ_ė, γ_e of the PID loop
 //! give the fixed point h* and sup‖e_f‖∞ ≤ γ_e h*. The robustness margin 1/(√nγ_v) is the largest
 //! relative inertia error β the small-gain part tolerates. See `docs/controllers/two-dof.md`.
@@ -146,11 +146,7 @@ pub fn pid_loop_gains(kp: &[f64], kv: &[f64], ki: &[f64]) -> Option<(PidGains, V
 /// With y = q_f − q_d(0), u = q_d − q_d(0): ÿ + 2ζωẏ + ω²y = ω²u, y(0) = ẏ(0) = 0, so ẏ = k*u̇
 /// and ÿ = k*ü + k(t)u̇(0) (k the impulse response of K1, k(0) = 0), |k(t)| ≤ ‖k'‖₁ = ‖sK1‖₁:
 /// sup|q̇_f| ≤ ‖K1‖₁ sup|q̇_d|, sup|q̈_f| ≤ ‖K1‖₁ sup|q̈_d| + ‖sK1‖₁|q̇_d(0)|.
-pub fn prefilter_bounds(
-    wf: &[f64],
-    zf: &[f64],
-    traj: &Trajectory,
-) -> Option<(Vec<f64>, Vec<f64>, Vec<[f64; 2]>, Vec<LmiEntry>)> {
+pub fn prefilter_bounds(wf: &[f64], zf: &[f64], traj: &Trajectory) -> Option<PrefilterBounds> {
     let (_, vd, ad) = traj.sup_norms();
     let mut entries = Vec::new();
     let (mut vf, mut qf, mut norms) = (Vec::new(), Vec::new(), Vec::new());
@@ -186,6 +182,9 @@ pub fn prefilter_bounds(
     }
     Some((vf, qf, norms, entries))
 }
+
+/// (V_f,i, Q_f,i, [‖K1‖₁, ‖sK1‖₁] per joint, report entries) of [`prefilter_bounds`].
+pub type PrefilterBounds = (Vec<f64>, Vec<f64>, Vec<[f64; 2]>, Vec<LmiEntry>);
 
 fn norm2(x: &[f64]) -> f64 {
     x.iter().map(|v| v * v).sum::<f64>().sqrt()
@@ -383,7 +382,11 @@ impl Theory for TwoDof {
             "K1(0) = 1: max |ω_f²/ω_f² − 1| ≤ 0 (the prefilter passes constants unchanged)",
             SOURCE,
             (0..n)
-                .map(|i| (wf[i] * wf[i] / (wf[i] * wf[i]) - 1.0).abs())
+                .map(|i| {
+                    // Numerator ω_f² over the denominator's constant term ω_f² at s = 0.
+                    let (num0, den0) = (wf[i] * wf[i], wf[i].powi(2));
+                    (num0 / den0 - 1.0).abs()
+                })
                 .fold(0.0, f64::max),
             Relation::Le,
             0.0,
