@@ -42,7 +42,7 @@ fn two_link_fails_the_small_gain_condition_and_alpha_is_certified() {
     let f = failed(&r);
     assert!(f.iter().any(|n| n.starts_with("√n α γ_K < 1")), "{f:?}");
 
-    // The certified α̂ against a grid of the generated M(q) (q2 every 0.01 rad; M does not
+    // The certified α̂ against a grid of the generated M(q) (q2 every 0.01 rad from −π; M does not
     // depend on q1) at the corners of Θ.
     let spec = controllers::find("imaginary-robot").unwrap();
     let g = Gains::resolve(spec, 2, p.arm.params.len(), &input).unwrap();
@@ -61,7 +61,7 @@ fn two_link_fails_the_small_gain_condition_and_alpha_is_certified() {
     let mb = SMatrix::<f64, 2, 2>::from_diagonal(&SVector::from_fn(|i, _| mbar[i]));
     let (mut hat_sup, mut alpha_sup) = (0.0f64, 0.0f64);
     for k in 0..=628 {
-        let q = SVector::from([0.0, -3.14 + 0.01 * k as f64]);
+        let q = SVector::from([0.0, -std::f64::consts::PI + 0.01 * k as f64]);
         for corner in 0..4 {
             let theta = SVector::from_fn(|j, _| {
                 let iv = region.theta[j];

@@ -95,10 +95,12 @@ fn two_dof() {
     let (wf, zf) = (g.get("wf", 0, 0), g.get("zf", 0, 0));
     for i in 0..2 {
         let want = reference_filter(&sc.trajectory, i, wf, zf, steps);
-        let mut dev = 0.0f64;
-        for k in 1..=steps {
-            dev = dev.max((qf_next[k - 1][i] - want[k]).abs());
-        }
+        // qf_next[k] is the controller's q_f(t_{k+1}).
+        let dev = qf_next
+            .iter()
+            .zip(&want[1..])
+            .map(|(got, w)| (got[i] - w).abs())
+            .fold(0.0f64, f64::max);
         eprintln!("joint {}: sup |q_f − K1 q_d| = {dev}", i + 1);
         assert!(dev < 1e-5, "joint {}: {dev}", i + 1);
     }
