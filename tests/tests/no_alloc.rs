@@ -361,6 +361,8 @@ controller_steps_do_not_allocate!(two_link_controller_steps, two_link, [
     campion_bastin => CampionBastin,
     lyapunov_spr => LyapunovSpr,
     dawson_saturation => DawsonSaturation,
+    imaginary_robot => ImaginaryRobot,
+    two_dof => TwoDof,
 ]);
 
 controller_steps_do_not_allocate!(puma560_controller_steps, puma560, [
@@ -379,4 +381,6 @@ controller_steps_do_not_allocate!(puma560_controller_steps, puma560, [
     campion_bastin => CampionBastin,
     lyapunov_spr => LyapunovSpr,
     dawson_saturation => DawsonSaturation,
+    imaginary_robot => ImaginaryRobot,
+    two_dof => TwoDof,
 ]);

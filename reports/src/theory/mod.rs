@@ -15,6 +15,7 @@ pub mod computed_torque;
 pub mod craig_small_gain;
 pub mod dawson_saturation;
 pub mod dcal;
+pub mod imaginary_robot;
 pub mod lyapunov_spr;
 pub mod passive_spr;
 pub mod pd_gravity;
@@ -24,6 +25,7 @@ pub mod rlfj_corrective;
 pub mod sliding_mode;
 pub mod slotine_li;
 pub mod spong_saturation;
+pub mod two_dof;
 
 use crate::bounds::{arm_bounds, ModelBounds, ModelBoundsOptions, ThetaRange};
 use crate::render::{BoundEntry, Condition, LmiEntry, Theorem};
@@ -130,6 +132,8 @@ pub fn all() -> Vec<&'static dyn Theory> {
         &approximate_ct::ApproximateCt,
         &lyapunov_spr::LyapunovSpr,
         &craig_small_gain::CraigSmallGain,
+        &imaginary_robot::ImaginaryRobot,
+        &two_dof::TwoDof,
         &adaptive_ct::AdaptiveCt,
         &adaptive_robust::AdaptiveRobust,
         &rled_corrective::RledCorrective,

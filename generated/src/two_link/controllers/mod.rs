@@ -72,6 +72,16 @@ pub use lyapunov_spr::LyapunovSpr;
 pub mod craig_small_gain;
 pub use craig_small_gain::CraigSmallGain;
 
+/// Imaginary robot (constant decoupled inertia, small gain in ∞-norms) (`imaginary-robot`).
+#[rustfmt::skip]
+pub mod imaginary_robot;
+pub use imaginary_robot::ImaginaryRobot;
+
+/// Two-degree-of-freedom robust design (reference prefilter K1, PID feedback K2) (`two-dof`).
+#[rustfmt::skip]
+pub mod two_dof;
+pub use two_dof::TwoDof;
+
 /// Adaptive computed torque with parameter projection (Campion-Bastin) (`campion-bastin`).
 #[rustfmt::skip]
 pub mod campion_bastin;
