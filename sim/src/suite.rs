@@ -340,6 +340,15 @@ macro_rules! dispatch {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
+            "spong-vidyasagar" => {
+                let mut c = a::controllers::spong_vidyasagar::SpongVidyasagar::new(
+                    a::controllers::spong_vidyasagar::Gains::from_fn(lookup),
+                    theta_hat,
+                );
+                record(&plant, &mut c, $sc, $adaptive, |c| {
+                    c.theta_hat.as_slice().to_vec()
+                })
+            }
             "campion-bastin" => {
                 let mut c = a::controllers::campion_bastin::CampionBastin::new(
                     a::controllers::campion_bastin::Gains::from_fn(lookup),

@@ -306,6 +306,23 @@ const EPS0: GainSpec = GainSpec {
     doc: "initial boundary layer of v_R = ρ̂² r/(ρ̂‖r‖ + ε) (the theorem needs ε(0) > 0)",
 };
 
+const A_POLE: GainSpec = GainSpec {
+    name: "a",
+    symbol: "a",
+    shape: Shape::Diagonal,
+    sign: Sign::Positive,
+    unit: "1/s",
+    doc: "double closed-loop pole −a of the factorization compensator: N = 1/(s + a)², D = s²/(s + a)²",
+};
+const C_POLE: GainSpec = GainSpec {
+    name: "c",
+    symbol: "c",
+    shape: Shape::Diagonal,
+    sign: Sign::Positive,
+    unit: "1/s",
+    doc: "third closed-loop pole −c of the factorization compensator (closed loop (s + a)²(s + c))",
+};
+
 const THETA_ERROR: GainSpec = GainSpec {
     name: "theta_error",
     symbol: "ε_θ",
@@ -508,6 +525,18 @@ pub static CATALOGUE: &[ControllerSpec] = &[
         adaptive: false,
         needs: Needs::Rigid,
         template: include_str!("templates/craig_small_gain.rs.tera"),
+    },
+    ControllerSpec {
+        slug: "spong-vidyasagar",
+        type_name: "SpongVidyasagar",
+        title: "Spong-Vidyasagar factorization compensator (nominal computed torque, v = C(s)e, small gain in ∞-norms)",
+        family: "robust, ch. 5",
+        source: "Spong & Vidyasagar (1987); Vidyasagar (1985); Lewis, Dawson, Abdallah (2004), Theorem 5.2-3; condition derived by armgen",
+        doc_page: "spong-vidyasagar.md",
+        gains: &[A_POLE, C_POLE, THETA_ERROR],
+        adaptive: false,
+        needs: Needs::Rigid,
+        template: include_str!("templates/spong_vidyasagar.rs.tera"),
     },
     ControllerSpec {
         slug: "rled-corrective",

@@ -22,6 +22,7 @@ pub mod rlfj_corrective;
 pub mod sliding_mode;
 pub mod slotine_li;
 pub mod spong_saturation;
+pub mod spong_vidyasagar;
 
 use crate::bounds::{arm_bounds, ModelBounds, ModelBoundsOptions, ThetaRange};
 use crate::render::{BoundEntry, Condition, LmiEntry, Theorem};
@@ -126,6 +127,7 @@ pub fn all() -> Vec<&'static dyn Theory> {
         &passive_spr::PassiveSpr,
         &approximate_ct::ApproximateCt,
         &craig_small_gain::CraigSmallGain,
+        &spong_vidyasagar::SpongVidyasagar,
         &adaptive_ct::AdaptiveCt,
         &adaptive_robust::AdaptiveRobust,
         &rled_corrective::RledCorrective,

@@ -62,6 +62,11 @@ pub use approximate_ct::ApproximateCt;
 pub mod craig_small_gain;
 pub use craig_small_gain::CraigSmallGain;
 
+/// Spong-Vidyasagar factorization compensator (nominal computed torque, v = C(s)e, small gain in ∞-norms) (`spong-vidyasagar`).
+#[rustfmt::skip]
+pub mod spong_vidyasagar;
+pub use spong_vidyasagar::SpongVidyasagar;
+
 /// Adaptive computed torque with parameter projection (Campion-Bastin) (`campion-bastin`).
 #[rustfmt::skip]
 pub mod campion_bastin;

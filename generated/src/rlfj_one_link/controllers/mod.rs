@@ -64,6 +64,11 @@ pub use approximate_ct::ApproximateCt;
 pub mod craig_small_gain;
 pub use craig_small_gain::CraigSmallGain;
 
+/// Spong-Vidyasagar factorization compensator (nominal computed torque, v = C(s)e, small gain in ∞-norms) (`spong-vidyasagar`).
+#[rustfmt::skip]
+pub mod spong_vidyasagar;
+pub use spong_vidyasagar::SpongVidyasagar;
+
 /// Corrective (backstepping) controller for a flexible-joint arm (RLFJ) (`rlfj-corrective`).
 #[rustfmt::skip]
 pub mod rlfj_corrective;
