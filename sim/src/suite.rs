@@ -349,6 +349,15 @@ macro_rules! dispatch {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
+            "becker-grimm" => {
+                let mut c = a::controllers::becker_grimm::BeckerGrimm::new(
+                    a::controllers::becker_grimm::Gains::from_fn(lookup),
+                    theta_hat,
+                );
+                record(&plant, &mut c, $sc, $adaptive, |c| {
+                    c.theta_hat.as_slice().to_vec()
+                })
+            }
             "campion-bastin" => {
                 let mut c = a::controllers::campion_bastin::CampionBastin::new(
                     a::controllers::campion_bastin::Gains::from_fn(lookup),

@@ -539,6 +539,18 @@ pub static CATALOGUE: &[ControllerSpec] = &[
         template: include_str!("templates/spong_vidyasagar.rs.tera"),
     },
     ControllerSpec {
+        slug: "becker-grimm",
+        type_name: "BeckerGrimm",
+        title: "Becker-Grimm: the factorization compensator analysed in L2 (small gain with certified H∞ norms)",
+        family: "robust, ch. 5",
+        source: "Becker & Grimm (1988); Spong & Vidyasagar (1987); Lewis, Dawson, Abdallah (2004), Theorem 5.2-4; condition derived by armgen",
+        doc_page: "becker-grimm.md",
+        gains: &[A_POLE, C_POLE, THETA_ERROR],
+        adaptive: false,
+        needs: Needs::Rigid,
+        template: include_str!("templates/becker_grimm.rs.tera"),
+    },
+    ControllerSpec {
         slug: "rled-corrective",
         type_name: "RledCorrective",
         title: "Corrective (backstepping) controller for an electrically driven arm (RLED)",

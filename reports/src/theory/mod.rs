@@ -9,6 +9,7 @@
 pub mod adaptive_ct;
 pub mod adaptive_robust;
 pub mod approximate_ct;
+pub mod becker_grimm;
 pub mod campion_bastin;
 pub mod common;
 pub mod computed_torque;
@@ -128,6 +129,7 @@ pub fn all() -> Vec<&'static dyn Theory> {
         &approximate_ct::ApproximateCt,
         &craig_small_gain::CraigSmallGain,
         &spong_vidyasagar::SpongVidyasagar,
+        &becker_grimm::BeckerGrimm,
         &adaptive_ct::AdaptiveCt,
         &adaptive_robust::AdaptiveRobust,
         &rled_corrective::RledCorrective,

@@ -69,6 +69,11 @@ pub use craig_small_gain::CraigSmallGain;
 pub mod spong_vidyasagar;
 pub use spong_vidyasagar::SpongVidyasagar;
 
+/// Becker-Grimm: the factorization compensator analysed in L2 (small gain with certified H∞ norms) (`becker-grimm`).
+#[rustfmt::skip]
+pub mod becker_grimm;
+pub use becker_grimm::BeckerGrimm;
+
 /// Corrective (backstepping) controller for a flexible-joint arm (RLFJ) (`rlfj-corrective`).
 #[rustfmt::skip]
 pub mod rlfj_corrective;

@@ -67,6 +67,11 @@ pub use craig_small_gain::CraigSmallGain;
 pub mod spong_vidyasagar;
 pub use spong_vidyasagar::SpongVidyasagar;
 
+/// Becker-Grimm: the factorization compensator analysed in L2 (small gain with certified H∞ norms) (`becker-grimm`).
+#[rustfmt::skip]
+pub mod becker_grimm;
+pub use becker_grimm::BeckerGrimm;
+
 /// Adaptive computed torque with parameter projection (Campion-Bastin) (`campion-bastin`).
 #[rustfmt::skip]
 pub mod campion_bastin;
