@@ -12,6 +12,9 @@ use armgen_reports::verdict::Verdict;
 use armgen_sim::simulate;
 use armgen_sim::suite::{self, BundledArm, Prepared};
 
+/// One sample: t, e, ė and the v applied over [t, t + dt].
+type Sample = (f64, [f64; 2], [f64; 2], [f64; 2]);
+
 #[test]
 fn becker_grimm() {
     let p = Prepared::bundled(BundledArm::find("two_link").unwrap());
@@ -36,7 +39,7 @@ fn becker_grimm() {
         SVector::from_fn(|i, _| sc.theta_hat[i]),
     );
     // (t, e, ė, v applied over [t, t + dt]).
-    let mut run: Vec<(f64, [f64; 2], [f64; 2], [f64; 2])> = Vec::new();
+    let mut run: Vec<Sample> = Vec::new();
     simulate::run(&plant, &mut c, &sc, |s, c| {
         let e = s.desired.q - s.state.q;
         let ed = s.desired.qd - s.state.qd;

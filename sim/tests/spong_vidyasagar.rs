@@ -13,6 +13,9 @@ use armgen_reports::verdict::Verdict;
 use armgen_sim::simulate;
 use armgen_sim::suite::{self, BundledArm, Prepared};
 
+/// One sample: t, e, ė and the v applied over [t, t + dt].
+type Sample = (f64, [f64; 2], [f64; 2], [f64; 2]);
+
 #[test]
 fn spong_vidyasagar() {
     let p = Prepared::bundled(BundledArm::find("two_link").unwrap());
@@ -39,7 +42,7 @@ fn spong_vidyasagar() {
         SVector::from_fn(|i, _| sc.theta_hat[i]),
     );
     // (t, e, ė, v applied over [t, t + dt]).
-    let mut run: Vec<(f64, [f64; 2], [f64; 2], [f64; 2])> = Vec::new();
+    let mut run: Vec<Sample> = Vec::new();
     simulate::run(&plant, &mut c, &sc, |s, c| {
         let e = s.desired.q - s.state.q;
         let ed = s.desired.qd - s.state.qd;

@@ -67,15 +67,15 @@ impl armgen::Controller<DOF> for BeckerGrimm {
         desired: &armgen::Desired<DOF>,
     ) -> SVector<f64, DOF> {
         let e = desired.q - state.q;
-        for i in 0..DOF {
-            let (a, c) = (self.gains.a[i], self.gains.c[i]);
-            let x0 = c + 2.0 * a;
-            let y1 = a * a + 2.0 * a * c;
-            let y0 = a * a * c;
-            self.v[i] = y1 * e[i] + (y0 - y1 * x0) * self.z[i];
-            let phi = (-x0 * dt).exp();
-            self.z[i] = phi * self.z[i] + (1.0 - phi) * e[i] / x0;
-        }
+        let (a, c) = (&self.gains.a, &self.gains.c);
+        let x0 = c + a * 2.0;
+        let y1 = a.component_mul(a) + (a * 2.0).component_mul(c);
+        let y0 = a.component_mul(a).component_mul(c);
+        self.v = y1.component_mul(&e)
+            + (y0 - y1.component_mul(&x0)).component_mul(&self.z);
+        let phi = x0.map(|x| (-x * dt).exp());
+        self.z = phi.component_mul(&self.z)
+            + phi.map(|p| 1.0 - p).component_mul(&e).component_div(&x0);
         let acc = desired.qdd + self.v;
         arm::inverse_dynamics(&state.q, &state.qd, &acc, &self.theta_hat)
     }
