@@ -410,9 +410,27 @@ macro_rules! dispatch {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
+            "spong-vidyasagar" => {
+                let mut c = a::controllers::spong_vidyasagar::SpongVidyasagar::new(
+                    a::controllers::spong_vidyasagar::Gains::from_fn(lookup),
+                    theta_hat,
+                );
+                record(&plant, &mut c, $sc, $adaptive, |c| {
+                    c.theta_hat.as_slice().to_vec()
+                })
+            }
             "two-dof" => {
                 let mut c = a::controllers::two_dof::TwoDof::new(
                     a::controllers::two_dof::Gains::from_fn(lookup),
+                    theta_hat,
+                );
+                record(&plant, &mut c, $sc, $adaptive, |c| {
+                    c.theta_hat.as_slice().to_vec()
+                })
+            }
+            "becker-grimm" => {
+                let mut c = a::controllers::becker_grimm::BeckerGrimm::new(
+                    a::controllers::becker_grimm::Gains::from_fn(lookup),
                     theta_hat,
                 );
                 record(&plant, &mut c, $sc, $adaptive, |c| {

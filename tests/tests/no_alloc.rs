@@ -363,6 +363,8 @@ controller_steps_do_not_allocate!(two_link_controller_steps, two_link, [
     dawson_saturation => DawsonSaturation,
     imaginary_robot => ImaginaryRobot,
     two_dof => TwoDof,
+    spong_vidyasagar => SpongVidyasagar,
+    becker_grimm => BeckerGrimm,
 ]);
 
 controller_steps_do_not_allocate!(puma560_controller_steps, puma560, [
@@ -383,4 +385,6 @@ controller_steps_do_not_allocate!(puma560_controller_steps, puma560, [
     dawson_saturation => DawsonSaturation,
     imaginary_robot => ImaginaryRobot,
     two_dof => TwoDof,
+    spong_vidyasagar => SpongVidyasagar,
+    becker_grimm => BeckerGrimm,
 ]);

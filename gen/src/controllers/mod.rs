@@ -347,6 +347,22 @@ const EPS_DQLD: GainSpec = GainSpec {
     unit: "unit of w = BᵀPx (P from AᵀP + PA = −I)",
     doc: "boundary-layer width: v_R = ρ w/‖w‖ for ‖w‖ > ε, ρ w/ε otherwise",
 };
+const A_POLE: GainSpec = GainSpec {
+    name: "a",
+    symbol: "a",
+    shape: Shape::Diagonal,
+    sign: Sign::Positive,
+    unit: "1/s",
+    doc: "double closed-loop pole −a of the factorization compensator: N = 1/(s + a)², D = s²/(s + a)²",
+};
+const C_POLE: GainSpec = GainSpec {
+    name: "c",
+    symbol: "c",
+    shape: Shape::Diagonal,
+    sign: Sign::Positive,
+    unit: "1/s",
+    doc: "third closed-loop pole −c of the factorization compensator (closed loop (s + a)²(s + c))",
+};
 
 const THETA_ERROR: GainSpec = GainSpec {
     name: "theta_error",
@@ -632,6 +648,30 @@ pub static CATALOGUE: &[ControllerSpec] = &[
         adaptive: false,
         needs: Needs::Rigid,
         template: include_str!("templates/two_dof.rs.tera"),
+    },
+    ControllerSpec {
+        slug: "spong-vidyasagar",
+        type_name: "SpongVidyasagar",
+        title: "Spong-Vidyasagar factorization compensator (nominal computed torque, v = C(s)e, small gain in ∞-norms)",
+        family: "robust, ch. 5",
+        source: "Spong & Vidyasagar (1987); Vidyasagar (1985); Lewis, Dawson, Abdallah (2004), Theorem 5.2-3; condition derived by armgen",
+        doc_page: "spong-vidyasagar.md",
+        gains: &[A_POLE, C_POLE, THETA_ERROR],
+        adaptive: false,
+        needs: Needs::Rigid,
+        template: include_str!("templates/spong_vidyasagar.rs.tera"),
+    },
+    ControllerSpec {
+        slug: "becker-grimm",
+        type_name: "BeckerGrimm",
+        title: "Becker-Grimm: the factorization compensator analysed in L2 (small gain with certified H∞ norms)",
+        family: "robust, ch. 5",
+        source: "Becker & Grimm (1988); Spong & Vidyasagar (1987); Lewis, Dawson, Abdallah (2004), Theorem 5.2-4; condition derived by armgen",
+        doc_page: "becker-grimm.md",
+        gains: &[A_POLE, C_POLE, THETA_ERROR],
+        adaptive: false,
+        needs: Needs::Rigid,
+        template: include_str!("templates/becker_grimm.rs.tera"),
     },
     ControllerSpec {
         slug: "rled-corrective",

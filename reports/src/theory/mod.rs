@@ -9,6 +9,7 @@
 pub mod adaptive_ct;
 pub mod adaptive_robust;
 pub mod approximate_ct;
+pub mod becker_grimm;
 pub mod campion_bastin;
 pub mod common;
 pub mod computed_torque;
@@ -25,6 +26,7 @@ pub mod rlfj_corrective;
 pub mod sliding_mode;
 pub mod slotine_li;
 pub mod spong_saturation;
+pub mod spong_vidyasagar;
 pub mod two_dof;
 
 use crate::bounds::{arm_bounds, ModelBounds, ModelBoundsOptions, ThetaRange};
@@ -134,6 +136,8 @@ pub fn all() -> Vec<&'static dyn Theory> {
         &craig_small_gain::CraigSmallGain,
         &imaginary_robot::ImaginaryRobot,
         &two_dof::TwoDof,
+        &spong_vidyasagar::SpongVidyasagar,
+        &becker_grimm::BeckerGrimm,
         &adaptive_ct::AdaptiveCt,
         &adaptive_robust::AdaptiveRobust,
         &rled_corrective::RledCorrective,
