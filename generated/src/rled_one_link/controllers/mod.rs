@@ -84,6 +84,16 @@ pub use imaginary_robot::ImaginaryRobot;
 pub mod two_dof;
 pub use two_dof::TwoDof;
 
+/// Spong-Vidyasagar factorization compensator (nominal computed torque, v = C(s)e, small gain in ∞-norms) (`spong-vidyasagar`).
+#[rustfmt::skip]
+pub mod spong_vidyasagar;
+pub use spong_vidyasagar::SpongVidyasagar;
+
+/// Becker-Grimm: the factorization compensator analysed in L2 (small gain with certified H∞ norms) (`becker-grimm`).
+#[rustfmt::skip]
+pub mod becker_grimm;
+pub use becker_grimm::BeckerGrimm;
+
 /// Corrective (backstepping) controller for an electrically driven arm (RLED) (`rled-corrective`).
 #[rustfmt::skip]
 pub mod rled_corrective;
