@@ -500,15 +500,17 @@ pub fn error_terms(
     sc: &Scenario,
     eps: f64,
 ) -> Result<(ModelErrorBounds, Terms), String> {
-    let mut region = region_box(&ctx.arm.region, &ctx.arm.params, ThetaRange::Nominal);
-    region.theta = theta_box(ctx.arm, &sc.theta_hat, eps);
-    let mb = model_error_bounds(
-        &ModelExprs::from(ctx.dynamics),
-        &region,
-        &sc.theta_hat,
-        &Options::default(),
-    )
-    .map_err(|e| e.to_string())?;
+    let mb = ctx.model_error_bounds(&sc.theta_hat, eps, || {
+        let mut region = region_box(&ctx.arm.region, &ctx.arm.params, ThetaRange::Nominal);
+        region.theta = theta_box(ctx.arm, &sc.theta_hat, eps);
+        model_error_bounds(
+            &ModelExprs::from(ctx.dynamics),
+            &region,
+            &sc.theta_hat,
+            &Options::default(),
+        )
+        .map_err(|e| e.to_string())
+    })?;
     let bh = mb.beta_hat.certified[1];
     let beta = mb.beta.certified[1];
     let (vm, qm) = trajectory_norms(&sc.trajectory);

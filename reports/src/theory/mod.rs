@@ -29,6 +29,7 @@ pub mod spong_saturation;
 pub mod spong_vidyasagar;
 pub mod two_dof;
 
+use crate::bounds::model_error::ModelErrorBounds;
 use crate::bounds::{arm_bounds, ModelBounds, ModelBoundsOptions, ThetaRange};
 use crate::render::{BoundEntry, Condition, LmiEntry, Theorem};
 use crate::scenario::Scenario;
@@ -36,7 +37,7 @@ use armgen_gen::controllers::{ControllerSpec, GainInput, Gains};
 use armgen_gen::dynamics::Dynamics;
 use armgen_gen::model::Arm;
 use std::collections::BTreeMap;
-use std::sync::OnceLock;
+use std::sync::{Mutex, OnceLock};
 
 /// What a theory's check may use: the arm, its symbolic dynamics, and its model bounds (computed
 /// on first use, once per θ range, shared by all controllers of a report run).
@@ -47,7 +48,11 @@ pub struct Context<'a> {
     pub dynamics: &'a Dynamics,
     nominal: OnceLock<Result<ModelBounds, String>>,
     uncertain: OnceLock<Result<ModelBounds, String>>,
+    /// Model-error bounds by (θ̂, ε_θ) bit patterns: eight theories use the same ones.
+    model_errors: Mutex<ModelErrorCache>,
 }
+
+type ModelErrorCache = BTreeMap<(Vec<u64>, u64), Result<ModelErrorBounds, String>>;
 
 impl<'a> Context<'a> {
     /// A context for `arm` with dynamics `dynamics`.
@@ -57,7 +62,28 @@ impl<'a> Context<'a> {
             dynamics,
             nominal: OnceLock::new(),
             uncertain: OnceLock::new(),
+            model_errors: Mutex::new(BTreeMap::new()),
         }
+    }
+
+    /// The model-error bounds of the model θ̂ = `theta_hat` against the plants of the box
+    /// Θ = {|θᵢ − θ̂ᵢ| ≤ ε_θ|θ̂ᵢ|} (see [`approximate_ct::error_terms`]), computed by `compute`
+    /// on first use and shared by every theory of the run that asks for the same θ̂ and ε_θ.
+    pub fn model_error_bounds(
+        &self,
+        theta_hat: &[f64],
+        eps: f64,
+        compute: impl FnOnce() -> Result<ModelErrorBounds, String>,
+    ) -> Result<ModelErrorBounds, String> {
+        let key = (
+            theta_hat.iter().map(|x| x.to_bits()).collect(),
+            eps.to_bits(),
+        );
+        let mut cache = self
+            .model_errors
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        cache.entry(key).or_insert_with(compute).clone()
     }
 
     /// The certified model bounds over the arm's region, θ nominal or over its whole range.
