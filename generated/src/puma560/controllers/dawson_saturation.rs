@@ -65,14 +65,9 @@ impl DawsonSaturation {
     #[inline]
     pub fn w(&self, e: &SVector<f64, DOF>, ed: &SVector<f64, DOF>) -> SVector<f64, DOF> {
         let (kp, kv) = (&self.gains.kp, &self.gains.kv);
-        SVector::<
-            f64,
-            DOF,
-        >::from_fn(|i, _| {
-            let p2 = 0.5 / kp[i];
-            let p3 = (1.0 + kp[i]) * 0.5 / (kp[i] * kv[i]);
-            p2 * e[i] + p3 * ed[i]
-        })
+        let p2 = kp.map(|k| 0.5 / k);
+        let p3 = kp.zip_map(kv, |k, v| (1.0 + k) * 0.5 / (k * v));
+        p2.component_mul(e) + p3.component_mul(ed)
     }
     /// The robust term v_R = ρ w/‖w‖ outside the boundary layer ‖w‖ ≤ ε, ρ w/ε inside.
     #[inline]
