@@ -204,7 +204,8 @@ pub fn expand_controller(input: TokenStream, manifest_dir: Option<&str>) -> Toke
                 .iter()
                 .map(|p| syn::Error::new(p.span, &p.message).to_compile_error());
             // A value of the right type (when the controller is known), so that one mistake gives
-            // one error and not a cascade at every use of the controller.
+            // one error and not a cascade at every use of the controller; made by a generic call
+            // rather than an inline `panic!()`, so the user's code gets no unreachable-code warning.
             let dummy = controllers::CATALOGUE
                 .iter()
                 .find(|c| input.controller == c.module())
@@ -212,7 +213,7 @@ pub fn expand_controller(input: TokenStream, manifest_dir: Option<&str>) -> Toke
                     let arm = &input.arm;
                     let module = format_ident!("{}", c.module());
                     let ty = format_ident!("{}", c.type_name);
-                    quote! { { let __armgen_dummy: #arm::controllers::#module::#ty = ::core::panic!(); __armgen_dummy } }
+                    quote! { { fn __armgen_dummy<T>() -> T { ::core::unreachable!() } __armgen_dummy::<#arm::controllers::#module::#ty>() } }
                 })
                 .unwrap_or_else(|| quote! { ::core::panic!() });
             quote! { { #(#errors)* #dummy } }
