@@ -1,0 +1,9 @@
+// Approximate computed torque with a slow servo (K_p = 4, K_v = 1) and a 5 % parameter error: the
+// bounded-real LMI for C = [βK; δW] has no certificate with γ < 1, so the instance does not
+// compile (a Lyapunov/LMI check fails).
+armgen::arm!(pub mod two_link = "fixtures/book_two_link.toml");
+
+fn main() {
+    let _c = armgen::controller!(crate::two_link @ "fixtures/book_two_link.toml",
+        approximate_ct { kp: 4.0, kv: 1.0, theta_error: 0.05 });
+}
