@@ -1,30 +1,41 @@
 #!/usr/bin/env python3
-"""Markdown tables of the criterion results of tests/benches/dynamics.rs (docs/performance.md).
+"""Markdown tables of the dynamics benchmarks (docs/performance.md).
 
-    cargo bench -p armgen-tests --bench dynamics -- --warm-up-time 1 --measurement-time 3
-    python3 scripts/bench_table.py [target/criterion]
+    scripts/pinocchio_side_by_side.sh          # runs everything, then this script
+    python3 scripts/bench_table.py [CRITERION_DIR [PINOCCHIO_DIR]]
 
 Per function: median ns/call of our generated code with the min and max over criterion's samples
-(each sample's mean per iteration), the same for the numeric baseline of the same run, their
-ratio, and the ratio to the Pinocchio 4.1 figures of DESIGN §7 (not measured in this run), at
-the median (the target's measure) and at the fastest sample (less sensitive to other processes
-on a shared machine; not the target's measure).
+(each sample's mean per iteration), the numeric spatial-algebra baseline of the same run, and
+Pinocchio 4.1 (C++, g++ -O3) measured in the same run on the same arm and states by
+scripts/pinocchio_bench.cpp, once before and once after our benches of that arm (its median is the
+mean of the two medians, min and max over both). The target is on the medians. Where no Pinocchio
+measurement is present, the DESIGN §7 figures are shown instead and marked (not this run).
 """
 import json
 import os
 import sys
 
-ROOT = sys.argv[1] if len(sys.argv) > 1 else os.path.join(
-    os.environ.get("CARGO_TARGET_DIR", "target"), "criterion")
+TARGET = os.environ.get("CARGO_TARGET_DIR", "target")
+ROOT = sys.argv[1] if len(sys.argv) > 1 else os.path.join(TARGET, "criterion")
+PIN_DIR = sys.argv[2] if len(sys.argv) > 2 else os.path.join(TARGET, "pinocchio")
 
-# DESIGN §7: 2-link / 6-DOF (UR5) / 7-DOF (Panda), ns.
-PINOCCHIO = {
+# DESIGN §7: 2-link / 6-DOF (UR5) / 7-DOF (Panda), ns; used only when not measured.
+DESIGN = {
     "inverse_dynamics": (195, 600, 680),
     "mass_matrix": (85, 300, 360),
     "coriolis_matrix": (380, 1240, 1490),
     "gravity": (126, 371, 435),
     "regressor": (209, 1195, 1489),
     "regressor_sl": (209, 1195, 1489),
+}
+# Our function -> Pinocchio's algorithm (scripts/pinocchio_bench.cpp).
+PIN_FN = {
+    "inverse_dynamics": "rnea",
+    "mass_matrix": "crba",
+    "coriolis_matrix": "coriolis_matrix",
+    "gravity": "gravity",
+    "regressor": "torque_regressor",
+    "regressor_sl": "torque_regressor",
 }
 BASELINE = {
     "inverse_dynamics": "rnea",
@@ -46,6 +57,24 @@ def stats(arm, name):
     return est["median"]["point_estimate"], min(per), max(per)
 
 
+def pinocchio(arm):
+    runs = []
+    for k in (1, 2):
+        try:
+            with open(os.path.join(PIN_DIR, f"{arm}.{k}.jsonl")) as f:
+                runs.append({r["fn"]: r for r in map(json.loads, f) if r})
+        except FileNotFoundError:
+            pass
+    if not runs:
+        return None
+    out = {}
+    for fn in runs[0]:
+        rs = [r[fn] for r in runs if fn in r]
+        out[fn] = (sum(r["median"] for r in rs) / len(rs), min(r["min"] for r in rs),
+                   max(r["max"] for r in rs))
+    return out
+
+
 def fmt(s):
     med, lo, hi = s
     return f"{med:.1f} ({lo:.1f}–{hi:.1f})"
@@ -53,11 +82,12 @@ def fmt(s):
 
 summary = []
 for arm, col, factor in ARMS:
+    pin_run = pinocchio(arm)
     print(f"### {arm}\n")
     print("| function | ours median (min–max) | numeric baseline median (min–max) | numeric/ours "
-          "| Pinocchio | ×Pin. | ×Pin. at min | target ns | holds |")
-    print("|---|---|---|---|---|---|---|---|---|")
-    for fn, pin in PINOCCHIO.items():
+          "| Pinocchio median (min–max) | Pinocchio/ours | target | holds |")
+    print("|---|---|---|---|---|---|---|---|")
+    for fn, design in DESIGN.items():
         ours = stats(arm, f"ours_{fn}")
         if ours is None:
             continue
@@ -65,17 +95,23 @@ for arm, col, factor in ARMS:
         base = stats(arm, f"numeric_{base_name}") if base_name else None
         base_cell = f"{base_name} {fmt(base)}" if base else "—"
         ratio = f"{base[0] / ours[0]:.2f}×" if base else "—"
-        p = pin[col]
+        if pin_run and PIN_FN[fn] in pin_run:
+            p = pin_run[PIN_FN[fn]]
+            pin_cell = f"{PIN_FN[fn]} {fmt(p)}"
+            p = p[0]
+        else:
+            p = design[col]
+            pin_cell = f"{p} (DESIGN §7, not this run)"
         xpin = p / ours[0]
         holds = xpin >= factor
         summary.append((arm, fn, xpin, factor))
-        print(f"| {fn} | {fmt(ours)} | {base_cell} | {ratio} | {p} | {xpin:.2f}× | "
-              f"{p / ours[1]:.2f}× | {p / factor:.1f} | {'**yes**' if holds else 'no'} |")
+        print(f"| {fn} | {fmt(ours)} | {base_cell} | {ratio} | {pin_cell} | {xpin:.2f}× | "
+              f"≥ {factor:.0f}× | {'**yes**' if holds else 'no'} |")
     print()
 
 held = sum(1 for _, _, x, f in summary if x >= f)
 print(f"{held} of {len(summary)} targets hold.\n")
-print("| arm / function | ×Pin. | needed | short by |")
+print("| arm / function | Pinocchio/ours | needed | margin |")
 print("|---|---|---|---|")
-for arm, fn, x, f in sorted(summary, key=lambda r: -(r[3] / r[2])):
-    print(f"| {arm} {fn} | {x:.2f}× | {f:.0f}× | {f / x:.2f}× |")
+for arm, fn, x, f in sorted(summary, key=lambda r: r[2] / r[3]):
+    print(f"| {arm} {fn} | {x:.2f}× | {f:.0f}× | {x / f:.2f}× |")

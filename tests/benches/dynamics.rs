@@ -3,18 +3,19 @@
 //! run, for the two-link arm, the PUMA 560 and the Panda.
 //!
 //! `cargo bench -p armgen-tests --bench dynamics` (about a minute and a half); results and their
-//! comparison with the Pinocchio targets of DESIGN §7 are in `docs/performance.md`.
+//! comparison with Pinocchio, measured beside them by `scripts/pinocchio_side_by_side.sh`, are in `docs/performance.md`.
 //!
-//! Inputs are drawn once from a fixed-seed ChaCha state inside the arm's operating region (θ
-//! nominal) and passed through `black_box` on every call, so nothing is constant-folded.
+//! Inputs: the [`BENCH_STATES`] fixed-seed random states of [`bench_states`] inside the arm's
+//! operating region (θ nominal), cycled call by call and passed through `black_box`, so nothing is
+//! constant-folded and no single input is learnt by the branch predictor.
 
 use std::hint::black_box;
 use std::time::Duration;
 
+use armgen_tests::bench_states::{bench_states, BENCH_STATES};
 use armgen_tests::oracle::NumericModel;
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{DMatrix, SVector};
-use rand::{Rng, SeedableRng};
 
 fn load(rel: &str) -> armgen_gen::model::Arm {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -38,79 +39,85 @@ macro_rules! bench_arm {
                 "{}: description and generated code disagree",
                 $file
             );
-            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0x5EED_0000 + N as u64);
-            let q = V::from_fn(|i, _| {
-                let [lo, hi] = arm.region.q[i];
-                rng.random_range(lo..=hi)
-            });
-            let qd = V::from_fn(|_, _| rng.random_range(-2.0..=2.0));
-            let qdd = V::from_fn(|_, _| rng.random_range(-5.0..=5.0));
-            let v = V::from_fn(|_, _| rng.random_range(-2.0..=2.0));
+            // The same inputs as the Pinocchio side of the comparison (scripts/pinocchio_side_by_side.sh).
+            let states = bench_states(&arm);
+            let sv: Vec<[V; 4]> = states
+                .iter()
+                .map(|s| [&s.q, &s.qd, &s.qdd, &s.v].map(|x| V::from_column_slice(x)))
+                .collect();
             let theta = SVector::<f64, { gen::PARAMS }>::from(gen::THETA_NOMINAL);
+            // Cycles through the states; `BENCH_STATES` is a power of two, so the wrap is a mask.
+            let mut k = 0usize;
+            let mut next = move || {
+                k = (k + 1) % BENCH_STATES;
+                k
+            };
 
             let mut g = c.benchmark_group(stringify!($arm));
             // Generated code.
             g.bench_function("ours/inverse_dynamics", |b| {
                 b.iter(|| {
+                    let [q, qd, qdd, _] = &sv[next()];
                     gen::inverse_dynamics(
-                        black_box(&q),
-                        black_box(&qd),
-                        black_box(&qdd),
+                        black_box(q),
+                        black_box(qd),
+                        black_box(qdd),
                         black_box(&theta),
                     )
                 })
             });
             g.bench_function("ours/mass_matrix", |b| {
-                b.iter(|| gen::mass_matrix(black_box(&q), black_box(&theta)))
+                b.iter(|| gen::mass_matrix(black_box(&sv[next()][0]), black_box(&theta)))
             });
             g.bench_function("ours/coriolis_matrix", |b| {
-                b.iter(|| gen::coriolis_matrix(black_box(&q), black_box(&qd), black_box(&theta)))
+                b.iter(|| {
+                    let [q, qd, _, _] = &sv[next()];
+                    gen::coriolis_matrix(black_box(q), black_box(qd), black_box(&theta))
+                })
             });
             g.bench_function("ours/gravity", |b| {
-                b.iter(|| gen::gravity(black_box(&q), black_box(&theta)))
+                b.iter(|| gen::gravity(black_box(&sv[next()][0]), black_box(&theta)))
             });
             g.bench_function("ours/regressor", |b| {
-                b.iter(|| gen::regressor(black_box(&q), black_box(&qd), black_box(&qdd)))
+                b.iter(|| {
+                    let [q, qd, qdd, _] = &sv[next()];
+                    gen::regressor(black_box(q), black_box(qd), black_box(qdd))
+                })
             });
             g.bench_function("ours/regressor_sl", |b| {
                 b.iter(|| {
-                    gen::regressor_sl(
-                        black_box(&q),
-                        black_box(&qd),
-                        black_box(&v),
-                        black_box(&qdd),
-                    )
+                    let [q, qd, qdd, v] = &sv[next()];
+                    gen::regressor_sl(black_box(q), black_box(qd), black_box(v), black_box(qdd))
                 })
             });
 
             // Numeric baseline: θ folded in once, scratch preallocated (rnea/crba/gravity do not
             // allocate; coriolis_matrix allocates its result and temporaries).
             let mut model = NumericModel::new(&arm, &theta.as_slice()[..arm.params.len()]);
-            let (qs, qds, qdds) = (
-                q.as_slice().to_vec(),
-                qd.as_slice().to_vec(),
-                qdd.as_slice().to_vec(),
-            );
             let mut tau = vec![0.0; N];
             let mut m = DMatrix::zeros(N, N);
             g.bench_function("numeric/rnea", |b| {
                 b.iter(|| {
+                    let s = &states[next()];
                     model.rnea(
-                        black_box(&qs),
-                        black_box(&qds),
-                        black_box(&qdds),
+                        black_box(&s.q),
+                        black_box(&s.qd),
+                        black_box(&s.qdd),
                         black_box(&mut tau),
                     );
                 })
             });
             g.bench_function("numeric/crba", |b| {
-                b.iter(|| model.crba(black_box(&qs), black_box(&mut m)))
+                b.iter(|| model.crba(black_box(&states[next()].q), black_box(&mut m)))
             });
             g.bench_function("numeric/coriolis_matrix", |b| {
-                b.iter(|| model.coriolis_matrix(black_box(&qs), black_box(&qds)))
+                b.iter(|| {
+                    let s = &states[next()];
+                    model.coriolis_matrix(black_box(&s.q), black_box(&s.qd))
+                })
             });
             g.bench_function("numeric/gravity_torque", |b| {
-                b.iter(|| model.gravity_torque(black_box(&qs), black_box(&mut tau)))
+                b.iter(|| model.gravity_torque(black_box(&states[next()].q), black_box(&mut tau)))
             });
             g.finish();
         }

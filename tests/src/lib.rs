@@ -1,7 +1,8 @@
 //! Workspace-level integration tests live in `tests/`; this library holds what they share: an
 //! independent numeric dynamics oracle ([`oracle`], on [`spatial`] algebra) and hand-built arms
-//! ([`fixtures`]).
+//! ([`fixtures`]), and the inputs of the dynamics benchmarks ([`bench_states`]).
 
+pub mod bench_states;
 pub mod fixtures;
 pub mod oracle;
 pub mod spatial;

@@ -220,19 +220,29 @@ fn body(g: &Graph, spec: &FnSpec, n: usize, p: usize) -> Body {
             used_inputs.push(*input);
         }
     }
-    for (&i, &(s, c)) in &trig {
-        let q = format_ident!("q{}", i);
-        let sn = if s {
-            format_ident!("s{}", i)
+    // All angles of the function in one call, so their reductions and kernels overlap (see
+    // `armgen::math::sin_cos_n`); a lone angle keeps the scalar call.
+    let name_or_skip = |used: bool, prefix: &str, i: u16| {
+        if used {
+            format_ident!("{}{}", prefix, i)
         } else {
             format_ident!("_")
-        };
-        let cn = if c {
-            format_ident!("c{}", i)
-        } else {
-            format_ident!("_")
-        };
-        prelude.push(quote!(let (#sn, #cn) = armgen::math::sin_cos(#q);));
+        }
+    };
+    let qs: Vec<_> = trig.keys().map(|i| format_ident!("q{}", i)).collect();
+    let sn: Vec<_> = trig
+        .iter()
+        .map(|(&i, &(s, _))| name_or_skip(s, "s", i))
+        .collect();
+    let cn: Vec<_> = trig
+        .iter()
+        .map(|(&i, &(_, c))| name_or_skip(c, "c", i))
+        .collect();
+    match qs.len() {
+        0 => {}
+        1 => prelude.push(quote!(let (#(#sn)*, #(#cn)*) = armgen::math::sin_cos(#(#qs)*);)),
+        _ => prelude
+            .push(quote!(let ([#(#sn),*], [#(#cn),*]) = armgen::math::sin_cos_n([#(#qs),*]);)),
     }
     if scratch {
         let ids = (0..pool).map(|k| format_ident!("r{}", k));

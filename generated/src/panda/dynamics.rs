@@ -95,12 +95,14 @@ pub fn mass_matrix(
 ) -> SMatrix<f64, 7, 7> {
     let [[_, q1, q2, q3, q4, q5, q6]] = q.data.0;
     let [[th0, th1, th2, th3, th4, th5, th6, th7]] = theta.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
-    let (s6, c6) = armgen::math::sin_cos(q6);
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+    ]);
     let [mut r0, mut r1, mut r2, mut r3, mut r4, mut r5, mut r6, mut r7, mut r8, mut r9,
     mut r10, mut r11, mut r12, mut r13, mut r14, mut r15, mut r16, mut r17, mut r18,
     mut r19, mut r20, mut r21, mut r22, mut r23, mut r24, mut r25, mut r26, mut r27,
@@ -703,12 +705,14 @@ pub fn coriolis_matrix(
     let [[_, q1, q2, q3, q4, q5, q6]] = q.data.0;
     let [[qd0, qd1, qd2, qd3, qd4, qd5, qd6]] = qd.data.0;
     let [[_, th1, th2, th3, th4, th5, th6, th7]] = theta.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
-    let (s6, c6) = armgen::math::sin_cos(q6);
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+    ]);
     let [mut r0, mut r1, mut r2, mut r3, mut r4, mut r5, mut r6, mut r7, mut r8, mut r9,
     mut r10, mut r11, mut r12, mut r13, mut r14, mut r15, mut r16, mut r17, mut r18,
     mut r19, mut r20, mut r21, mut r22, mut r23, mut r24, mut r25, mut r26, mut r27,
@@ -4708,12 +4712,14 @@ pub fn coriolis_matrix(
 pub fn gravity(q: &SVector<f64, DOF>, theta: &SVector<f64, PARAMS>) -> SVector<f64, 7> {
     let [[_, q1, q2, q3, q4, q5, q6]] = q.data.0;
     let [[_, th1, th2, th3, th4, th5, th6, th7]] = theta.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
-    let (s6, c6) = armgen::math::sin_cos(q6);
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+    ]);
     let x0 = -0.003141 * th1;
     let x1 = -0.02872 * th1;
     let x2 = 0.003495 * th1;
@@ -4966,12 +4972,14 @@ pub fn inverse_dynamics(
     let [[qd0, qd1, qd2, qd3, qd4, qd5, qd6]] = qd.data.0;
     let [[qdd0, qdd1, qdd2, qdd3, qdd4, qdd5, qdd6]] = qdd.data.0;
     let [[th0, th1, th2, th3, th4, th5, th6, th7]] = theta.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
-    let (s6, c6) = armgen::math::sin_cos(q6);
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+    ]);
     let [mut r0, mut r1, mut r2, mut r3, mut r4, mut r5, mut r6, mut r7, mut r8, mut r9,
     mut r10, mut r11, mut r12, mut r13, mut r14, mut r15, mut r16, mut r17, mut r18,
     mut r19, mut r20, mut r21, mut r22, mut r23, mut r24, mut r25, mut r26, mut r27,
@@ -5907,12 +5915,14 @@ pub fn regressor(
     let [[_, q1, q2, q3, q4, q5, q6]] = q.data.0;
     let [[qd0, qd1, qd2, qd3, qd4, qd5, qd6]] = qd.data.0;
     let [[qdd0, qdd1, qdd2, qdd3, qdd4, qdd5, qdd6]] = qdd.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
-    let (s6, c6) = armgen::math::sin_cos(q6);
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+    ]);
     let [mut r0, mut r1, mut r2, mut r3, mut r4, mut r5, mut r6, mut r7, mut r8, mut r9,
     mut r10, mut r11, mut r12, mut r13, mut r14, mut r15, mut r16, mut r17, mut r18,
     mut r19, mut r20, mut r21, mut r22, mut r23, mut r24, mut r25, mut r26, mut r27,
@@ -7049,12 +7059,14 @@ pub fn known_torque(
     let [[_, q1, q2, q3, q4, q5, q6]] = q.data.0;
     let [[qd0, qd1, qd2, qd3, qd4, qd5, qd6]] = qd.data.0;
     let [[qdd0, qdd1, qdd2, qdd3, qdd4, qdd5, qdd6]] = qdd.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
-    let (s6, c6) = armgen::math::sin_cos(q6);
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+    ]);
     let [mut r0, mut r1, mut r2, mut r3, mut r4, mut r5, mut r6, mut r7, mut r8, mut r9,
     mut r10, mut r11, mut r12, mut r13, mut r14, mut r15, mut r16, mut r17, mut r18,
     mut r19, mut r20, mut r21, mut r22, mut r23, mut r24, mut r25, mut r26, mut r27,
@@ -7646,12 +7658,14 @@ pub fn regressor_sl(
     let [[qd0, qd1, qd2, qd3, qd4, qd5, qd6]] = qd.data.0;
     let [[v0, v1, v2, v3, v4, v5, v6]] = v.data.0;
     let [[a0, a1, a2, a3, a4, a5, a6]] = a.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
-    let (s6, c6) = armgen::math::sin_cos(q6);
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+    ]);
     let [mut r0, mut r1, mut r2, mut r3, mut r4, mut r5, mut r6, mut r7, mut r8, mut r9,
     mut r10, mut r11, mut r12, mut r13, mut r14, mut r15, mut r16, mut r17, mut r18,
     mut r19, mut r20, mut r21, mut r22, mut r23, mut r24, mut r25, mut r26, mut r27,
@@ -10342,12 +10356,14 @@ pub fn known_sl(
     let [[qd0, qd1, qd2, qd3, qd4, qd5, qd6]] = qd.data.0;
     let [[v0, v1, v2, v3, v4, v5, v6]] = v.data.0;
     let [[a0, a1, a2, a3, a4, a5, a6]] = a.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
-    let (s6, c6) = armgen::math::sin_cos(q6);
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+    ]);
     let [mut r0, mut r1, mut r2, mut r3, mut r4, mut r5, mut r6, mut r7, mut r8, mut r9,
     mut r10, mut r11, mut r12, mut r13, mut r14, mut r15, mut r16, mut r17, mut r18,
     mut r19, mut r20, mut r21, mut r22, mut r23, mut r24, mut r25, mut r26, mut r27,
@@ -11616,12 +11632,14 @@ pub fn regressor_base(
     let [[_, q1, q2, q3, q4, q5, q6]] = q.data.0;
     let [[qd0, qd1, qd2, qd3, qd4, qd5, qd6]] = qd.data.0;
     let [[qdd0, qdd1, qdd2, qdd3, qdd4, qdd5, qdd6]] = qdd.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
-    let (s6, c6) = armgen::math::sin_cos(q6);
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+    ]);
     let [mut r0, mut r1, mut r2, mut r3, mut r4, mut r5, mut r6, mut r7, mut r8, mut r9,
     mut r10, mut r11, mut r12, mut r13, mut r14, mut r15, mut r16, mut r17, mut r18,
     mut r19, mut r20, mut r21, mut r22, mut r23, mut r24, mut r25, mut r26, mut r27,
@@ -12758,12 +12776,14 @@ pub fn mass_matrix_dot(
     let [[_, q1, q2, q3, q4, q5, q6]] = q.data.0;
     let [[qd0, qd1, qd2, qd3, qd4, qd5, qd6]] = qd.data.0;
     let [[_, th1, th2, th3, th4, th5, th6, th7]] = theta.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
-    let (s6, c6) = armgen::math::sin_cos(q6);
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+    ]);
     let [mut r0, mut r1, mut r2, mut r3, mut r4, mut r5, mut r6, mut r7, mut r8, mut r9,
     mut r10, mut r11, mut r12, mut r13, mut r14, mut r15, mut r16, mut r17, mut r18,
     mut r19, mut r20, mut r21, mut r22, mut r23, mut r24, mut r25, mut r26, mut r27,
@@ -16776,12 +16796,14 @@ pub fn mass_matrix_dot(
 #[inline]
 pub fn mass_matrix_known(q: &SVector<f64, DOF>) -> SMatrix<f64, 7, 7> {
     let [[_, q1, q2, q3, q4, q5, q6]] = q.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
-    let (s6, c6) = armgen::math::sin_cos(q6);
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+    ]);
     let x0 = 0.0026399999999999996 * c5;
     let x1 = -0.004961999999999999 * s5;
     let x2 = x0 - x1;
@@ -17176,12 +17198,14 @@ pub fn mass_matrix_known(q: &SVector<f64, DOF>) -> SMatrix<f64, 7, 7> {
 pub fn bias_known(q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>) -> SVector<f64, 7> {
     let [[_, q1, q2, q3, q4, q5, q6]] = q.data.0;
     let [[qd0, qd1, qd2, qd3, qd4, qd5, qd6]] = qd.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
-    let (s6, c6) = armgen::math::sin_cos(q6);
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+    ]);
     let [mut r0, mut r1, mut r2, mut r3, mut r4, mut r5, mut r6, mut r7, mut r8, mut r9,
     mut r10, mut r11, mut r12, mut r13, mut r14, mut r15, mut r16, mut r17, mut r18,
     mut r19, mut r20, mut r21, mut r22, mut r23, mut r24, mut r25, mut r26, mut r27,
@@ -17747,12 +17771,14 @@ pub fn kinetic_energy(
     let [[_, q1, q2, q3, q4, q5, q6]] = q.data.0;
     let [[qd0, qd1, qd2, qd3, qd4, qd5, qd6]] = qd.data.0;
     let [[th0, th1, th2, th3, th4, th5, th6, th7]] = theta.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
-    let (s6, c6) = armgen::math::sin_cos(q6);
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+    ]);
     let [mut r0, mut r1, mut r2, mut r3, mut r4, mut r5, mut r6, mut r7, mut r8, mut r9,
     mut r10, mut r11, mut r12, mut r13, mut r14, mut r15, mut r16, mut r17, mut r18,
     mut r19, mut r20, mut r21, mut r22, mut r23, mut r24, mut r25, mut r26, mut r27,
@@ -18445,12 +18471,14 @@ pub fn kinetic_energy(
 pub fn potential_energy(q: &SVector<f64, DOF>, theta: &SVector<f64, PARAMS>) -> f64 {
     let [[_, q1, q2, q3, q4, q5, q6]] = q.data.0;
     let [[th0, th1, th2, th3, th4, th5, th6, th7]] = theta.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
-    let (s6, c6) = armgen::math::sin_cos(q6);
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+    ]);
     let x0 = -0.003141 * th1;
     let x1 = -0.02872 * th1;
     let x2 = 0.027518 * th2;
@@ -18572,12 +18600,14 @@ pub fn potential_energy(q: &SVector<f64, DOF>, theta: &SVector<f64, PARAMS>) -> 
 #[inline]
 pub fn mass_matrix_parts(q: &SVector<f64, DOF>) -> SMatrix<f64, 7, 56> {
     let [[_, q1, q2, q3, q4, q5, q6]] = q.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
-    let (s6, c6) = armgen::math::sin_cos(q6);
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+    ]);
     let [mut r0, mut r1, mut r2, mut r3, mut r4, mut r5, mut r6, mut r7, mut r8, mut r9,
     mut r10, mut r11, mut r12, mut r13, mut r14, mut r15, mut r16, mut r17, mut r18,
     mut r19, mut r20, mut r21, mut r22, mut r23, mut r24, mut r25, mut r26, mut r27,
@@ -20173,12 +20203,14 @@ pub fn mass_matrix_parts(q: &SVector<f64, DOF>) -> SMatrix<f64, 7, 56> {
 pub fn bias_parts(q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>) -> SMatrix<f64, 7, 8> {
     let [[_, q1, q2, q3, q4, q5, q6]] = q.data.0;
     let [[qd0, qd1, qd2, qd3, qd4, qd5, qd6]] = qd.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
-    let (s6, c6) = armgen::math::sin_cos(q6);
+    let ([s1, s2, s3, s4, s5, s6], [c1, c2, c3, c4, c5, c6]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+        q6,
+    ]);
     let [mut r0, mut r1, mut r2, mut r3, mut r4, mut r5, mut r6, mut r7, mut r8, mut r9,
     mut r10, mut r11, mut r12, mut r13, mut r14, mut r15, mut r16, mut r17, mut r18,
     mut r19, mut r20, mut r21, mut r22, mut r23, mut r24, mut r25, mut r26, mut r27,

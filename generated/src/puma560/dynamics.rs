@@ -63,11 +63,13 @@ pub fn mass_matrix(
 ) -> SMatrix<f64, 6, 6> {
     let [[_, q1, q2, q3, q4, q5]] = q.data.0;
     let [[th0, th1, th2, th3, th4]] = theta.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
+    let ([s1, s2, s3, s4, s5], [c1, c2, c3, c4, c5]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+    ]);
     let x0 = 0.05179225000000001 * th0;
     let x1 = 0.13 + x0;
     let x2 = -0.0004080000000000004 * th0;
@@ -363,11 +365,13 @@ pub fn coriolis_matrix(
     let [[_, q1, q2, q3, q4, q5]] = q.data.0;
     let [[qd0, qd1, qd2, qd3, qd4, qd5]] = qd.data.0;
     let [[th0, th1, th2, th3, th4]] = theta.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
+    let ([s1, s2, s3, s4, s5], [c1, c2, c3, c4, c5]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+    ]);
     let [mut r0, mut r1, mut r2, mut r3, mut r4, mut r5, mut r6, mut r7, mut r8, mut r9,
     mut r10, mut r11, mut r12, mut r13, mut r14, mut r15, mut r16, mut r17, mut r18,
     mut r19, mut r20, mut r21, mut r22, mut r23, mut r24, mut r25, mut r26, mut r27,
@@ -1818,11 +1822,13 @@ pub fn coriolis_matrix(
 pub fn gravity(q: &SVector<f64, DOF>, theta: &SVector<f64, PARAMS>) -> SVector<f64, 6> {
     let [[_, q1, q2, q3, q4, q5]] = q.data.0;
     let [[th0, th1, th2, th3, th4]] = theta.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
+    let ([s1, s2, s3, s4, s5], [c1, c2, c3, c4, c5]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+    ]);
     let x0 = 0.068 * th0;
     let x1 = 0.006 * th0;
     let x2 = 0.2275 * th0;
@@ -1975,11 +1981,13 @@ pub fn inverse_dynamics(
     let [[qd0, qd1, qd2, qd3, qd4, qd5]] = qd.data.0;
     let [[qdd0, qdd1, qdd2, qdd3, qdd4, qdd5]] = qdd.data.0;
     let [[th0, th1, th2, th3, th4]] = theta.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
+    let ([s1, s2, s3, s4, s5], [c1, c2, c3, c4, c5]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+    ]);
     let [mut r0, mut r1, mut r2, mut r3, mut r4, mut r5, mut r6, mut r7, mut r8, mut r9,
     mut r10, mut r11, mut r12, mut r13, mut r14, mut r15, mut r16, mut r17, mut r18,
     mut r19, mut r20, mut r21, mut r22, mut r23, mut r24, mut r25, mut r26, mut r27,
@@ -2483,11 +2491,13 @@ pub fn regressor(
     let [[_, q1, q2, q3, q4, q5]] = q.data.0;
     let [[qd0, qd1, qd2, qd3, qd4, qd5]] = qd.data.0;
     let [[qdd0, qdd1, qdd2, qdd3, qdd4, _]] = qdd.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
+    let ([s1, s2, s3, s4, s5], [c1, c2, c3, c4, c5]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+    ]);
     let [mut r0, mut r1, mut r2, mut r3, mut r4, mut r5, mut r6, mut r7, mut r8, mut r9,
     mut r10, mut r11, mut r12, mut r13, mut r14, mut r15, mut r16, mut r17, mut r18,
     mut r19, mut r20, mut r21, mut r22, mut r23, mut r24, mut r25, mut r26, mut r27,
@@ -3002,11 +3012,13 @@ pub fn known_torque(
     let [[_, q1, q2, q3, q4, q5]] = q.data.0;
     let [[qd0, qd1, qd2, qd3, qd4, qd5]] = qd.data.0;
     let [[qdd0, qdd1, qdd2, qdd3, qdd4, qdd5]] = qdd.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
+    let ([s1, s2, s3, s4, s5], [c1, c2, c3, c4, c5]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+    ]);
     let x0 = qd0 * s1;
     let x1 = qd0 * c1;
     let x2 = qdd0 * s1;
@@ -3232,11 +3244,13 @@ pub fn regressor_sl(
     let [[qd0, qd1, qd2, qd3, qd4, qd5]] = qd.data.0;
     let [[v0, v1, v2, v3, v4, v5]] = v.data.0;
     let [[a0, a1, a2, a3, a4, _]] = a.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
+    let ([s1, s2, s3, s4, s5], [c1, c2, c3, c4, c5]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+    ]);
     let [mut r0, mut r1, mut r2, mut r3, mut r4, mut r5, mut r6, mut r7, mut r8, mut r9,
     mut r10, mut r11, mut r12, mut r13, mut r14, mut r15, mut r16, mut r17, mut r18,
     mut r19, mut r20, mut r21, mut r22, mut r23, mut r24, mut r25, mut r26, mut r27,
@@ -4434,11 +4448,13 @@ pub fn known_sl(
     let [[qd0, qd1, qd2, qd3, qd4, qd5]] = qd.data.0;
     let [[v0, v1, v2, v3, v4, v5]] = v.data.0;
     let [[a0, a1, a2, a3, a4, a5]] = a.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
+    let ([s1, s2, s3, s4, s5], [c1, c2, c3, c4, c5]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+    ]);
     let [mut r0, mut r1, mut r2, mut r3, mut r4, mut r5, mut r6, mut r7, mut r8, mut r9,
     mut r10, mut r11, mut r12, mut r13, mut r14, mut r15, mut r16, mut r17, mut r18,
     mut r19, mut r20, mut r21, mut r22, mut r23, mut r24, mut r25, mut r26, mut r27,
@@ -4875,11 +4891,13 @@ pub fn regressor_base(
     let [[_, q1, q2, q3, q4, q5]] = q.data.0;
     let [[qd0, qd1, qd2, qd3, qd4, qd5]] = qd.data.0;
     let [[qdd0, qdd1, qdd2, qdd3, qdd4, _]] = qdd.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
+    let ([s1, s2, s3, s4, s5], [c1, c2, c3, c4, c5]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+    ]);
     let [mut r0, mut r1, mut r2, mut r3, mut r4, mut r5, mut r6, mut r7, mut r8, mut r9,
     mut r10, mut r11, mut r12, mut r13, mut r14, mut r15, mut r16, mut r17, mut r18,
     mut r19, mut r20, mut r21, mut r22, mut r23, mut r24, mut r25, mut r26, mut r27,
@@ -5394,11 +5412,13 @@ pub fn mass_matrix_dot(
     let [[_, q1, q2, q3, q4, q5]] = q.data.0;
     let [[qd0, qd1, qd2, qd3, qd4, qd5]] = qd.data.0;
     let [[th0, th1, th2, th3, th4]] = theta.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
+    let ([s1, s2, s3, s4, s5], [c1, c2, c3, c4, c5]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+    ]);
     let [mut r0, mut r1, mut r2, mut r3, mut r4, mut r5, mut r6, mut r7, mut r8, mut r9,
     mut r10, mut r11, mut r12, mut r13, mut r14, mut r15, mut r16, mut r17, mut r18,
     mut r19, mut r20, mut r21, mut r22, mut r23, mut r24, mut r25, mut r26, mut r27,
@@ -6858,11 +6878,13 @@ pub fn mass_matrix_dot(
 #[inline]
 pub fn mass_matrix_known(q: &SVector<f64, DOF>) -> SMatrix<f64, 6, 6> {
     let [[_, q1, q2, q3, q4, q5]] = q.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
+    let ([s1, s2, s3, s4, s5], [c1, c2, c3, c4, c5]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+    ]);
     let x0 = 0.00033999999999999997 * s4;
     let x1 = 0.00033999999999999997 * c4;
     let x2 = s4 * x0;
@@ -7009,11 +7031,13 @@ pub fn mass_matrix_known(q: &SVector<f64, DOF>) -> SMatrix<f64, 6, 6> {
 pub fn bias_known(q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>) -> SVector<f64, 6> {
     let [[_, q1, q2, q3, q4, q5]] = q.data.0;
     let [[qd0, qd1, qd2, qd3, qd4, qd5]] = qd.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
+    let ([s1, s2, s3, s4, s5], [c1, c2, c3, c4, c5]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+    ]);
     let x0 = qd0 * s1;
     let x1 = qd0 * c1;
     let x2 = qd1 * x1;
@@ -7219,11 +7243,13 @@ pub fn kinetic_energy(
     let [[_, q1, q2, q3, q4, q5]] = q.data.0;
     let [[qd0, qd1, qd2, qd3, qd4, qd5]] = qd.data.0;
     let [[th0, th1, th2, th3, th4]] = theta.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
+    let ([s1, s2, s3, s4, s5], [c1, c2, c3, c4, c5]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+    ]);
     let x0 = 0.05179225000000001 * th0;
     let x1 = 0.13 + x0;
     let x2 = -0.0004080000000000004 * th0;
@@ -7578,10 +7604,7 @@ pub fn kinetic_energy(
 pub fn potential_energy(q: &SVector<f64, DOF>, theta: &SVector<f64, PARAMS>) -> f64 {
     let [[_, q1, q2, q3, q4, _]] = q.data.0;
     let [[th0, th1, th2, th3, th4]] = theta.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (_, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
+    let ([s1, s2, _, s4], [c1, c2, c3, c4]) = armgen::math::sin_cos_n([q1, q2, q3, q4]);
     let x0 = 0.068 * th0;
     let x1 = 0.006 * th0;
     let x2 = 0.07 * th1;
@@ -7630,11 +7653,13 @@ pub fn potential_energy(q: &SVector<f64, DOF>, theta: &SVector<f64, PARAMS>) -> 
 #[inline]
 pub fn mass_matrix_parts(q: &SVector<f64, DOF>) -> SMatrix<f64, 6, 30> {
     let [[_, q1, q2, q3, q4, q5]] = q.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
+    let ([s1, s2, s3, s4, s5], [c1, c2, c3, c4, c5]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+    ]);
     let x0 = -0.0004080000000000004 * c1;
     let x1 = 0.05179225000000001 * s1;
     let x2 = x0 + x1;
@@ -8071,11 +8096,13 @@ pub fn mass_matrix_parts(q: &SVector<f64, DOF>) -> SMatrix<f64, 6, 30> {
 pub fn bias_parts(q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>) -> SMatrix<f64, 6, 5> {
     let [[_, q1, q2, q3, q4, q5]] = q.data.0;
     let [[qd0, qd1, qd2, qd3, qd4, qd5]] = qd.data.0;
-    let (s1, c1) = armgen::math::sin_cos(q1);
-    let (s2, c2) = armgen::math::sin_cos(q2);
-    let (s3, c3) = armgen::math::sin_cos(q3);
-    let (s4, c4) = armgen::math::sin_cos(q4);
-    let (s5, c5) = armgen::math::sin_cos(q5);
+    let ([s1, s2, s3, s4, s5], [c1, c2, c3, c4, c5]) = armgen::math::sin_cos_n([
+        q1,
+        q2,
+        q3,
+        q4,
+        q5,
+    ]);
     let [mut r0, mut r1, mut r2, mut r3, mut r4, mut r5, mut r6, mut r7, mut r8, mut r9,
     mut r10, mut r11, mut r12, mut r13, mut r14, mut r15, mut r16, mut r17, mut r18,
     mut r19, mut r20, mut r21, mut r22, mut r23, mut r24, mut r25, mut r26, mut r27,

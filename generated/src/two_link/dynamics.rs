@@ -89,8 +89,7 @@ pub fn coriolis_matrix(
 pub fn gravity(q: &SVector<f64, DOF>, theta: &SVector<f64, PARAMS>) -> SVector<f64, 2> {
     let [[q0, q1]] = q.data.0;
     let [[th0, th1]] = theta.data.0;
-    let (s0, c0) = armgen::math::sin_cos(q0);
-    let (s1, c1) = armgen::math::sin_cos(q1);
+    let ([s0, s1], [c0, c1]) = armgen::math::sin_cos_n([q0, q1]);
     let x0 = 9.8 * s0;
     let x1 = 9.8 * c0;
     let x2 = th0 * x1;
@@ -129,8 +128,7 @@ pub fn inverse_dynamics(
     let [[qd0, qd1]] = qd.data.0;
     let [[qdd0, qdd1]] = qdd.data.0;
     let [[th0, th1]] = theta.data.0;
-    let (s0, c0) = armgen::math::sin_cos(q0);
-    let (s1, c1) = armgen::math::sin_cos(q1);
+    let ([s0, s1], [c0, c1]) = armgen::math::sin_cos_n([q0, q1]);
     let x0 = 9.8 * s0;
     let x1 = 9.8 * c0;
     let x2 = qd0 * qd0;
@@ -171,8 +169,7 @@ pub fn regressor(
     let [[q0, q1]] = q.data.0;
     let [[qd0, qd1]] = qd.data.0;
     let [[qdd0, qdd1]] = qdd.data.0;
-    let (s0, c0) = armgen::math::sin_cos(q0);
-    let (s1, c1) = armgen::math::sin_cos(q1);
+    let ([s0, s1], [c0, c1]) = armgen::math::sin_cos_n([q0, q1]);
     let x0 = 9.8 * s0;
     let x1 = 9.8 * c0;
     let x2 = qd0 * qd0;
@@ -216,8 +213,7 @@ pub fn regressor_sl(
     let [[qd0, qd1]] = qd.data.0;
     let [[v0, v1]] = v.data.0;
     let [[a0, a1]] = a.data.0;
-    let (s0, c0) = armgen::math::sin_cos(q0);
-    let (s1, c1) = armgen::math::sin_cos(q1);
+    let ([s0, s1], [c0, c1]) = armgen::math::sin_cos_n([q0, q1]);
     let x0 = 9.8 * s0;
     let x1 = 9.8 * c0;
     let x2 = qd0 + qd1;
@@ -280,8 +276,7 @@ pub fn regressor_base(
     let [[q0, q1]] = q.data.0;
     let [[qd0, qd1]] = qd.data.0;
     let [[qdd0, qdd1]] = qdd.data.0;
-    let (s0, c0) = armgen::math::sin_cos(q0);
-    let (s1, c1) = armgen::math::sin_cos(q1);
+    let ([s0, s1], [c0, c1]) = armgen::math::sin_cos_n([q0, q1]);
     let x0 = 9.8 * s0;
     let x1 = 9.8 * c0;
     let x2 = qd0 * qd0;
@@ -377,8 +372,7 @@ pub fn kinetic_energy(
 pub fn potential_energy(q: &SVector<f64, DOF>, theta: &SVector<f64, PARAMS>) -> f64 {
     let [[q0, q1]] = q.data.0;
     let [[th0, th1]] = theta.data.0;
-    let (s0, c0) = armgen::math::sin_cos(q0);
-    let (s1, c1) = armgen::math::sin_cos(q1);
+    let ([s0, s1], [c0, c1]) = armgen::math::sin_cos_n([q0, q1]);
     let x0 = c0 * s1;
     let x1 = s0 * c1;
     let x2 = x0 + x1;
@@ -408,8 +402,7 @@ pub fn mass_matrix_parts(q: &SVector<f64, DOF>) -> SMatrix<f64, 2, 4> {
 pub fn bias_parts(q: &SVector<f64, DOF>, qd: &SVector<f64, DOF>) -> SMatrix<f64, 2, 2> {
     let [[q0, q1]] = q.data.0;
     let [[qd0, qd1]] = qd.data.0;
-    let (s0, c0) = armgen::math::sin_cos(q0);
-    let (s1, c1) = armgen::math::sin_cos(q1);
+    let ([s0, s1], [c0, c1]) = armgen::math::sin_cos_n([q0, q1]);
     let x0 = 9.8 * s0;
     let x1 = 9.8 * c0;
     let x2 = qd0 * qd0;
