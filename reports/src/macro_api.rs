@@ -288,13 +288,13 @@ pub fn check(input: &ControllerInput, manifest_dir: Option<&str>) -> Result<Chec
             .filter(|c| c.verdict != Verdict::Pass)
         {
             problems.push(Problem {
-                span: deciding_span(input, spec, &c.name),
+                span: deciding_span(input, c.gain.as_deref()),
                 message: condition_message(spec, c, &cite),
             });
         }
         for l in checks.lmis.iter().filter(|l| l.verdict != Verdict::Pass) {
             problems.push(Problem {
-                span: deciding_span(input, spec, &l.name),
+                span: deciding_span(input, l.gain.as_deref()),
                 message: lmi_message(spec, l, &cite),
             });
         }
@@ -348,29 +348,17 @@ fn gain_problem(input: &ControllerInput, e: &GainError) -> Problem {
     }
 }
 
-/// The span of the gain whose symbol the condition names (first on its left side), else the
-/// controller's name.
-fn deciding_span(input: &ControllerInput, spec: &ControllerSpec, name: &str) -> Span {
-    let left = name.split(['<', '>', '≤', '≥']).next().unwrap_or(name);
-    let find = |text: &str| {
-        spec.gains
-            .iter()
-            .filter(|g| text.contains(g.symbol))
-            .find_map(|g| {
-                input
-                    .gains
-                    .iter()
-                    .find(|a| a.name == g.name)
-                    .map(|a| a.span)
-            })
-    };
-    find(left)
-        .or_else(|| find(name))
+/// The span of the value of the gain that decides a failed check (the theory records it, see
+/// [`Condition::gain`]), else the controller's name: conditions on the model alone have no gain
+/// to point at, and guessing one from the condition's text would point at the wrong token.
+fn deciding_span(input: &ControllerInput, gain: Option<&str>) -> Span {
+    gain.and_then(|name| input.gains.iter().find(|a| a.name == name))
+        .map(|a| a.span)
         .unwrap_or_else(|| input.controller.span())
 }
 
 fn condition_message(spec: &ControllerSpec, c: &Condition, cite: &str) -> String {
-    let num = crate::render::fmt_num;
+    let num = crate::render::fmt_side;
     let what = match c.verdict {
         Verdict::Fail => "fails",
         _ => "cannot be verified",

@@ -4,7 +4,8 @@
 //! intervals outwards) into a view model, so the template only lays them out.
 
 use super::{
-    fmt_gain, fmt_interval, fmt_interval_outward, fmt_num, svg, Condition, LmiEntry, Matrix, Report,
+    fmt_gain, fmt_interval, fmt_interval_outward, fmt_num, fmt_side, svg, Condition, LmiEntry,
+    Matrix, Report,
 };
 use crate::verdict::Verdict;
 use serde::Serialize;
@@ -179,10 +180,10 @@ fn non_pass_condition(c: &Condition) -> Option<String> {
         c.verdict,
         c.name,
         c.source,
-        fmt_num(c.lhs),
+        fmt_side(c.lhs),
         c.relation.symbol(),
-        fmt_num(c.rhs),
-        fmt_num(c.margin)
+        fmt_side(c.rhs),
+        fmt_side(c.margin)
     );
     if let Some(n) = &c.note {
         s.push_str(&format!(". {n}"));
@@ -231,10 +232,10 @@ fn view(report: &Report) -> View<'_> {
         .map(|c| CondRow {
             name: cell(&c.name),
             source: cell(&c.source),
-            lhs: fmt_num(c.lhs),
+            lhs: fmt_side(c.lhs),
             rel: c.relation.symbol(),
-            rhs: fmt_num(c.rhs),
-            margin: fmt_num(c.margin),
+            rhs: fmt_side(c.rhs),
+            margin: fmt_side(c.margin),
             verdict: c.verdict.as_str(),
             note: c.note.clone(),
         })

@@ -164,6 +164,12 @@ pub struct Condition {
     /// Explanation, in particular of any non-PASS verdict.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub note: Option<String>,
+    /// The gain (its name in the catalogue, `kv`) a user would change to fix this condition when
+    /// it fails; `None` for conditions on the model alone. `controller!` points a failed
+    /// condition's error at this gain. Not serialised: the report names gains in the condition
+    /// text, and a new JSON field would change every report for a compile-time concern.
+    #[serde(skip)]
+    pub gain: Option<String>,
 }
 
 /// One model bound.
@@ -250,6 +256,9 @@ pub struct LmiEntry {
     /// Explanation (solver status, why INCONCLUSIVE, what `value` means).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub note: Option<String>,
+    /// The gain that decides the check, as for [`Condition::gain`] (not serialised either).
+    #[serde(skip)]
+    pub gain: Option<String>,
 }
 
 /// Closed-loop simulation samples, time-major.
@@ -336,6 +345,12 @@ impl Relation {
 }
 
 impl Condition {
+    /// The condition with `gain` as its deciding gain (see [`Condition::gain`]).
+    pub fn decided_by(mut self, gain: &str) -> Condition {
+        self.gain = Some(gain.into());
+        self
+    }
+
     /// Whether a stored PASS is backed by the numbers: the relation holds on
     /// `lhs`/`rhs` and the margin is not negative (or NaN).
     pub fn pass_is_consistent(&self) -> bool {
@@ -350,6 +365,14 @@ impl Condition {
         } else {
             self.verdict
         }
+    }
+}
+
+impl LmiEntry {
+    /// The check with `gain` as its deciding gain (see [`Condition::gain`]).
+    pub fn decided_by(mut self, gain: &str) -> LmiEntry {
+        self.gain = Some(gain.into());
+        self
     }
 }
 
@@ -466,6 +489,16 @@ pub enum Round {
 /// Formats a number with [`SIG_DIGITS`] significant digits, rounded to nearest.
 pub fn fmt_num(x: f64) -> String {
     fmt_num_dir(x, Round::Nearest)
+}
+
+/// A side or margin of a condition as shown: [`fmt_num`], except that a side the theory could not
+/// compute (NaN) reads "not computed" (the condition's note says why) instead of `NaN`.
+pub fn fmt_side(x: f64) -> String {
+    if x.is_nan() {
+        "not computed".into()
+    } else {
+        fmt_num(x)
+    }
 }
 
 /// Formats a number with [`SIG_DIGITS`] significant digits in the given

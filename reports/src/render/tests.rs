@@ -49,6 +49,7 @@ fn lyapunov_entry() -> LmiEntry {
         }
     }
     LmiEntry {
+        gain: None,
         name: "Lyapunov P for the error dynamics".into(),
         kind: LmiKind::Lyapunov,
         a: Some(a),
@@ -66,6 +67,7 @@ fn lyapunov_entry() -> LmiEntry {
 
 fn cond(name: &str, lhs: f64, rhs: f64, verdict: Verdict) -> Condition {
     Condition {
+        gain: None,
         name: name.into(),
         source: "Spong, Hutchinson & Vidyasagar, Robot Modeling and Control, §8.3".into(),
         lhs,
@@ -331,6 +333,7 @@ fn render_overall_verdict_rule() {
     let f = || cond("b", 2.0, 1.0, Verdict::Fail);
     let i = || cond("c", 1.0, 1.0, Verdict::Inconclusive);
     let lmi = |v| LmiEntry {
+        gain: None,
         verdict: v,
         ..lyapunov_entry()
     };

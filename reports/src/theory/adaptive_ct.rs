@@ -192,10 +192,11 @@ impl Theory for AdaptiveCt {
             .zip(&psi)
             .map(|(v, p)| v - p)
             .fold(f64::INFINITY, f64::min);
+        // ψ, the filter's zero, is what a user moves into (0, k_v) (k_v also sets the servo).
         out.conditions
-            .push(common::exact(SPR_LOW, SOURCE, low, Relation::Gt, 0.0));
+            .push(common::exact(SPR_LOW, SOURCE, low, Relation::Gt, 0.0).decided_by("psi"));
         out.conditions
-            .push(common::exact(SPR_HIGH, SOURCE, high, Relation::Gt, 0.0));
+            .push(common::exact(SPR_HIGH, SOURCE, high, Relation::Gt, 0.0).decided_by("psi"));
 
         // KYP certificate per distinct joint filter (the filter is diagonal, so it is SPR iff every
         // diagonal entry is; per-joint 2-state LMIs are also better conditioned than one 2n-state
@@ -221,11 +222,12 @@ impl Theory for AdaptiveCt {
                 Some(sys) => {
                     let entry = spr_entry(&name, &sys);
                     spr_ok &= entry.verdict == Verdict::Pass;
-                    out.lmis.push(entry);
+                    out.lmis.push(entry.decided_by("psi"));
                 }
                 None => {
                     spr_ok = false;
                     out.lmis.push(LmiEntry {
+                        gain: Some("psi".into()),
                         name,
                         kind: LmiKind::Spr,
                         a: None,
@@ -267,7 +269,8 @@ impl Theory for AdaptiveCt {
             &a,
             &q,
         );
-        out.lmis.push(entry);
+        // A is Hurwitz iff k_p, k_v > 0 (checked on their own); k_v, the damping, is named.
+        out.lmis.push(entry.decided_by("kv"));
         let closed = DMatrix::from_fn(2 * n, 2 * n, |i, j| {
             let (ji, jj) = (i % n, j % n);
             if ji != jj {
@@ -356,6 +359,7 @@ pub const GAMMA: f64 = 2.0;
 fn spr_entry(name: &str, sys: &StateSpace) -> LmiEntry {
     match certify_spr(sys) {
         Ok(r) => LmiEntry {
+            gain: None,
             name: name.into(),
             kind: LmiKind::Spr,
             a: Some(rows(&sys.a)),
@@ -374,6 +378,7 @@ fn spr_entry(name: &str, sys: &StateSpace) -> LmiEntry {
             )),
         },
         Err(e) => LmiEntry {
+            gain: None,
             name: name.into(),
             kind: LmiKind::Spr,
             a: Some(rows(&sys.a)),

@@ -226,9 +226,9 @@ impl Theory for AdaptiveRobust {
             common::mass_matrix_bounds(ctx, ThetaRange::Uncertain, "assumption 3", &mut out.bounds);
         out.conditions.push(mu);
         out.conditions
-            .push(positive(KEPS_CONDITION, gains.scalar("keps")));
+            .push(positive(KEPS_CONDITION, gains.scalar("keps")).decided_by("keps"));
         out.conditions
-            .push(positive(EPS0_CONDITION, gains.scalar("eps0")));
+            .push(positive(EPS0_CONDITION, gains.scalar("eps0")).decided_by("eps0"));
         let sc = self.scenario(ctx.arm);
         match deltas(ctx, gains, &sc) {
             Ok(d) => {

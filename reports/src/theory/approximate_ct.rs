@@ -17,7 +17,7 @@ use crate::bounds::{
 };
 use crate::lmi::l2gain::{certify_l2_gain, hinf_sweep};
 use crate::lmi::statespace::StateSpace;
-use crate::render::{LmiEntry, LmiKind, Relation, Theorem};
+use crate::render::{Condition, LmiEntry, LmiKind, Relation, Theorem};
 use crate::scenario::Scenario;
 use crate::trajectory::Trajectory;
 use crate::verdict::Verdict;
@@ -158,6 +158,64 @@ fn delta_candidates(kp: &[f64], kv: &[f64], beta: f64, d: [f64; 3], w: f64) -> V
     ok.into_iter().step_by(step).collect()
 }
 
+/// A necessary condition for the theorem's bounded-real step, with frequency-domain witnesses:
+/// whatever δ, w and γ the lemma uses, γ > ‖[βK; δW](sI − A)⁻¹B‖∞ ≥ max(βγ_K, δγ_ė), with
+/// γ_K = ‖K(sI − A)⁻¹B‖∞ and γ_ė = ‖[0 I](sI − A)⁻¹B‖∞ (sub-blocks of the stacked response; W
+/// leaves ė unweighted). The decrease annulus needs δ > kc, k = d1 + 2√(d0 d2), c = γ/√(1 − γ²),
+/// and with x = δγ_ė < 1 that is possible only if (βγ_K)² + (kγ_ė)² < 1 (both cases x ≥ βγ_K
+/// and x < βγ_K reduce to it). Values of σ_max at sampled frequencies are attained, so they are
+/// lower bounds of γ_K, γ_ė and make [`Obstruction::value`] ≥ 1 a proof that no δ, w works.
+#[derive(Clone, Copy, Debug)]
+pub struct Obstruction {
+    /// β σ_max(K(jω_K I − A)⁻¹B) at the witness ω_K: a lower bound of βγ_K.
+    pub beta_gamma_k: f64,
+    /// The witness frequency of `beta_gamma_k`, rad/s (`None`: attained as ω → ∞).
+    pub omega_k: Option<f64>,
+    /// σ_max([0 I](jω_ė I − A)⁻¹B) at the witness ω_ė: a lower bound of γ_ė.
+    pub gamma_ed: f64,
+    /// The witness frequency of `gamma_ed`, rad/s.
+    pub omega_ed: Option<f64>,
+    /// k = d1 + 2√(d0 d2).
+    pub k: f64,
+    /// (βγ_K)² + (kγ_ė)² from the witnesses: ≥ 1 proves the bounded-real step impossible.
+    pub value: f64,
+}
+
+/// The witnesses of [`Obstruction`] for these gains and model-error terms (frequency sweeps of
+/// the two sub-blocks, [`hinf_sweep`]), `None` if a realization is not finite.
+pub fn obstruction(kp: &[f64], kv: &[f64], beta: f64, d: [f64; 3]) -> Option<Obstruction> {
+    let n = kp.len();
+    let a = common::pd_error_system(kp, kv);
+    let mut b = DMatrix::zeros(2 * n, n);
+    let mut ed = DMatrix::zeros(n, 2 * n);
+    for i in 0..n {
+        b[(n + i, i)] = 1.0;
+        ed[(i, n + i)] = 1.0;
+    }
+    let zero = || DMatrix::zeros(n, n);
+    let sk =
+        hinf_sweep(&StateSpace::new(a.clone(), b.clone(), k_matrix(kp, kv) * beta, zero()).ok()?);
+    let se = hinf_sweep(&StateSpace::new(a, b, ed, zero()).ok()?);
+    let k = d[1] + 2.0 * (d[0] * d[2]).sqrt();
+    Some(Obstruction {
+        beta_gamma_k: sk.lower_bound,
+        omega_k: sk.omega_peak,
+        gamma_ed: se.lower_bound,
+        omega_ed: se.omega_peak,
+        k,
+        value: sk.lower_bound.powi(2) + (k * se.lower_bound).powi(2),
+    })
+}
+
+/// Name of the necessary condition of [`Obstruction`] in the report.
+pub const OBSTRUCTION_CONDITION: &str =
+    "bounded-real lemma with C = [βK; δW] and a decrease annulus, \
+     necessary for some δ, w: (βγ_K)² + (kγ_ė)² < 1, k = d1 + 2√(d0 d2)";
+
+fn omega_text(w: Option<f64>) -> String {
+    w.map_or("∞".into(), num)
+}
+
 /// Certified analyses tried per weight w (each one bounded-real LMI).
 const MAX_CANDIDATES: usize = 6;
 
@@ -275,7 +333,8 @@ impl Theory for ApproximateCt {
         let (mb, t) = match error_terms(ctx, &sc, eps) {
             Ok(x) => x,
             Err(e) => {
-                let mut c = common::exact("β̂ < 1", SOURCE, f64::NAN, Relation::Lt, 1.0);
+                let mut c = common::exact("β̂ < 1", SOURCE, f64::NAN, Relation::Lt, 1.0)
+                    .decided_by("theta_error");
                 c.note = Some(format!("the model-error bounds could not be computed: {e}"));
                 out.conditions.push(c);
                 return out;
@@ -312,20 +371,27 @@ impl Theory for ApproximateCt {
         for (k, b, d) in entries {
             out.bounds.insert(k.into(), common::bound_entry(b, d));
         }
-        out.conditions.push(common::enclosed(
-            "μ1 > 0 over Θ (M(q) uniformly positive definite)",
-            SOURCE,
-            mb.mu1.certified,
-            Relation::Gt,
-            [0.0, 0.0],
-        ));
-        out.conditions.push(common::enclosed(
-            "β̂ = sup ‖M̂⁻¹ΔM‖ < 1 (the model's inertia error is invertible: β finite)",
-            SOURCE,
-            mb.beta_hat.certified,
-            Relation::Lt,
-            [1.0, 1.0],
-        ));
+        out.conditions.push(
+            common::enclosed(
+                "μ1 > 0 over Θ (M(q) uniformly positive definite)",
+                SOURCE,
+                mb.mu1.certified,
+                Relation::Gt,
+                [0.0, 0.0],
+            )
+            // Θ is the box of relative size ε_θ around θ̂: a smaller ε_θ is the fix.
+            .decided_by("theta_error"),
+        );
+        out.conditions.push(
+            common::enclosed(
+                "β̂ = sup ‖M̂⁻¹ΔM‖ < 1 (the model's inertia error is invertible: β finite)",
+                SOURCE,
+                mb.beta_hat.certified,
+                Relation::Lt,
+                [1.0, 1.0],
+            )
+            .decided_by("theta_error"),
+        );
         let Terms {
             bh,
             beta,
@@ -341,47 +407,37 @@ impl Theory for ApproximateCt {
             return out;
         }
         let Some(a) = analyse(&kp, &kv, bh, beta, d) else {
-            let mut c = common::exact(
-                "bounded-real lemma: ‖[βK; δW](sI − A)⁻¹B‖∞ < 1 for some δ, w with a decrease annulus",
-                SOURCE,
-                f64::NAN,
-                Relation::Lt,
-                1.0,
-            );
-            c.verdict = Verdict::Fail;
-            c.note = Some(format!(
-                "no δ on the grid gives γ < 1 with a non-empty decrease annulus (β = {}, d = [{}, {}, {}]): \
-                 the gains cannot dominate this model error; raise K_p, K_v or reduce ε_θ",
-                num(beta),
-                num(d[0]),
-                num(d[1]),
-                num(d[2])
-            ));
-            out.conditions.push(c);
+            out.conditions
+                .push(obstruction_condition(&kp, &kv, beta, d));
             return out;
         };
-        out.lmis.push(a.lmi.clone());
+        out.lmis.push(a.lmi.clone().decided_by("kv"));
         out.conditions.push(common::exact(
             "γ < 1 (bounded-real lemma for C = [βK; δW]: the loop gain of the inertia error is below 1)",
             SOURCE,
             a.gamma,
             Relation::Lt,
             1.0,
-        ));
-        out.conditions.push(common::exact(
-            "δ − c d1 > 0 (decrease dominates the speed-dependent error)",
-            SOURCE,
-            a.delta - a.c * d[1],
-            Relation::Gt,
-            0.0,
-        ));
+        )
+        .decided_by("kv"));
+        out.conditions.push(
+            common::exact(
+                "δ − c d1 > 0 (decrease dominates the speed-dependent error)",
+                SOURCE,
+                a.delta - a.c * d[1],
+                Relation::Gt,
+                0.0,
+            )
+            .decided_by("kv"),
+        );
         out.conditions.push(common::exact(
             "λ_max ρ₋² < λ_min ρ₊², λ of W⁻¹PW⁻¹ (the ultimate set lies inside the decrease annulus)",
             SOURCE,
             a.p_eigs[1] * a.rho[0] * a.rho[0],
             Relation::Lt,
             a.p_eigs[0] * a.rho[1] * a.rho[1],
-        ));
+        )
+        .decided_by("kv"));
         let x0v: Vec<f64> = (0..2 * n)
             .map(|k| {
                 let i = k % n;
@@ -395,13 +451,16 @@ impl Theory for ApproximateCt {
             .collect();
         let x0 = a.weighted_norm(&x0v);
         let v0 = a.p_eigs[1] * x0 * x0;
-        out.conditions.push(common::exact(
-            "V(x(0)) ≤ λ_max‖Wx(0)‖² < λ_min ρ₊² (the scenario's initial error is covered)",
-            SOURCE,
-            v0,
-            Relation::Lt,
-            a.p_eigs[0] * a.rho[1] * a.rho[1],
-        ));
+        out.conditions.push(
+            common::exact(
+                "V(x(0)) ≤ λ_max‖Wx(0)‖² < λ_min ρ₊² (the scenario's initial error is covered)",
+                SOURCE,
+                v0,
+                Relation::Lt,
+                a.p_eigs[0] * a.rho[1] * a.rho[1],
+            )
+            .decided_by("kv"),
+        );
         // Speed: |q̇ᵢ| ≤ |q̇_d,i| + ‖ė‖ with ‖ė‖² ≤ V_c λ_max((P⁻¹)_ėė) on V ≤ V_c.
         let vc = v0.max(a.p_eigs[1] * a.rho[0] * a.rho[0]);
         let ed_sup = (vc * a.pinv_blocks[1]).sqrt();
@@ -420,7 +479,8 @@ impl Theory for ApproximateCt {
             ed_sup,
             Relation::Le,
             speed_room,
-        ));
+        )
+        .decided_by("kv"));
         let e_sup = (vc * a.pinv_blocks[0]).sqrt();
         let q_room = super::spong_saturation::trajectory_room(ctx.arm, &sc.trajectory);
         let full_turn = ctx
@@ -430,13 +490,17 @@ impl Theory for ApproximateCt {
             .iter()
             .all(|[lo, hi]| hi - lo >= 2.0 * std::f64::consts::PI);
         if !full_turn {
-            out.conditions.push(common::exact(
-                "sup ‖e‖ on the invariant set ≤ room of q_d in the q box",
-                SOURCE,
-                e_sup,
-                Relation::Le,
-                q_room,
-            ));
+            out.conditions.push(
+                common::exact(
+                    "sup ‖e‖ on the invariant set ≤ room of q_d in the q box",
+                    SOURCE,
+                    e_sup,
+                    Relation::Le,
+                    q_room,
+                )
+                // The position error over the invariant set shrinks with the stiffness k_p.
+                .decided_by("kp"),
+            );
         }
         out.certificates = format!(
             "Model error over Θ (ε_θ = {}): β̂ ≤ {}, β ≤ {}, ν_G ≤ {}, ν_C ≤ {}, 1/μ1 ≤ {}; trajectory V_M = {}, \
@@ -470,6 +534,55 @@ impl Theory for ApproximateCt {
         );
         out
     }
+}
+
+/// The report's condition when no δ of the grid certifies the bounded-real step: the necessary
+/// condition of [`Obstruction`] with its witnesses. FAIL when the witnesses violate it (a proof);
+/// INCONCLUSIVE when it holds, since the grid is then not known to have missed nothing.
+fn obstruction_condition(kp: &[f64], kv: &[f64], beta: f64, d: [f64; 3]) -> Condition {
+    let terms = format!(
+        "β = {}, d = [{}, {}, {}]",
+        num(beta),
+        num(d[0]),
+        num(d[1]),
+        num(d[2])
+    );
+    let Some(o) = obstruction(kp, kv, beta, d) else {
+        let mut c = common::exact(OBSTRUCTION_CONDITION, SOURCE, f64::NAN, Relation::Lt, 1.0);
+        c.note = Some(format!(
+            "the error loop's realization is not finite ({terms}): no frequency response to bound"
+        ));
+        return c.decided_by("kv");
+    };
+    let mut c = common::exact(OBSTRUCTION_CONDITION, SOURCE, o.value, Relation::Lt, 1.0);
+    let witnesses = format!(
+        "βγ_K ≥ {} at ω = {} rad/s, γ_ė ≥ {} at ω = {} rad/s (witnesses: σ_max of the frequency \
+         response there), k = {} ({terms})",
+        num(o.beta_gamma_k),
+        omega_text(o.omega_k),
+        num(o.gamma_ed),
+        omega_text(o.omega_ed),
+        num(o.k)
+    );
+    match c.verdict {
+        Verdict::Fail => {
+            c.note = Some(format!(
+                "{witnesses}: every δ, w has γ ≥ max(βγ_K, δγ_ė), and a decrease annulus needs \
+                 δ > kγ/√(1 − γ²), so no bounded-real certificate with γ < 1 and an annulus exists; \
+                 raise K_v (γ_ė = max_i 1/k_v,i), or reduce ε_θ"
+            ));
+        }
+        Verdict::Pass => {
+            c.verdict = Verdict::Inconclusive;
+            c.note = Some(format!(
+                "{witnesses}: the necessary condition holds, but no δ of the grid gave a certified \
+                 γ < 1 with a non-empty decrease annulus, so the theorem's step is not shown"
+            ));
+        }
+        Verdict::Inconclusive => {}
+    }
+    // γ_ė, the ė-part of the loop's response, peaks at 1/k_v (at ω = √k_p): k_v is what a user raises.
+    c.decided_by("kv")
 }
 
 /// The model-error terms of the theorem (upper ends of the certified bounds).
@@ -599,6 +712,7 @@ pub fn analyse_at(
     let n2 = sys.states();
     let p = DMatrix::from_fn(n2, n2, |i, j| r.p.as_ref().map_or(f64::NAN, |p| p[i][j]));
     let entry = LmiEntry {
+        gain: None,
         name: "bounded-real lemma of the error loop, C = [βK; δW]".into(),
         kind: LmiKind::L2Gain,
         a: Some(crate::lmi::linalg::rows(&sys.a)),
@@ -645,4 +759,102 @@ pub fn analyse_at(
         pinv_blocks,
         lmi: entry,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Complex;
+    use std::path::PathBuf;
+
+    fn two_link() -> Arm {
+        let path =
+            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../generated/src/two_link/arm.toml");
+        armgen_gen::describe::load(&path)
+            .expect("the bundled two-link arm")
+            .0
+    }
+
+    /// σ_max(C(jωI − A)⁻¹B) by a complex SVD of nalgebra, for the per-joint loop
+    /// ë + k_v ė + k_p e = η written out by hand (not through [`common::pd_error_system`]).
+    fn sigma_max(kp: &[f64], kv: &[f64], c: &DMatrix<f64>, omega: f64) -> f64 {
+        let n = kp.len();
+        let mut a = DMatrix::<Complex<f64>>::zeros(2 * n, 2 * n);
+        let mut b = DMatrix::<Complex<f64>>::zeros(2 * n, n);
+        for i in 0..n {
+            a[(i, n + i)] = Complex::new(1.0, 0.0);
+            a[(n + i, i)] = Complex::new(-kp[i], 0.0);
+            a[(n + i, n + i)] = Complex::new(-kv[i], 0.0);
+            b[(n + i, i)] = Complex::new(1.0, 0.0);
+        }
+        let jw = DMatrix::<Complex<f64>>::identity(2 * n, 2 * n) * Complex::new(0.0, omega);
+        let x = (jw - a).lu().solve(&b).expect("jω is not a pole");
+        let g = c.map(|v| Complex::new(v, 0.0)) * x;
+        g.svd(false, false).singular_values.max()
+    }
+
+    #[test]
+    fn a_failed_bounded_real_step_has_a_finite_witnessed_lhs() {
+        let arm = two_link();
+        let dynamics = armgen_gen::dynamics::derive(&arm);
+        let ctx = Context::new(&arm, &dynamics);
+        let spec = ApproximateCt.spec();
+        let input = controllers::gains::input(&[
+            ("kp", GainValue::Scalar(4.0)),
+            ("kv", GainValue::Scalar(1.0)),
+            ("theta_error", GainValue::Scalar(0.05)),
+        ]);
+        let gains = Gains::resolve(spec, arm.dof(), arm.params.len(), &input).unwrap();
+        let checks = ApproximateCt.check(&ctx, &gains);
+        for c in &checks.conditions {
+            assert!(
+                c.lhs.is_finite() && c.rhs.is_finite() && c.margin.is_finite(),
+                "{}: {} {} {}",
+                c.name,
+                c.lhs,
+                c.rhs,
+                c.margin
+            );
+        }
+        let c = checks
+            .conditions
+            .iter()
+            .find(|c| c.name == OBSTRUCTION_CONDITION)
+            .expect("the bounded-real condition");
+        assert_eq!(c.verdict, Verdict::Fail);
+        assert!(c.lhs >= 1.0, "{}", c.lhs);
+        assert_eq!(c.gain.as_deref(), Some("kv"));
+        let note = c.note.as_deref().unwrap();
+        assert!(
+            note.contains("(witnesses") && !note.contains("NaN"),
+            "{note}"
+        );
+
+        // Recompute both witnesses at their frequencies, independently of the sweep.
+        let sc = ApproximateCt.scenario(&arm);
+        let (_, t) = error_terms(&ctx, &sc, 0.05).unwrap();
+        let (kp, kv) = (gains.diagonal("kp"), gains.diagonal("kv"));
+        let o = obstruction(&kp, &kv, t.beta, t.d).unwrap();
+        let n = arm.dof();
+        let mut k = DMatrix::zeros(n, 2 * n);
+        let mut ed = DMatrix::zeros(n, 2 * n);
+        for i in 0..n {
+            k[(i, i)] = kp[i] * t.beta;
+            k[(i, n + i)] = kv[i] * t.beta;
+            ed[(i, n + i)] = 1.0;
+        }
+        let sk = sigma_max(&kp, &kv, &k, o.omega_k.unwrap());
+        let se = sigma_max(&kp, &kv, &ed, o.omega_ed.unwrap());
+        assert!((sk - o.beta_gamma_k).abs() <= 1e-9 * sk, "{sk} {o:?}");
+        assert!((se - o.gamma_ed).abs() <= 1e-9 * se, "{se} {o:?}");
+        let k_ind = t.d[1] + 2.0 * (t.d[0] * t.d[2]).sqrt();
+        let value = sk * sk + (k_ind * se).powi(2);
+        assert!((value - c.lhs).abs() <= 1e-9 * value, "{value} {}", c.lhs);
+        assert!(value >= 1.0);
+        // The ė block of a decoupled loop peaks at 1/k_v (at ω = √k_p): the witness is near it.
+        assert!(
+            se <= 1.0 / kv[0] * (1.0 + 1e-9) && se >= 0.99 / kv[0],
+            "{se}"
+        );
+    }
 }

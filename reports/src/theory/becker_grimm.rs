@@ -60,6 +60,7 @@ pub fn l2_gains(a: &[f64], c: &[f64]) -> Option<(L2Gains, Vec<LmiEntry>)> {
             let sys = k.loop_system(out)?;
             let r = certify_l2_gain(&sys).ok()?;
             entries.push(LmiEntry {
+                gain: None,
                 name: format!(
                     "H∞ norm (bounded-real lemma) of the closed loop, η → {} (a = {}, c = {})",
                     out.symbol(),
@@ -207,7 +208,8 @@ impl Theory for BeckerGrimm {
         let (mb, t) = match error_terms(ctx, &sc, eps) {
             Ok(x) => x,
             Err(e) => {
-                let mut c = common::exact("β̂ < 1", SOURCE, f64::NAN, Relation::Lt, 1.0);
+                let mut c = common::exact("β̂ < 1", SOURCE, f64::NAN, Relation::Lt, 1.0)
+                    .decided_by("theta_error");
                 c.note = Some(format!("the model-error bounds could not be computed: {e}"));
                 out.conditions.push(c);
                 return out;
@@ -223,12 +225,16 @@ impl Theory for BeckerGrimm {
                 f64::NAN,
                 Relation::Lt,
                 1.0,
-            );
+            )
+            .decided_by("a");
             c.note = Some("the H∞ norms of the closed loop could not be certified".into());
             out.conditions.push(c);
             return out;
         };
-        out.lmis.extend(entries);
+        // As for spong-vidyasagar: a and c decide together, and a (the pole speed at given c)
+        // is named for every loop condition.
+        out.lmis
+            .extend(entries.into_iter().map(|e| e.decided_by("a")));
         // E from the L∞ theorem (‖ė(t)‖₂ ≤ √n‖ė(t)‖∞ ≤ √n γ_ė h*).
         let linf = loop_gains(&a, &c);
         let sg = linf.map(|(g, e)| (g, e, small_gain(n, t.beta, t.d, &g)));
@@ -240,46 +246,59 @@ impl Theory for BeckerGrimm {
             None => f64::INFINITY,
         };
         let l2 = l2_bound(t.beta, t.d, &g2, ed_max);
-        out.conditions.push(common::exact(
-            "βρ_v + d1ρ_ė < 1 (L2 small gain, terms linear in the loop signals)",
-            SOURCE,
-            l2.linear,
-            Relation::Lt,
-            1.0,
-        ));
+        out.conditions.push(
+            common::exact(
+                "βρ_v + d1ρ_ė < 1 (L2 small gain, terms linear in the loop signals)",
+                SOURCE,
+                l2.linear,
+                Relation::Lt,
+                1.0,
+            )
+            .decided_by("a"),
+        );
         match &sg {
             Some((g, entries, s)) => {
-                out.lmis.extend(entries.iter().cloned());
+                out.lmis
+                    .extend(entries.iter().cloned().map(|e| e.decided_by("a")));
                 out.conditions.push(common::exact(
                     "b = √nβγ_v + √n d1 γ_ė < 1 (L∞ loop gain of spong-vidyasagar, for the bound E of ‖ė‖)",
                     SOURCE,
                     s.b,
                     Relation::Lt,
                     1.0,
-                ));
-                out.conditions.push(common::exact(
-                    "(1 − b)² > 4 q d0 (the L∞ fixed point h* exists)",
-                    SOURCE,
-                    (1.0 - s.b).max(0.0).powi(2),
-                    Relation::Gt,
-                    4.0 * s.q * s.c0,
-                ));
-                if let Some(h) = s.h {
-                    out.conditions.push(common::exact(
-                        "γ_ė h* ≤ room of q̇_d in the speed box (the bounds stay valid)",
+                ).decided_by("a"));
+                out.conditions.push(
+                    common::exact(
+                        "(1 − b)² > 4 q d0 (the L∞ fixed point h* exists)",
                         SOURCE,
-                        g.ed[1] * h,
-                        Relation::Le,
-                        room,
-                    ));
-                    if !full_turn(ctx.arm) {
-                        out.conditions.push(common::exact(
-                            "√n γ_e h* ≤ room of q_d in the joint box",
+                        (1.0 - s.b).max(0.0).powi(2),
+                        Relation::Gt,
+                        4.0 * s.q * s.c0,
+                    )
+                    .decided_by("a"),
+                );
+                if let Some(h) = s.h {
+                    out.conditions.push(
+                        common::exact(
+                            "γ_ė h* ≤ room of q̇_d in the speed box (the bounds stay valid)",
                             SOURCE,
-                            (n as f64).sqrt() * g.e[1] * h,
+                            g.ed[1] * h,
                             Relation::Le,
-                            super::spong_saturation::trajectory_room(ctx.arm, &sc.trajectory),
-                        ));
+                            room,
+                        )
+                        .decided_by("a"),
+                    );
+                    if !full_turn(ctx.arm) {
+                        out.conditions.push(
+                            common::exact(
+                                "√n γ_e h* ≤ room of q_d in the joint box",
+                                SOURCE,
+                                (n as f64).sqrt() * g.e[1] * h,
+                                Relation::Le,
+                                super::spong_saturation::trajectory_room(ctx.arm, &sc.trajectory),
+                            )
+                            .decided_by("a"),
+                        );
                     }
                 }
             }
@@ -290,7 +309,7 @@ impl Theory for BeckerGrimm {
                     f64::NAN,
                     Relation::Lt,
                     1.0,
-                );
+                ).decided_by("a");
                 c.note = Some("the L∞ gains of the closed loop could not be certified".into());
                 out.conditions.push(c);
             }
@@ -301,10 +320,17 @@ impl Theory for BeckerGrimm {
             l2.b2,
             Relation::Lt,
             1.0,
-        );
+        )
+        .decided_by("a");
         if !ed_max.is_finite() {
-            b2.verdict = Verdict::Fail;
-            b2.note = Some("no pointwise bound E of ‖ė‖ (the L∞ conditions fail)".into());
+            // Without E the L2 argument has no finite b2, but that is no witness that b2 ≥ 1:
+            // the L∞ conditions above carry the FAIL (or their own INCONCLUSIVE).
+            b2.verdict = Verdict::Inconclusive;
+            b2.note = Some(format!(
+                "no pointwise bound E of ‖ė‖ (the L∞ conditions do not give one), so b2 has no finite \
+                 value; its part without E, βρ_v + d1ρ_ė, is {}",
+                num(l2.linear)
+            ));
         }
         out.conditions.push(b2);
         out.certificates = match (l2.e_rms, l2.eta_rms) {

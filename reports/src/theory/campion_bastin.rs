@@ -349,24 +349,32 @@ pub fn analysis(ctx: &Context<'_>, gains: &Gains, sc: &Scenario) -> Result<Analy
             num(resid)
         ));
     }
-    lmis.push(r_lmi);
+    // A1 is Hurwitz iff K_p, K_v ≻ 0 (checked on their own); k_v is named, as is for λ_min(R).
+    lmis.push(r_lmi.decided_by("kv"));
     let r_eigs = r.clone().symmetric_eigenvalues();
     let r_min = r_eigs.min();
     let r_max = r_eigs.max();
-    conditions.push(common::exact(
-        "λ_min(R) > 0 (closed-form R of (20)/(21) positive definite)",
-        SOURCE,
-        r_min,
-        Relation::Gt,
-        0.0,
-    ));
-    conditions.push(common::exact(
-        "α1 = λ_min(diag(Q1, Q2)) − residual > 0 (V̇1 ≤ −α1‖x‖²)",
-        SOURCE,
-        alpha1,
-        Relation::Gt,
-        0.0,
-    ));
+    conditions.push(
+        common::exact(
+            "λ_min(R) > 0 (closed-form R of (20)/(21) positive definite)",
+            SOURCE,
+            r_min,
+            Relation::Gt,
+            0.0,
+        )
+        .decided_by("kv"),
+    );
+    conditions.push(
+        common::exact(
+            // Q1, Q2 are the user's decrease weights (both positive by their sign checks); Q1 is named.
+            "α1 = λ_min(diag(Q1, Q2)) − residual > 0 (V̇1 ≤ −α1‖x‖²)",
+            SOURCE,
+            alpha1,
+            Relation::Gt,
+            0.0,
+        )
+        .decided_by("q1"),
+    );
     // P of (26).
     let a2m = a2(n, FLEX_C1, FLEX_C2);
     let (p_lmi, p_cert) = common::lyapunov(
@@ -450,36 +458,44 @@ pub fn analysis(ctx: &Context<'_>, gains: &Gains, sc: &Scenario) -> Result<Analy
             .sqrt()
             .hi()
     };
+    // X̄ = √(c/λ_min(R)) with c = c0 + ρ, ρ = max p̃ᵀΣ⁻¹p̃: the adaptation gain Σ sets the
+    // parameter-error part of c, so the D(c) conditions name `sigma`.
     for i in 0..n {
         let [lo, hi] = ctx.arm.region.q[i];
         let full = ctx.arm.bodies[i].kind == JointKind::Revolute
             && hi - lo >= 2.0 * std::f64::consts::PI - 1e-9;
         if !full {
             let (qmax, _, _) = sc.trajectory.sup_norms();
-            conditions.push(common::exact(
-                &format!(
-                    "D(c) inside the region: joint {} q_d ± X̄ within its box",
-                    i + 1
-                ),
-                SOURCE_SEC5,
-                qmax[i] + x_bar,
-                Relation::Le,
-                hi.abs().min(lo.abs()),
-            ));
+            conditions.push(
+                common::exact(
+                    &format!(
+                        "D(c) inside the region: joint {} q_d ± X̄ within its box",
+                        i + 1
+                    ),
+                    SOURCE_SEC5,
+                    qmax[i] + x_bar,
+                    Relation::Le,
+                    hi.abs().min(lo.abs()),
+                )
+                .decided_by("sigma"),
+            );
         }
     }
     for (i, (v, vmax)) in vd.iter().zip(&ctx.arm.region.qd).enumerate() {
-        conditions.push(common::exact(
-            &format!(
-                "D(c) inside the operating region: sup |q̇_d,{}| + X̄ ≤ q̇_max,{}",
-                i + 1,
-                i + 1
-            ),
-            SOURCE_SEC5,
-            v + x_bar,
-            Relation::Le,
-            vmax.abs(),
-        ));
+        conditions.push(
+            common::exact(
+                &format!(
+                    "D(c) inside the operating region: sup |q̇_d,{}| + X̄ ≤ q̇_max,{}",
+                    i + 1,
+                    i + 1
+                ),
+                SOURCE_SEC5,
+                v + x_bar,
+                Relation::Le,
+                vmax.abs(),
+            )
+            .decided_by("sigma"),
+        );
     }
     let mb = ctx
         .bounds(ThetaRange::Uncertain)
@@ -649,13 +665,17 @@ pub fn analysis(ctx: &Context<'_>, gains: &Gains, sc: &Scenario) -> Result<Analy
         let (a, bb) = entry(k, v, m, ds);
         entries.insert(a, bb);
     }
-    conditions.push(common::exact(
-        "μ* > 0 (Theorem 1: some flexibility is tolerated)",
-        SOURCE_SEC5,
-        mu_star,
-        Relation::Gt,
-        0.0,
-    ));
+    conditions.push(
+        common::exact(
+            // μ* depends on every gain (through R, X̄, Ȳ); k_v, the damping, is named.
+            "μ* > 0 (Theorem 1: some flexibility is tolerated)",
+            SOURCE_SEC5,
+            mu_star,
+            Relation::Gt,
+            0.0,
+        )
+        .decided_by("kv"),
+    );
     Ok(Analysis {
         r,
         p: Some(p),

@@ -30,6 +30,7 @@ pub fn exact(name: &str, source: &str, lhs: f64, rel: Relation, rhs: f64) -> Con
         Verdict::Inconclusive
     };
     Condition {
+        gain: None,
         name: name.into(),
         source: source.into(),
         lhs,
@@ -37,8 +38,14 @@ pub fn exact(name: &str, source: &str, lhs: f64, rel: Relation, rhs: f64) -> Con
         relation: rel,
         margin,
         verdict,
-        note: (verdict == Verdict::Inconclusive)
-            .then(|| "the two sides agree to rounding; the condition is not decided".into()),
+        note: (verdict == Verdict::Inconclusive).then(|| {
+            if lhs.is_finite() && rhs.is_finite() {
+                "the two sides agree to rounding; the condition is not decided".into()
+            } else {
+                "a side could not be computed as a finite number; the condition is not decided"
+                    .into()
+            }
+        }),
     }
 }
 
@@ -104,7 +111,7 @@ pub fn positive_gains(
             } else {
                 format!("{what} {}", g.symbol)
             };
-            exact(&format!("{lhs} > 0"), source, v, Relation::Gt, 0.0)
+            exact(&format!("{lhs} > 0"), source, v, Relation::Gt, 0.0).decided_by(g.name)
         })
         .collect()
 }
@@ -211,6 +218,7 @@ pub fn lyapunov(
             let min_eig = r.lmi.p_eigenvalues.first().copied();
             let tol = r.direct.as_ref().map(|d| d.tol_p);
             let entry = LmiEntry {
+                gain: None,
                 name: name.into(),
                 kind: LmiKind::Lyapunov,
                 a: Some(r.a.clone()),
@@ -237,6 +245,7 @@ pub fn lyapunov(
         }
         Err(e) => (
             LmiEntry {
+                gain: None,
                 name: name.into(),
                 kind: LmiKind::Lyapunov,
                 a: Some(rows(a)),

@@ -98,7 +98,9 @@ impl Theory for ComputedTorque {
             &a,
             &DMatrix::identity(2 * n, 2 * n),
         );
-        out.lmis.push(entry);
+        // A is Hurwitz iff k_p, k_v > 0, so this fails only with a non-positive gain, which
+        // `positive_gains` already reports at its own gain; k_v (the damping) is named here.
+        out.lmis.push(entry.decided_by("kv"));
         out.certificates = match p {
             Some(p) => {
                 let e = p.symmetric_eigenvalues();

@@ -72,6 +72,7 @@ pub fn loop_gains(kp: &[f64], kv: &[f64]) -> Option<(LoopGains, Vec<LmiEntry>)> 
         let sys = error_loop(kp, kv, c)?;
         let r = linf_gain(&sys).ok()?;
         entries.push(LmiEntry {
+            gain: None,
             name: format!("L∞ gain of the error loop, η → {name}"),
             kind: LmiKind::LinfGain,
             a: Some(crate::lmi::linalg::rows(&sys.a)),
@@ -237,7 +238,8 @@ impl Theory for CraigSmallGain {
         let (mb, t) = match error_terms(ctx, &sc, eps) {
             Ok(x) => x,
             Err(e) => {
-                let mut c = common::exact("β̂ < 1", SOURCE, f64::NAN, Relation::Lt, 1.0);
+                let mut c = common::exact("β̂ < 1", SOURCE, f64::NAN, Relation::Lt, 1.0)
+                    .decided_by("theta_error");
                 c.note = Some(format!("the model-error bounds could not be computed: {e}"));
                 out.conditions.push(c);
                 return out;
@@ -269,61 +271,81 @@ impl Theory for CraigSmallGain {
         ] {
             out.bounds.insert(k.into(), common::bound_entry(b, d));
         }
-        out.conditions.push(common::enclosed(
-            "μ1 > 0 over Θ (M(q) uniformly positive definite)",
-            SOURCE,
-            mb.mu1.certified,
-            Relation::Gt,
-            [0.0, 0.0],
-        ));
-        out.conditions.push(common::enclosed(
-            "β̂ = sup ‖M̂⁻¹ΔM‖ < 1 (β finite)",
-            SOURCE,
-            mb.beta_hat.certified,
-            Relation::Lt,
-            [1.0, 1.0],
-        ));
+        out.conditions.push(
+            common::enclosed(
+                "μ1 > 0 over Θ (M(q) uniformly positive definite)",
+                SOURCE,
+                mb.mu1.certified,
+                Relation::Gt,
+                [0.0, 0.0],
+            )
+            // Θ is the box of relative size ε_θ around θ̂: a smaller ε_θ is the fix.
+            .decided_by("theta_error"),
+        );
+        out.conditions.push(
+            common::enclosed(
+                "β̂ = sup ‖M̂⁻¹ΔM‖ < 1 (β finite)",
+                SOURCE,
+                mb.beta_hat.certified,
+                Relation::Lt,
+                [1.0, 1.0],
+            )
+            .decided_by("theta_error"),
+        );
         if t.bh.partial_cmp(&1.0) != Some(std::cmp::Ordering::Less) {
             return out;
         }
         let Some((g, entries)) = loop_gains(&kp, &kv) else {
-            let mut c = common::exact("√n β γ_K < 1", SOURCE, f64::NAN, Relation::Lt, 1.0);
+            let mut c =
+                common::exact("√n β γ_K < 1", SOURCE, f64::NAN, Relation::Lt, 1.0).decided_by("kv");
             c.note = Some("the L∞ gains of the error loop could not be certified".into());
             out.conditions.push(c);
             return out;
         };
-        out.lmis.extend(entries);
+        out.lmis
+            .extend(entries.into_iter().map(|e| e.decided_by("kv")));
         let rn = (n as f64).sqrt();
         let beta = t.beta;
         let d = t.d;
         // The ∞-norm form of the ė terms: ‖ė‖₂ ≤ √n‖ė‖∞.
         let sg = [rn * beta * g.k[0], rn * beta * g.k[1]];
-        out.conditions.push(common::enclosed(
-            "√n β γ_K < 1 (small gain in ∞-norms, the (5.2.28) kind)",
-            SOURCE,
-            sg,
-            Relation::Lt,
-            [1.0, 1.0],
-        ));
+        out.conditions.push(
+            common::enclosed(
+                "√n β γ_K < 1 (small gain in ∞-norms, the (5.2.28) kind)",
+                SOURCE,
+                sg,
+                Relation::Lt,
+                [1.0, 1.0],
+            )
+            // γ_K depends on k_p and k_v together; at given k_p it is k_v that decides (the
+            // certificate's "needs k_v > …" sentence solves for it).
+            .decided_by("kv"),
+        );
         let up = 1.0 + 1e-12;
         let b = (rn * beta * g.k[1] + d[1] * rn * g.ed[1]) * up;
         let a = d[2] * n as f64 * g.ed[1] * g.ed[1] * up;
         let c = d[0];
-        out.conditions.push(common::exact(
-            "b = √nβγ_K + √n d1 γ_ė < 1 (the loop gain including the speed-dependent error)",
-            SOURCE,
-            b,
-            Relation::Lt,
-            1.0,
-        ));
+        out.conditions.push(
+            common::exact(
+                "b = √nβγ_K + √n d1 γ_ė < 1 (the loop gain including the speed-dependent error)",
+                SOURCE,
+                b,
+                Relation::Lt,
+                1.0,
+            )
+            .decided_by("kv"),
+        );
         let disc = (1.0 - b) * (1.0 - b) - 4.0 * a * c;
-        out.conditions.push(common::exact(
-            "(1 − b)² > 4ac (the quadratic growth of the Coriolis error is dominated)",
-            SOURCE,
-            (1.0 - b).max(0.0).powi(2),
-            Relation::Gt,
-            4.0 * a * c,
-        ));
+        out.conditions.push(
+            common::exact(
+                "(1 − b)² > 4ac (the quadratic growth of the Coriolis error is dominated)",
+                SOURCE,
+                (1.0 - b).max(0.0).powi(2),
+                Relation::Gt,
+                4.0 * a * c,
+            )
+            .decided_by("kv"),
+        );
         let h = fixed_point(a, b, c);
         let (_, vd, _) = sc.trajectory.sup_norms();
         let speed_room = ctx
@@ -353,13 +375,16 @@ impl Theory for CraigSmallGain {
         match h {
             Some(h) => {
                 let ed_sup = g.ed[1] * h;
-                out.conditions.push(common::exact(
-                    "γ_ė h* ≤ room of q̇_d in the speed box (the bounds stay valid)",
-                    SOURCE,
-                    ed_sup,
-                    Relation::Le,
-                    speed_room,
-                ));
+                out.conditions.push(
+                    common::exact(
+                        "γ_ė h* ≤ room of q̇_d in the speed box (the bounds stay valid)",
+                        SOURCE,
+                        ed_sup,
+                        Relation::Le,
+                        speed_room,
+                    )
+                    .decided_by("kv"),
+                );
                 let e_sup = g.e[1] * h * up;
                 out.certificates = format!(
                     "Model error over Θ (ε_θ = {}): β̂ ≤ {}, β ≤ {}; ‖M⁻¹ΔN‖ + β‖q̈_d‖ ≤ {} + {}‖ė‖ + {}‖ė‖². \
@@ -409,4 +434,47 @@ pub fn error_bound(ctx: &Context<'_>, gains: &Gains) -> Option<f64> {
     let b = rn * t.beta * g.k[1] + t.d[1] * rn * g.ed[1];
     let a = t.d[2] * n as f64 * g.ed[1] * g.ed[1];
     fixed_point(a, b, t.d[0]).map(|h| g.e[1] * h)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::PathBuf;
+
+    #[test]
+    fn a_small_gain_failure_names_kv() {
+        let path =
+            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../generated/src/two_link/arm.toml");
+        let (arm, _) = armgen_gen::describe::load(&path).unwrap();
+        let dynamics = armgen_gen::dynamics::derive(&arm);
+        let ctx = Context::new(&arm, &dynamics);
+        let input = controllers::gains::input(&[
+            ("kp", GainValue::Scalar(400.0)),
+            ("kv", GainValue::Scalar(8.0)),
+            ("theta_error", GainValue::Scalar(0.05)),
+        ]);
+        let spec = CraigSmallGain.spec();
+        let gains = Gains::resolve(spec, arm.dof(), arm.params.len(), &input).unwrap();
+        let checks = CraigSmallGain.check(&ctx, &gains);
+        let failed: Vec<_> = checks
+            .conditions
+            .iter()
+            .filter(|c| c.verdict == Verdict::Fail)
+            .collect();
+        assert!(
+            failed.iter().any(|c| c.name.starts_with("√n β γ_K < 1")),
+            "{failed:?}"
+        );
+        for c in &failed {
+            assert_eq!(c.gain.as_deref(), Some("kv"), "{}", c.name);
+        }
+        // The model conditions hold, and would name ε_θ, not a servo gain.
+        let model = checks
+            .conditions
+            .iter()
+            .find(|c| c.name.starts_with("β̂ = sup"))
+            .unwrap();
+        assert_eq!(model.verdict, Verdict::Pass);
+        assert_eq!(model.gain.as_deref(), Some("theta_error"));
+    }
 }

@@ -293,7 +293,8 @@ impl Theory for DawsonSaturation {
             &a,
             &DMatrix::identity(2 * n, 2 * n),
         );
-        out.lmis.push(entry);
+        // A is Hurwitz iff k_p, k_v > 0 (checked on their own); k_v, the damping, is named.
+        out.lmis.push(entry.decided_by("kv"));
         let pc = closed_form_p(&kp, &kv);
         let compare = ps.map_or(String::new(), |ps| {
             format!(
@@ -306,7 +307,8 @@ impl Theory for DawsonSaturation {
         let (mb, t) = match error_terms(ctx, &sc, eps_theta) {
             Ok(x) => x,
             Err(e) => {
-                let mut c = common::exact("β̂ < 1", SOURCE, f64::NAN, Relation::Lt, 1.0);
+                let mut c = common::exact("β̂ < 1", SOURCE, f64::NAN, Relation::Lt, 1.0)
+                    .decided_by("theta_error");
                 c.note = Some(format!("the model-error bounds could not be computed: {e}"));
                 out.conditions.push(c);
                 return out;
@@ -338,20 +340,26 @@ impl Theory for DawsonSaturation {
         ] {
             out.bounds.insert(k.into(), common::bound_entry(b, d));
         }
-        out.conditions.push(common::enclosed(
-            "μ1 > 0 over Θ (M(q) uniformly positive definite)",
-            SOURCE,
-            mb.mu1.certified,
-            Relation::Gt,
-            [0.0, 0.0],
-        ));
-        out.conditions.push(common::enclosed(
-            "β̂ = sup ‖M̂⁻¹ΔM‖ < 1 (the model's inertia error is invertible: β finite)",
-            SOURCE,
-            mb.beta_hat.certified,
-            Relation::Lt,
-            [1.0, 1.0],
-        ));
+        out.conditions.push(
+            common::enclosed(
+                "μ1 > 0 over Θ (M(q) uniformly positive definite)",
+                SOURCE,
+                mb.mu1.certified,
+                Relation::Gt,
+                [0.0, 0.0],
+            )
+            .decided_by("theta_error"),
+        );
+        out.conditions.push(
+            common::enclosed(
+                "β̂ = sup ‖M̂⁻¹ΔM‖ < 1 (the model's inertia error is invertible: β finite)",
+                SOURCE,
+                mb.beta_hat.certified,
+                Relation::Lt,
+                [1.0, 1.0],
+            )
+            .decided_by("theta_error"),
+        );
         if !(t.bh < 1.0 && t.d.iter().all(|x| x.is_finite()) && t.minv.is_finite()) {
             out.certificates = format!("{compare}β̂ ≥ 1 or an unbounded constant: no bound on η.");
             return out;
@@ -367,33 +375,39 @@ impl Theory for DawsonSaturation {
             gamma[0] * s,
             Relation::Ge,
             t.d[0] + d_tau,
-        ));
+        ).decided_by("gamma0"));
         out.conditions.push(common::exact(
             "γ₁(1 − β) ≥ d1 + β‖K‖ (the linear term of ρ dominates the speed and servo-gain terms)",
             SOURCE,
             gamma[1] * s,
             Relation::Ge,
             t.d[1] + t.beta * kn,
-        ));
-        out.conditions.push(common::exact(
-            "γ₂(1 − β) ≥ d2 (the quadratic term of ρ dominates the Coriolis term)",
-            SOURCE,
-            gamma[2] * s,
-            Relation::Ge,
-            t.d[2],
-        ));
+        ).decided_by("gamma1"));
+        out.conditions.push(
+            common::exact(
+                "γ₂(1 − β) ≥ d2 (the quadratic term of ρ dominates the Coriolis term)",
+                SOURCE,
+                gamma[2] * s,
+                Relation::Ge,
+                t.d[2],
+            )
+            .decided_by("gamma2"),
+        );
         let Some(an) = analyse(&kp, &kv, gamma, eps) else {
             let q_min = {
                 let q = -(a.transpose() * &pc + &pc * &a);
                 q.symmetric_eigenvalues().min()
             };
-            out.conditions.push(common::exact(
-                "εγ₂/2 < λ_min(Q) (the boundary layer's quadratic leak is dominated: UUB)",
-                SOURCE,
-                0.5 * eps * gamma[2],
-                Relation::Lt,
-                q_min,
-            ));
+            out.conditions.push(
+                common::exact(
+                    "εγ₂/2 < λ_min(Q) (the boundary layer's quadratic leak is dominated: UUB)",
+                    SOURCE,
+                    0.5 * eps * gamma[2],
+                    Relation::Lt,
+                    q_min,
+                )
+                .decided_by("eps"),
+            );
             out.certificates = format!(
                 "{compare}No ultimate bound: εγ₂/2 = {} is not below λ_min(Q) = {} (or P is not \
                  positive definite); reduce ε or γ₂.",
@@ -402,13 +416,18 @@ impl Theory for DawsonSaturation {
             );
             return out;
         };
-        out.conditions.push(common::exact(
-            "εγ₂/2 < λ_min(Q) (the boundary layer's quadratic leak is dominated: UUB)",
-            SOURCE,
-            0.5 * eps * gamma[2],
-            Relation::Lt,
-            an.q_min,
-        ));
+        out.conditions.push(
+            common::exact(
+                "εγ₂/2 < λ_min(Q) (the boundary layer's quadratic leak is dominated: UUB)",
+                SOURCE,
+                0.5 * eps * gamma[2],
+                Relation::Lt,
+                an.q_min,
+            )
+            .decided_by("eps"),
+        );
+        // The invariant set's size below scales with the boundary layer ε (V_ultimate ∝ ε), the
+        // gain a user shrinks; γ and K enter too.
         let x0 = x0_of(&sc);
         let v0 = an.v(&x0);
         let vc = v0.max(an.v_ultimate);
@@ -428,7 +447,7 @@ impl Theory for DawsonSaturation {
             ed_sup,
             Relation::Le,
             speed_room,
-        ));
+        ).decided_by("eps"));
         let e_sup = an.e_sup(v0);
         let full_turn = ctx
             .arm
@@ -437,13 +456,16 @@ impl Theory for DawsonSaturation {
             .iter()
             .all(|[lo, hi]| hi - lo >= 2.0 * std::f64::consts::PI);
         if !full_turn {
-            out.conditions.push(common::exact(
-                "sup ‖e‖ on the invariant set ≤ room of q_d in the q box",
-                SOURCE,
-                e_sup,
-                Relation::Le,
-                super::spong_saturation::trajectory_room(ctx.arm, &sc.trajectory),
-            ));
+            out.conditions.push(
+                common::exact(
+                    "sup ‖e‖ on the invariant set ≤ room of q_d in the q box",
+                    SOURCE,
+                    e_sup,
+                    Relation::Le,
+                    super::spong_saturation::trajectory_room(ctx.arm, &sc.trajectory),
+                )
+                .decided_by("eps"),
+            );
         }
         // Where the γ's come from: the book's claim that ρ does not involve the servo gains holds
         // for γ₀, γ₂ but not γ₁ (β‖K‖ is the model error of the servo term).

@@ -311,14 +311,16 @@ pub fn analyse(ctx: &Context<'_>, gains: &Gains, sc: &Scenario) -> Result<Analys
         [kp_min, kp_min],
         Relation::Gt,
         [rhs_kp.lo(), rhs_kp.hi()],
-    );
+    )
+    .decided_by("kp");
     let c_kv = common::enclosed(
         KV_CONDITION,
         SOURCE,
         [kv_min, kv_min],
         Relation::Gt,
         [rhs_kv.lo(), rhs_kv.hi()],
-    );
+    )
+    .decided_by("kv");
     let alpha = (Interval::point(kp_min) - rhs_kp).lo();
     let beta = (Interval::point(kv_min) - rhs_kv).lo();
     let radius = ((Interval::point(kv_min) - base_kv) / gain_kv).lo();
@@ -488,8 +490,9 @@ impl Theory for Dcal {
                 );
             }
             Err(why) => {
-                for name in [KP_CONDITION, KV_CONDITION] {
-                    let mut c = common::exact(name, SOURCE, f64::NAN, Relation::Gt, 0.0);
+                for (name, gain) in [(KP_CONDITION, "kp"), (KV_CONDITION, "kv")] {
+                    let mut c =
+                        common::exact(name, SOURCE, f64::NAN, Relation::Gt, 0.0).decided_by(gain);
                     c.note = Some(format!(
                         "the ζ bound (7.2.41) could not be certified: {why}"
                     ));

@@ -577,7 +577,8 @@ impl Theory for ImaginaryRobot {
         let nb = match numbers(ctx, &sc, gains) {
             Ok(x) => x,
             Err(e) => {
-                let mut c = common::exact("α̂ < 1", SOURCE, f64::NAN, Relation::Lt, 1.0);
+                let mut c =
+                    common::exact("α̂ < 1", SOURCE, f64::NAN, Relation::Lt, 1.0).decided_by("mbar");
                 c.note = Some(format!("the model-error bounds could not be computed: {e}"));
                 out.conditions.push(c);
                 return out;
@@ -614,20 +615,26 @@ impl Theory for ImaginaryRobot {
         ] {
             out.bounds.insert(k.into(), common::bound_entry(b, d));
         }
-        out.conditions.push(common::enclosed(
-            "μ1 > 0 over Θ (M(q) uniformly positive definite)",
-            SOURCE,
-            mb.mu1.certified,
-            Relation::Gt,
-            [0.0, 0.0],
-        ));
-        out.conditions.push(common::enclosed(
-            "β̂ = sup ‖M̂⁻¹ΔM‖ < 1 (the ΔN terms relative to M are finite)",
-            SOURCE,
-            mb.beta_hat.certified,
-            Relation::Lt,
-            [1.0, 1.0],
-        ));
+        out.conditions.push(
+            common::enclosed(
+                "μ1 > 0 over Θ (M(q) uniformly positive definite)",
+                SOURCE,
+                mb.mu1.certified,
+                Relation::Gt,
+                [0.0, 0.0],
+            )
+            .decided_by("theta_error"),
+        );
+        out.conditions.push(
+            common::enclosed(
+                "β̂ = sup ‖M̂⁻¹ΔM‖ < 1 (the ΔN terms relative to M are finite)",
+                SOURCE,
+                mb.beta_hat.certified,
+                Relation::Lt,
+                [1.0, 1.0],
+            )
+            .decided_by("theta_error"),
+        );
         let alpha = nb.alpha.alpha;
         out.conditions.push(common::enclosed(
             "α̂ = sup ‖M̄⁻¹(M − M̄)‖ < 1 (α ≤ α̂/(1 − α̂) finite: the imaginary robot is close to the arm)",
@@ -635,14 +642,16 @@ impl Theory for ImaginaryRobot {
             nb.alpha.alpha_hat.certified,
             Relation::Lt,
             [1.0, 1.0],
-        ));
+        ).decided_by("mbar"));
         let Some((g, entries)) = nb.gains.clone() else {
-            let mut c = common::exact("√n α γ_K < 1", SOURCE, f64::NAN, Relation::Lt, 1.0);
+            let mut c = common::exact("√n α γ_K < 1", SOURCE, f64::NAN, Relation::Lt, 1.0)
+                .decided_by("mbar");
             c.note = Some("the L∞ gains of the error loop could not be certified".into());
             out.conditions.push(c);
             return out;
         };
-        out.lmis.extend(entries);
+        out.lmis
+            .extend(entries.into_iter().map(|e| e.decided_by("kv")));
         let rn = (n as f64).sqrt();
         let sg_name = "√n α γ_K < 1 (small gain in ∞-norms, the Theorem 5.4-1 (3) kind)";
         let mut sg = if alpha[1].is_finite() {
@@ -670,7 +679,9 @@ impl Theory for ImaginaryRobot {
                 num(rn * alpha[0] * g.k[0])
             ));
         }
-        out.conditions.push(sg);
+        // α (through M̄) and γ_K (through K_p, K_v) decide together; the certificate's "small gain
+        // needs α < 1/(√n γ_K)" solves for α, which the choice of M̄ sets.
+        out.conditions.push(sg.decided_by("mbar"));
         let alpha_text = format!(
             "Imaginary robot M̄ = diag({}); α̂ = sup ‖M̄⁻¹(M − M̄)‖ ∈ [{}, {}] (certified), α = sup ‖M⁻¹(M − M̄)‖ ∈ \
              [{}, {}] (lower end: at the worst of the sample points; upper: α̂/(1 − α̂)). Small gain needs \
@@ -694,21 +705,28 @@ impl Theory for ImaginaryRobot {
             );
             return out;
         }
+        // The loop conditions from here on: k_v, the loop's damping, as for craig-small-gain.
         let (a, b, c) = loop_coefficients(n, alpha[1], nb.d, &g);
-        out.conditions.push(common::exact(
-            "b = √nαγ_K + √n d1 γ_ė < 1 (the loop gain including the speed-dependent error)",
-            SOURCE,
-            b,
-            Relation::Lt,
-            1.0,
-        ));
-        out.conditions.push(common::exact(
-            "(1 − b)² > 4ac (the quadratic growth of the Coriolis error is dominated)",
-            SOURCE,
-            (1.0 - b).max(0.0).powi(2),
-            Relation::Gt,
-            4.0 * a * c,
-        ));
+        out.conditions.push(
+            common::exact(
+                "b = √nαγ_K + √n d1 γ_ė < 1 (the loop gain including the speed-dependent error)",
+                SOURCE,
+                b,
+                Relation::Lt,
+                1.0,
+            )
+            .decided_by("kv"),
+        );
+        out.conditions.push(
+            common::exact(
+                "(1 − b)² > 4ac (the quadratic growth of the Coriolis error is dominated)",
+                SOURCE,
+                (1.0 - b).max(0.0).powi(2),
+                Relation::Gt,
+                4.0 * a * c,
+            )
+            .decided_by("kv"),
+        );
         let (_, vd, _) = sc.trajectory.sup_norms();
         let speed_room = ctx
             .arm
@@ -722,13 +740,16 @@ impl Theory for ImaginaryRobot {
         match fixed_point(a, b, c) {
             Some(h) => {
                 let ed_sup = g.ed[1] * h;
-                out.conditions.push(common::exact(
-                    "γ_ė h* ≤ room of q̇_d in the speed box (the bounds stay valid)",
-                    SOURCE,
-                    ed_sup,
-                    Relation::Le,
-                    speed_room,
-                ));
+                out.conditions.push(
+                    common::exact(
+                        "γ_ė h* ≤ room of q̇_d in the speed box (the bounds stay valid)",
+                        SOURCE,
+                        ed_sup,
+                        Relation::Le,
+                        speed_room,
+                    )
+                    .decided_by("kv"),
+                );
                 out.certificates = format!(
                     "{}\n\n{alpha_text}\n\nModel error of N̂ over Θ (ε_θ = {}): ‖M⁻¹ΔN‖ + α‖q̈_d‖ ≤ {} + {}‖ė‖ + {}‖ė‖². \
                      Certified L∞ gains of the error loop: γ_K ∈ [{}, {}], γ_ė ∈ [{}, {}], γ_e ∈ [{}, {}].\n\n\

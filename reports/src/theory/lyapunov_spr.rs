@@ -272,6 +272,7 @@ pub fn analysis(ctx: &Context<'_>, gains: &Gains) -> Option<Analysis> {
 fn spr_entry(a: f64, n: usize) -> LmiEntry {
     let name = "G(s) = C(sI − A)⁻¹B = diag((s + 2)/(s² + 2as + 4a)) SPR, C = [2I, I] (KYP lemma)";
     let mut entry = LmiEntry {
+        gain: None,
         name: name.into(),
         kind: LmiKind::Spr,
         a: None,
@@ -403,19 +404,23 @@ impl Theory for LyapunovSpr {
         let eps = gains.scalar("theta_error");
 
         // SPR of the error loop's output r = ė + 2e: 0 < λ = 2 < k_v = 2a.
-        out.conditions.push(common::exact(
-            "a > 1 (SPR of (s + 2)/(s² + 2as + 4a): 0 < λ = 2 < k_v = 2a; KYP-feasible Q ≻ 0)",
-            SOURCE,
-            a,
-            Relation::Gt,
-            1.0,
-        ));
-        out.lmis.push(spr_entry(a, n));
+        out.conditions.push(
+            common::exact(
+                "a > 1 (SPR of (s + 2)/(s² + 2as + 4a): 0 < λ = 2 < k_v = 2a; KYP-feasible Q ≻ 0)",
+                SOURCE,
+                a,
+                Relation::Gt,
+                1.0,
+            )
+            .decided_by("a"),
+        );
+        out.lmis.push(spr_entry(a, n).decided_by("a"));
 
         let (mb, t) = match error_terms(ctx, &sc, eps) {
             Ok(x) => x,
             Err(e) => {
-                let mut c = common::exact("β̂ < 1", SOURCE, f64::NAN, Relation::Lt, 1.0);
+                let mut c = common::exact("β̂ < 1", SOURCE, f64::NAN, Relation::Lt, 1.0)
+                    .decided_by("theta_error");
                 c.note = Some(format!("the model-error bounds could not be computed: {e}"));
                 out.conditions.push(c);
                 return out;
@@ -447,20 +452,26 @@ impl Theory for LyapunovSpr {
         ] {
             out.bounds.insert(k.into(), common::bound_entry(b, d));
         }
-        out.conditions.push(common::enclosed(
-            "μ1 > 0 over Θ (M(q) uniformly positive definite)",
-            SOURCE,
-            mb.mu1.certified,
-            Relation::Gt,
-            [0.0, 0.0],
-        ));
-        out.conditions.push(common::enclosed(
-            "β̂ = sup ‖M̂⁻¹ΔM‖ < 1 (the model's inertia error is invertible: β finite)",
-            SOURCE,
-            mb.beta_hat.certified,
-            Relation::Lt,
-            [1.0, 1.0],
-        ));
+        out.conditions.push(
+            common::enclosed(
+                "μ1 > 0 over Θ (M(q) uniformly positive definite)",
+                SOURCE,
+                mb.mu1.certified,
+                Relation::Gt,
+                [0.0, 0.0],
+            )
+            .decided_by("theta_error"),
+        );
+        out.conditions.push(
+            common::enclosed(
+                "β̂ = sup ‖M̂⁻¹ΔM‖ < 1 (the model's inertia error is invertible: β finite)",
+                SOURCE,
+                mb.beta_hat.certified,
+                Relation::Lt,
+                [1.0, 1.0],
+            )
+            .decided_by("theta_error"),
+        );
         let Terms {
             bh,
             beta,
@@ -489,34 +500,43 @@ impl Theory for LyapunovSpr {
             return out;
         };
         let tol = 1e-9 * (an.p.norm() + 5f64.sqrt() * n as f64);
-        out.conditions.push(common::exact(
-            "‖PB − Cᵀ‖_F ≤ tolerance (the chosen P satisfies the KYP equality)",
-            SOURCE,
-            an.kyp_residual,
-            Relation::Le,
-            tol,
-        ));
-        out.conditions.push(common::exact(
-            "λ_min(Q) > 0, Q = −(AᵀP + PA) at the chosen P (re-checked on the full matrices)",
-            SOURCE,
-            an.q_min,
-            Relation::Gt,
-            0.0,
-        ));
+        out.conditions.push(
+            common::exact(
+                "‖PB − Cᵀ‖_F ≤ tolerance (the chosen P satisfies the KYP equality)",
+                SOURCE,
+                an.kyp_residual,
+                Relation::Le,
+                tol,
+            )
+            .decided_by("a"),
+        );
+        out.conditions.push(
+            common::exact(
+                "λ_min(Q) > 0, Q = −(AᵀP + PA) at the chosen P (re-checked on the full matrices)",
+                SOURCE,
+                an.q_min,
+                Relation::Gt,
+                0.0,
+            )
+            .decided_by("a"),
+        );
         out.conditions.push(common::exact(
             "λ_min(Q) − 2μ1‖PB‖ > 0 (decrease dominates the error growing with ‖x‖; μ1 = β‖K‖ + d1)",
             SOURCE,
             an.q_min,
             Relation::Gt,
             2.0 * an.mu1 * an.pb_norm,
-        ));
+        )
+        // Raising a does not help once β is large (λ_min(Q) and 2β‖K‖‖PB‖ grow alike with a, see
+        // the certificate), so ε_θ decides this one and the annulus below.
+        .decided_by("theta_error"));
         out.conditions.push(common::exact(
             "(λ_min(Q) − 2μ1‖PB‖)² > 16μ2δ‖PB‖² (the decrease annulus r₋ < ‖x‖ < r₊ is non-empty)",
             SOURCE,
             an.slope.max(0.0).powi(2),
             Relation::Gt,
             16.0 * an.mu2 * an.delta * an.pb_norm * an.pb_norm,
-        ));
+        ).decided_by("theta_error"));
         if an.slope <= 0.0 || an.disc <= 0.0 {
             out.certificates = format!(
                 "Model error over Θ (ε_θ = {}): β ≤ {}, δ = {}, μ1 = β‖K‖ + d1 = {} (β‖K‖ = {}), μ2 = {}; \
@@ -541,7 +561,9 @@ impl Theory for LyapunovSpr {
             an.v_inner,
             Relation::Lt,
             an.v_outer,
-        ));
+        )
+        // `smallest_a` (the certificate's "smallest a" sentence) solves this and the next for a.
+        .decided_by("a"));
         let v0 = an.v(&x0);
         out.conditions.push(common::exact(
             "V(x(0)) < λ_min(P) r₊² (the scenario's initial error lies in the region of attraction)",
@@ -549,7 +571,7 @@ impl Theory for LyapunovSpr {
             v0,
             Relation::Lt,
             an.v_outer,
-        ));
+        ).decided_by("a"));
         // The invariant set V ≤ V_c = max(V(0), λ_max r₋²) must lie where the bounds hold.
         let vc = v0.max(an.v_inner);
         let ed_sup = (vc * an.pinv_blocks[1]).sqrt();
@@ -568,7 +590,7 @@ impl Theory for LyapunovSpr {
             ed_sup,
             Relation::Le,
             speed_room,
-        ));
+        ).decided_by("a"));
         let e_sup = (vc * an.pinv_blocks[0]).sqrt();
         let full_turn = ctx
             .arm
@@ -577,13 +599,16 @@ impl Theory for LyapunovSpr {
             .iter()
             .all(|[lo, hi]| hi - lo >= 2.0 * std::f64::consts::PI);
         if !full_turn {
-            out.conditions.push(common::exact(
-                "sup ‖e‖ on the invariant set ≤ room of q_d in the q box",
-                SOURCE,
-                e_sup,
-                Relation::Le,
-                super::spong_saturation::trajectory_room(ctx.arm, &sc.trajectory),
-            ));
+            out.conditions.push(
+                common::exact(
+                    "sup ‖e‖ on the invariant set ≤ room of q_d in the q box",
+                    SOURCE,
+                    e_sup,
+                    Relation::Le,
+                    super::spong_saturation::trajectory_room(ctx.arm, &sc.trajectory),
+                )
+                .decided_by("a"),
+            );
         }
         let a_min = smallest_a(n, beta, d, &x0);
         out.certificates = format!(

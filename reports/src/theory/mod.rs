@@ -188,4 +188,38 @@ mod tests {
         }
         assert_eq!(all().len(), armgen_gen::controllers::CATALOGUE.len());
     }
+
+    /// Every deciding gain a theory names (`decided_by("…")`, `gain: Some("…")`) is a gain of its
+    /// controller: a misspelt one would silently send `controller!`'s error to the controller's
+    /// name. Read from the sources, so that no theory has to fail to be checked.
+    #[test]
+    fn deciding_gains_are_gains_of_their_controller() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/theory");
+        let mut named = 0;
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            let text = std::fs::read_to_string(&path).unwrap();
+            let Some(slug) = text
+                .split("controllers::find(\"")
+                .nth(1)
+                .and_then(|s| s.split('"').next())
+            else {
+                continue;
+            };
+            let spec = armgen_gen::controllers::find(slug).unwrap();
+            // `model_conditions` of spong-vidyasagar also serves becker-grimm (same gains).
+            for pat in ["decided_by(\"", "gain: Some(\""] {
+                for piece in text.split(pat).skip(1) {
+                    let gain = piece.split('"').next().unwrap();
+                    assert!(
+                        spec.gain(gain).is_some(),
+                        "{}: `{gain}` is not a gain of `{slug}`",
+                        path.display()
+                    );
+                    named += 1;
+                }
+            }
+        }
+        assert!(named >= 100, "{named} deciding gains found");
+    }
 }

@@ -79,6 +79,7 @@ pub fn kyp_margin(sys: &StateSpace, p: &DMatrix<f64>) -> f64 {
 pub fn certify_filter(kv: &[f64], kf: &[f64], af: &[f64]) -> FilterCertificate {
     let name = "Λ_f(s) = diag(k_v + k_f a_f/(s + a_f)) SPR (KYP lemma)";
     let empty = |note: String| LmiEntry {
+        gain: None,
         name: name.into(),
         kind: LmiKind::Spr,
         a: None,
@@ -119,6 +120,7 @@ pub fn certify_filter(kv: &[f64], kf: &[f64], af: &[f64]) -> FilterCertificate {
                 r.verdict
             };
             let entry = LmiEntry {
+                gain: None,
                 name: name.into(),
                 kind: LmiKind::Spr,
                 a: Some(rows(&sys.a)),
@@ -293,15 +295,21 @@ impl Theory for PassiveSpr {
             .zip(&kf)
             .map(|(v, f)| v + f)
             .fold(f64::INFINITY, f64::min);
-        out.conditions.push(common::exact(
-            "min_i Λ_f,i(0) = k_v,i + k_f,i > 0 (necessary for SPR)",
-            SOURCE,
-            dc,
-            Relation::Gt,
-            0.0,
-        ));
+        // k_v > 0 is checked on its own (its sign), so k_f decides.
+        out.conditions.push(
+            common::exact(
+                "min_i Λ_f,i(0) = k_v,i + k_f,i > 0 (necessary for SPR)",
+                SOURCE,
+                dc,
+                Relation::Gt,
+                0.0,
+            )
+            .decided_by("kf"),
+        );
         let cert = certify_filter(&kv, &kf, &af);
-        out.lmis.push(cert.entry.clone());
+        // Λ_f,i(s) = k_v,i + k_f,i a_f,i/(s + a_f,i) is SPR iff k_v,i > 0 and k_v,i + k_f,i > 0:
+        // with k_v > 0 checked on its own, the filter gain k_f decides.
+        out.lmis.push(cert.entry.clone().decided_by("kf"));
         out.certificates = match (cert.verdict, mub) {
             (Verdict::Pass, Some((mu1, mu2))) => {
                 let beta = ultimate_factor(cert.kappa, &cert.p, mu1[0], mu2[1]);

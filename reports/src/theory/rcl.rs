@@ -127,13 +127,16 @@ pub fn analyse(ctx: &Context<'_>, gains: &Gains, sc: &Scenario) -> Result<Analys
     let kv_min = kv.iter().copied().fold(f64::INFINITY, f64::min);
     let mut conditions = Vec::new();
     for i in 0..n {
-        conditions.push(common::enclosed(
-            &format!("{SAT_CONDITION}: β_{i} > sup |u_d,{i}|"),
-            SOURCE,
-            [beta_g[i], beta_g[i]],
-            Relation::Gt,
-            [ud[i].lo(), ud[i].hi()],
-        ));
+        conditions.push(
+            common::enclosed(
+                &format!("{SAT_CONDITION}: β_{i} > sup |u_d,{i}|"),
+                SOURCE,
+                [beta_g[i], beta_g[i]],
+                Relation::Gt,
+                [ud[i].lo(), ud[i].hi()],
+            )
+            .decided_by("beta"),
+        );
     }
     let p = |x: f64| Interval::point(x);
     let half = p(0.5);
@@ -154,20 +157,26 @@ pub fn analyse(ctx: &Context<'_>, gains: &Gains, sc: &Scenario) -> Result<Analys
     let rhs_kp = half * z1 + z2.sqr() / (p(4.0) * p(ka));
     let rhs_kv = half * z1 + z3 + z4 * p(e_sup);
     let lhs_kv = p(kv_min) + half * p(kl);
-    conditions.push(common::enclosed(
-        KP_CONDITION,
-        SOURCE,
-        [kp_min, kp_min],
-        Relation::Gt,
-        [rhs_kp.lo(), rhs_kp.hi()],
-    ));
-    conditions.push(common::enclosed(
-        KV_CONDITION,
-        SOURCE,
-        [lhs_kv.lo(), lhs_kv.hi()],
-        Relation::Gt,
-        [rhs_kv.lo(), rhs_kv.hi()],
-    ));
+    conditions.push(
+        common::enclosed(
+            KP_CONDITION,
+            SOURCE,
+            [kp_min, kp_min],
+            Relation::Gt,
+            [rhs_kp.lo(), rhs_kp.hi()],
+        )
+        .decided_by("kp"),
+    );
+    conditions.push(
+        common::enclosed(
+            KV_CONDITION,
+            SOURCE,
+            [lhs_kv.lo(), lhs_kv.hi()],
+            Relation::Gt,
+            [rhs_kv.lo(), rhs_kv.hi()],
+        )
+        .decided_by("kv"),
+    );
     Ok(Analysis {
         alpha: (p(kp_min) - rhs_kp).lo(),
         beta: (lhs_kv - rhs_kv).lo(),
@@ -271,8 +280,12 @@ impl Theory for Rcl {
             period,
             Relation::Le,
             tp,
-        );
-        if (period - tp).abs() > 1e-12 * tp.abs() {
+        )
+        .decided_by("period");
+        if tp.is_nan() {
+            pc.note =
+                Some("the desired trajectory is not periodic: no period to compare T with".into());
+        } else if (period - tp).abs() > 1e-12 * tp.abs() {
             pc.verdict = crate::verdict::Verdict::Fail;
             pc.note = Some(format!(
                 "T = {} s but the trajectory's period is {} s",
@@ -305,8 +318,9 @@ impl Theory for Rcl {
                 );
             }
             Err(why) => {
-                for name in [KP_CONDITION, KV_CONDITION] {
-                    let mut c = common::exact(name, SOURCE, f64::NAN, Relation::Gt, 0.0);
+                for (name, gain) in [(KP_CONDITION, "kp"), (KV_CONDITION, "kv")] {
+                    let mut c =
+                        common::exact(name, SOURCE, f64::NAN, Relation::Gt, 0.0).decided_by(gain);
                     c.note = Some(format!("the bounds could not be certified: {why}"));
                     out.conditions.push(c);
                 }

@@ -122,20 +122,26 @@ impl Theory for RledCorrective {
         let mut out = Checks::default();
         let kv = gains.diagonal("kv");
         let keta = gains.diagonal("keta");
-        out.conditions.push(common::exact(
-            "min K_v > 0 (r is damped: V̇ ≤ −λV needs it)",
-            SOURCE,
-            min(&kv),
-            Relation::Gt,
-            0.0,
-        ));
-        out.conditions.push(common::exact(
-            "min K_η > 0 (η is damped: V̇ ≤ −λV needs it)",
-            SOURCE,
-            min(&keta),
-            Relation::Gt,
-            0.0,
-        ));
+        out.conditions.push(
+            common::exact(
+                "min K_v > 0 (r is damped: V̇ ≤ −λV needs it)",
+                SOURCE,
+                min(&kv),
+                Relation::Gt,
+                0.0,
+            )
+            .decided_by("kv"),
+        );
+        out.conditions.push(
+            common::exact(
+                "min K_η > 0 (η is damped: V̇ ≤ −λV needs it)",
+                SOURCE,
+                min(&keta),
+                Relation::Gt,
+                0.0,
+            )
+            .decided_by("keta"),
+        );
         let (mu, mus) = common::mass_matrix_bounds(
             ctx,
             ThetaRange::Nominal,

@@ -126,20 +126,26 @@ impl Theory for RlfjCorrective {
         let mut out = Checks::default();
         let kv = gains.diagonal("kv");
         let ks = gains.diagonal("ks");
-        out.conditions.push(common::exact(
-            "min K_v > 0 (r is damped: V̇ ≤ −λV needs it)",
-            SOURCE,
-            min(&kv),
-            Relation::Gt,
-            0.0,
-        ));
-        out.conditions.push(common::exact(
-            "min K_s > 0 (s is damped: V̇ ≤ −λV needs it)",
-            SOURCE,
-            min(&ks),
-            Relation::Gt,
-            0.0,
-        ));
+        out.conditions.push(
+            common::exact(
+                "min K_v > 0 (r is damped: V̇ ≤ −λV needs it)",
+                SOURCE,
+                min(&kv),
+                Relation::Gt,
+                0.0,
+            )
+            .decided_by("kv"),
+        );
+        out.conditions.push(
+            common::exact(
+                "min K_s > 0 (s is damped: V̇ ≤ −λV needs it)",
+                SOURCE,
+                min(&ks),
+                Relation::Gt,
+                0.0,
+            )
+            .decided_by("ks"),
+        );
         let (mu, mus) = common::mass_matrix_bounds(
             ctx,
             ThetaRange::Nominal,

@@ -190,25 +190,31 @@ impl Theory for SlidingMode {
         let rho = gains.scalar("rho");
         let dbar = gains.diagonal("dbar");
         let eps = gains.diagonal("eps");
-        out.conditions.push(common::exact(
-            "ρ ≥ sup_θ ‖θ − θ̂‖ (parameter-error bound)",
-            "assumption 2",
-            rho,
-            Relation::Ge,
-            rho_required(ctx.arm, &sc.theta_hat),
-        ));
+        out.conditions.push(
+            common::exact(
+                "ρ ≥ sup_θ ‖θ − θ̂‖ (parameter-error bound)",
+                "assumption 2",
+                rho,
+                Relation::Ge,
+                rho_required(ctx.arm, &sc.theta_hat),
+            )
+            .decided_by("rho"),
+        );
         let dmin = dbar
             .iter()
             .zip(&sc.disturbance)
             .map(|(d, a)| d - a.abs())
             .fold(f64::INFINITY, f64::min);
-        out.conditions.push(common::exact(
-            "min_i (d̄_i − amplitude of τ_d,i) ≥ 0 (disturbance bound)",
-            "assumption 3",
-            dmin,
-            Relation::Ge,
-            0.0,
-        ));
+        out.conditions.push(
+            common::exact(
+                "min_i (d̄_i − amplitude of τ_d,i) ≥ 0 (disturbance bound)",
+                "assumption 3",
+                dmin,
+                Relation::Ge,
+                0.0,
+            )
+            .decided_by("dbar"),
+        );
         let (mu, mub) =
             common::mass_matrix_bounds(ctx, ThetaRange::Uncertain, "assumption 4", &mut out.bounds);
         out.conditions.push(mu);
@@ -239,13 +245,11 @@ impl Theory for SlidingMode {
             Some(((e, mu2), (best, mu2b))) => {
                 let (se, rbar) = sup_e(&e, mu2);
                 let (seb, _) = sup_e(&best, mu2b);
-                out.conditions.push(common::enclosed(
-                    name,
-                    DERIVED,
-                    [seb.min(se), se],
-                    Relation::Le,
-                    [room, room],
-                ));
+                out.conditions.push(
+                    common::enclosed(name, DERIVED, [seb.min(se), se], Relation::Le, [room, room])
+                        // K_v, ε and Λ all enter; the bound is r̄/λ_i per joint, so Λ is named.
+                        .decided_by("lambda"),
+                );
                 let lmin = lambda.iter().copied().fold(f64::INFINITY, f64::min);
                 out.certificates = format!(
                     "With μ1 = {} and μ2 = {} (certified, every θ in its range): α = 2 min K_v/μ2 = {} 1/s, \
@@ -273,7 +277,8 @@ impl Theory for SlidingMode {
                 );
             }
             None => {
-                let mut c = common::exact(name, DERIVED, f64::NAN, Relation::Le, room);
+                let mut c =
+                    common::exact(name, DERIVED, f64::NAN, Relation::Le, room).decided_by("lambda");
                 c.note = Some("no envelope: μ1 not certified positive or K_v not positive".into());
                 out.conditions.push(c);
                 out.certificates = "No envelope could be computed.".into();

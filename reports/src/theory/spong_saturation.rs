@@ -332,13 +332,16 @@ impl Theory for SpongSaturation {
         let rho = gains.scalar("rho");
         let eps = gains.scalar("eps");
         let rho_req = rho_required(ctx.arm, &sc.theta_hat);
-        out.conditions.push(common::exact(
-            "ρ ≥ sup_θ ‖θ − θ̂‖ (parameter-error bound)",
-            "assumption 2; Spong (1992) (5)",
-            rho,
-            Relation::Ge,
-            rho_req,
-        ));
+        out.conditions.push(
+            common::exact(
+                "ρ ≥ sup_θ ‖θ − θ̂‖ (parameter-error bound)",
+                "assumption 2; Spong (1992) (5)",
+                rho,
+                Relation::Ge,
+                rho_req,
+            )
+            .decided_by("rho"),
+        );
         let (mu, mub) =
             common::mass_matrix_bounds(ctx, ThetaRange::Uncertain, "assumption 3", &mut out.bounds);
         out.conditions.push(mu);
@@ -353,7 +356,8 @@ impl Theory for SpongSaturation {
                 &a,
                 &q,
             );
-            out.lmis.push(entry);
+            // Q ≻ 0 and the frozen A Hurwitz need only K_v, Λ ≻ 0 (checked on their own).
+            out.lmis.push(entry.decided_by("kv"));
             if let Ok(d) = crate::lmi::lyapunov::lyapunov_direct(&a, &q) {
                 let ps = DMatrix::from_fn(2 * n, 2 * n, |i, j| d.p[i][j]);
                 let pc = closed_form_p(&m0, &kv, &lambda);
@@ -379,13 +383,17 @@ impl Theory for SpongSaturation {
                 let sup_x = (v0.max(e.v_inf) / e.lk).sqrt();
                 let v0b = best.p2 * x0 * x0;
                 let sup_x_best = (v0b.max(best.v_inf) / best.lk).sqrt();
-                out.conditions.push(common::enclosed(
-                    "sup_t ‖e(t)‖ ≤ room of q_d in the q box (q stays where the bounds hold)",
-                    DERIVED,
-                    [sup_x_best.min(sup_x), sup_x],
-                    Relation::Le,
-                    [room, room],
-                ));
+                out.conditions.push(
+                    common::enclosed(
+                        "sup_t ‖e(t)‖ ≤ room of q_d in the q box (q stays where the bounds hold)",
+                        DERIVED,
+                        // K_v and Λ enter as the product ΛK_v (and in P); K_v is named.
+                        [sup_x_best.min(sup_x), sup_x],
+                        Relation::Le,
+                        [room, room],
+                    )
+                    .decided_by("kv"),
+                );
                 out.certificates = format!(
                     "{compare}With μ1 = {} and μ2 = {} (certified, every θ in its range): \
                      λ_min(P(μ1)) = {}, λ_max(P(μ2)) = {}, α = λ_min(Q rel. P(μ2)) = {} 1/s, \
@@ -418,7 +426,8 @@ impl Theory for SpongSaturation {
                     f64::NAN,
                     Relation::Le,
                     room,
-                );
+                )
+                .decided_by("kv");
                 c.note =
                     Some("no envelope: μ1 not certified positive or gains not positive".into());
                 out.conditions.push(c);

@@ -186,6 +186,7 @@ pub fn loop_gains(a: &[f64], c: &[f64]) -> Option<(LoopGains, Vec<LmiEntry>)> {
             let sys = k.loop_system(out)?;
             let r = linf_gain(&sys).ok()?;
             entries.push(LmiEntry {
+                gain: None,
                 name: format!(
                     "L∞ gain of the closed loop, η → {} (a = {}, c = {})",
                     out.symbol(),
@@ -372,20 +373,26 @@ pub fn model_conditions(
     ] {
         out.bounds.insert(k.into(), common::bound_entry(b, d));
     }
-    out.conditions.push(common::enclosed(
-        "μ1 > 0 over Θ (M(q) uniformly positive definite)",
-        source,
-        mb.mu1.certified,
-        Relation::Gt,
-        [0.0, 0.0],
-    ));
-    out.conditions.push(common::enclosed(
-        "β̂ = sup ‖M̂⁻¹ΔM‖ < 1 (β finite)",
-        source,
-        mb.beta_hat.certified,
-        Relation::Lt,
-        [1.0, 1.0],
-    ));
+    out.conditions.push(
+        common::enclosed(
+            "μ1 > 0 over Θ (M(q) uniformly positive definite)",
+            source,
+            mb.mu1.certified,
+            Relation::Gt,
+            [0.0, 0.0],
+        )
+        .decided_by("theta_error"),
+    );
+    out.conditions.push(
+        common::enclosed(
+            "β̂ = sup ‖M̂⁻¹ΔM‖ < 1 (β finite)",
+            source,
+            mb.beta_hat.certified,
+            Relation::Lt,
+            [1.0, 1.0],
+        )
+        .decided_by("theta_error"),
+    );
     mb.beta_hat.certified[1] < 1.0
 }
 
@@ -470,7 +477,8 @@ impl Theory for SpongVidyasagar {
         let (mb, t) = match error_terms(ctx, &sc, eps) {
             Ok(x) => x,
             Err(e) => {
-                let mut c = common::exact("β̂ < 1", SOURCE, f64::NAN, Relation::Lt, 1.0);
+                let mut c = common::exact("β̂ < 1", SOURCE, f64::NAN, Relation::Lt, 1.0)
+                    .decided_by("theta_error");
                 c.note = Some(format!("the model-error bounds could not be computed: {e}"));
                 out.conditions.push(c);
                 return out;
@@ -480,34 +488,47 @@ impl Theory for SpongVidyasagar {
             return out;
         }
         let Some((g, entries)) = loop_gains(&a, &c) else {
-            let mut c = common::exact("√n β γ_v < 1", SOURCE, f64::NAN, Relation::Lt, 1.0);
+            let mut c =
+                common::exact("√n β γ_v < 1", SOURCE, f64::NAN, Relation::Lt, 1.0).decided_by("a");
             c.note = Some("the L∞ gains of the closed loop could not be certified".into());
             out.conditions.push(c);
             return out;
         };
-        out.lmis.extend(entries);
+        // The loop's conditions depend on a and c together; the certificate's "holds for a ≥ …"
+        // sentence solves for a at given c, so a is named for all of them.
+        out.lmis
+            .extend(entries.into_iter().map(|e| e.decided_by("a")));
         let s = small_gain(n, t.beta, t.d, &g);
-        out.conditions.push(common::enclosed(
-            "√n β γ_v < 1 (small gain of the inertia error through the compensator loop)",
-            SOURCE,
-            s.sg,
-            Relation::Lt,
-            [1.0, 1.0],
-        ));
-        out.conditions.push(common::exact(
-            "b = √nβγ_v + √n d1 γ_ė < 1 (the loop gain including the speed-dependent error)",
-            SOURCE,
-            s.b,
-            Relation::Lt,
-            1.0,
-        ));
-        out.conditions.push(common::exact(
-            "(1 − b)² > 4 q d0 (the quadratic growth of the Coriolis error is dominated)",
-            SOURCE,
-            (1.0 - s.b).max(0.0).powi(2),
-            Relation::Gt,
-            4.0 * s.q * s.c0,
-        ));
+        out.conditions.push(
+            common::enclosed(
+                "√n β γ_v < 1 (small gain of the inertia error through the compensator loop)",
+                SOURCE,
+                s.sg,
+                Relation::Lt,
+                [1.0, 1.0],
+            )
+            .decided_by("a"),
+        );
+        out.conditions.push(
+            common::exact(
+                "b = √nβγ_v + √n d1 γ_ė < 1 (the loop gain including the speed-dependent error)",
+                SOURCE,
+                s.b,
+                Relation::Lt,
+                1.0,
+            )
+            .decided_by("a"),
+        );
+        out.conditions.push(
+            common::exact(
+                "(1 − b)² > 4 q d0 (the quadratic growth of the Coriolis error is dominated)",
+                SOURCE,
+                (1.0 - s.b).max(0.0).powi(2),
+                Relation::Gt,
+                4.0 * s.q * s.c0,
+            )
+            .decided_by("a"),
+        );
         let room = speed_room(ctx.arm, &sc.trajectory);
         let a_min = smallest_a(c[0], n, t.beta, t.d, room);
         let a_text = match a_min {
@@ -539,22 +560,28 @@ impl Theory for SpongVidyasagar {
         match s.h {
             Some(h) => {
                 let ed_sup = g.ed[1] * h;
-                out.conditions.push(common::exact(
-                    "γ_ė h* ≤ room of q̇_d in the speed box (the bounds stay valid)",
-                    SOURCE,
-                    ed_sup,
-                    Relation::Le,
-                    room,
-                ));
+                out.conditions.push(
+                    common::exact(
+                        "γ_ė h* ≤ room of q̇_d in the speed box (the bounds stay valid)",
+                        SOURCE,
+                        ed_sup,
+                        Relation::Le,
+                        room,
+                    )
+                    .decided_by("a"),
+                );
                 let e_sup = g.e[1] * h * (1.0 + 1e-12);
                 if !full_turn(ctx.arm) {
-                    out.conditions.push(common::exact(
-                        "√n γ_e h* ≤ room of q_d in the joint box",
-                        SOURCE,
-                        (n as f64).sqrt() * e_sup,
-                        Relation::Le,
-                        super::spong_saturation::trajectory_room(ctx.arm, &sc.trajectory),
-                    ));
+                    out.conditions.push(
+                        common::exact(
+                            "√n γ_e h* ≤ room of q_d in the joint box",
+                            SOURCE,
+                            (n as f64).sqrt() * e_sup,
+                            Relation::Le,
+                            super::spong_saturation::trajectory_room(ctx.arm, &sc.trajectory),
+                        )
+                        .decided_by("a"),
+                    );
                 }
                 out.certificates = format!(
                     "Compensator (Q = 0): {}. Model error over Θ (ε_θ = {}): β̂ ≤ {}, β ≤ {}; \

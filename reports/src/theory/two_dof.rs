@@ -72,6 +72,7 @@ pub fn routh_margin(kp: &[f64], kv: &[f64], ki: &[f64]) -> f64 {
 
 fn linf_entry(name: String, sys: &StateSpace, r: &crate::lmi::linf::LinfReport) -> LmiEntry {
     LmiEntry {
+        gain: None,
         name,
         kind: LmiKind::LinfGain,
         a: Some(crate::lmi::linalg::rows(&sys.a)),
@@ -127,11 +128,14 @@ pub fn pid_loop_gains(kp: &[f64], kv: &[f64], ki: &[f64]) -> Option<(PidGains, V
         ] {
             let sys = pid_system(p, v, i, c)?;
             let r = linf_gain(&sys).ok()?;
-            entries.push(linf_entry(
-                format!("L∞ gain of the PID loop (joint {js}), η → {name}"),
-                &sys,
-                &r,
-            ));
+            entries.push(
+                linf_entry(
+                    format!("L∞ gain of the PID loop (joint {js}), η → {name}"),
+                    &sys,
+                    &r,
+                )
+                .decided_by("kv"),
+            );
             slot[0] = slot[0].max(r.lower);
             slot[1] = slot[1].max(r.upper);
         }
@@ -165,14 +169,17 @@ pub fn prefilter_bounds(wf: &[f64], zf: &[f64], traj: &Trajectory) -> Option<Pre
             .ok()?;
             let r = linf_gain(&sys).ok()?;
             l1[k] = r.upper;
-            entries.push(linf_entry(
-                format!(
-                    "L1 norm of the prefilter's impulse response (joint {}), {name}",
-                    i + 1
-                ),
-                &sys,
-                &r,
-            ));
+            entries.push(
+                linf_entry(
+                    format!(
+                        "L1 norm of the prefilter's impulse response (joint {}), {name}",
+                        i + 1
+                    ),
+                    &sys,
+                    &r,
+                )
+                .decided_by("wf"),
+            );
         }
         let qd0 = traj.joint(i, 0.0)[1].abs();
         let up = 1.0 + 1e-12;
@@ -368,43 +375,52 @@ impl Theory for TwoDof {
             gains.diagonal("ki"),
         );
         let (wf, zf) = (gains.diagonal("wf"), gains.diagonal("zf"));
-        // K1: stable iff both coefficients of s² + 2ζω s + ω² are positive; K1(0) = ω²/ω².
+        // K1: stable iff both coefficients of s² + 2ζω s + ω² are positive; K1(0) = ω²/ω². ω_f² > 0
+        // holds for any ω_f ≠ 0, so the damping ζ_f decides the first.
+        out.conditions.push(
+            common::exact(
+                "K1 stable: min 2ζ_f ω_f > 0 and ω_f² > 0 (second-order Routh)",
+                SOURCE,
+                (0..n)
+                    .map(|i| (2.0 * zf[i] * wf[i]).min(wf[i] * wf[i]))
+                    .fold(f64::INFINITY, f64::min),
+                Relation::Gt,
+                0.0,
+            )
+            .decided_by("zf"),
+        );
+        out.conditions.push(
+            common::exact(
+                "K1(0) = 1: max |ω_f²/ω_f² − 1| ≤ 0 (the prefilter passes constants unchanged)",
+                SOURCE,
+                (0..n)
+                    .map(|i| {
+                        // Numerator ω_f² over the denominator's constant term ω_f² at s = 0.
+                        let (num0, den0) = (wf[i] * wf[i], wf[i].powi(2));
+                        (num0 / den0 - 1.0).abs()
+                    })
+                    .fold(0.0, f64::max),
+                Relation::Le,
+                0.0,
+            )
+            .decided_by("wf"),
+        );
         out.conditions.push(common::exact(
-            "K1 stable: min 2ζ_f ω_f > 0 and ω_f² > 0 (second-order Routh)",
-            SOURCE,
-            (0..n)
-                .map(|i| (2.0 * zf[i] * wf[i]).min(wf[i] * wf[i]))
-                .fold(f64::INFINITY, f64::min),
-            Relation::Gt,
-            0.0,
-        ));
-        out.conditions.push(common::exact(
-            "K1(0) = 1: max |ω_f²/ω_f² − 1| ≤ 0 (the prefilter passes constants unchanged)",
-            SOURCE,
-            (0..n)
-                .map(|i| {
-                    // Numerator ω_f² over the denominator's constant term ω_f² at s = 0.
-                    let (num0, den0) = (wf[i] * wf[i], wf[i].powi(2));
-                    (num0 / den0 - 1.0).abs()
-                })
-                .fold(0.0, f64::max),
-            Relation::Le,
-            0.0,
-        ));
-        out.conditions.push(common::exact(
+            // k_i is the gain that the PID design adds to a stable PD loop: the one to lower.
             "Routh: min (k_v k_p − k_i) > 0 (s³ + k_v s² + k_p s + k_i Hurwitz, the PID loop is stable)",
             SOURCE,
             routh_margin(&kp, &kv, &ki),
             Relation::Gt,
             0.0,
-        ));
+        ).decided_by("ki"));
         if out.conditions.iter().any(|c| c.verdict != Verdict::Pass) {
             return out;
         }
         let (nb, entries, mb) = match numbers(ctx, gains) {
             Ok(x) => x,
             Err(e) => {
-                let mut c = common::exact("β̂ < 1", SOURCE, f64::NAN, Relation::Lt, 1.0);
+                let mut c = common::exact("β̂ < 1", SOURCE, f64::NAN, Relation::Lt, 1.0)
+                    .decided_by("theta_error");
                 c.note = Some(format!("the bounds could not be computed: {e}"));
                 out.conditions.push(c);
                 return out;
@@ -437,20 +453,26 @@ impl Theory for TwoDof {
         ] {
             out.bounds.insert(k.into(), common::bound_entry(b, d));
         }
-        out.conditions.push(common::enclosed(
-            "μ1 > 0 over Θ (M(q) uniformly positive definite)",
-            SOURCE,
-            mb.mu1.certified,
-            Relation::Gt,
-            [0.0, 0.0],
-        ));
-        out.conditions.push(common::enclosed(
-            "β̂ = sup ‖M̂⁻¹ΔM‖ < 1 (β finite)",
-            SOURCE,
-            mb.beta_hat.certified,
-            Relation::Lt,
-            [1.0, 1.0],
-        ));
+        out.conditions.push(
+            common::enclosed(
+                "μ1 > 0 over Θ (M(q) uniformly positive definite)",
+                SOURCE,
+                mb.mu1.certified,
+                Relation::Gt,
+                [0.0, 0.0],
+            )
+            .decided_by("theta_error"),
+        );
+        out.conditions.push(
+            common::enclosed(
+                "β̂ = sup ‖M̂⁻¹ΔM‖ < 1 (β finite)",
+                SOURCE,
+                mb.beta_hat.certified,
+                Relation::Lt,
+                [1.0, 1.0],
+            )
+            .decided_by("theta_error"),
+        );
         if nb.beta[0] >= 1.0 {
             return out;
         }
@@ -458,28 +480,39 @@ impl Theory for TwoDof {
         let rn = (n as f64).sqrt();
         let beta = nb.beta[1];
         let margin = 1.0 / (rn * g.v[1]);
-        out.conditions.push(common::enclosed(
-            "√n β γ_v < 1 (small gain: β below the robustness margin 1/(√n γ_v))",
-            SOURCE,
-            [rn * beta * g.v[0], rn * beta * g.v[1]],
-            Relation::Lt,
-            [1.0, 1.0],
-        ));
+        out.conditions.push(
+            common::enclosed(
+                // γ_v and the terms below depend on k_p, k_v, k_i together; as for craig-small-gain the
+                // damping k_v is named.
+                "√n β γ_v < 1 (small gain: β below the robustness margin 1/(√n γ_v))",
+                SOURCE,
+                [rn * beta * g.v[0], rn * beta * g.v[1]],
+                Relation::Lt,
+                [1.0, 1.0],
+            )
+            .decided_by("kv"),
+        );
         let (a, b, c) = nb.abc;
-        out.conditions.push(common::exact(
-            "b = √nβγ_v + √n d1 γ_ė < 1 (the loop gain including the speed-dependent error)",
-            SOURCE,
-            b,
-            Relation::Lt,
-            1.0,
-        ));
-        out.conditions.push(common::exact(
-            "(1 − b)² > 4ac (the quadratic growth of the Coriolis error is dominated)",
-            SOURCE,
-            (1.0 - b).max(0.0).powi(2),
-            Relation::Gt,
-            4.0 * a * c,
-        ));
+        out.conditions.push(
+            common::exact(
+                "b = √nβγ_v + √n d1 γ_ė < 1 (the loop gain including the speed-dependent error)",
+                SOURCE,
+                b,
+                Relation::Lt,
+                1.0,
+            )
+            .decided_by("kv"),
+        );
+        out.conditions.push(
+            common::exact(
+                "(1 − b)² > 4ac (the quadratic growth of the Coriolis error is dominated)",
+                SOURCE,
+                (1.0 - b).max(0.0).powi(2),
+                Relation::Gt,
+                4.0 * a * c,
+            )
+            .decided_by("kv"),
+        );
         let vf_text = nb.vf.iter().map(|x| num(*x)).collect::<Vec<_>>().join(", ");
         let qf_text = nb.qf.iter().map(|x| num(*x)).collect::<Vec<_>>().join(", ");
         match nb.h {
@@ -494,13 +527,16 @@ impl Theory for TwoDof {
                     .zip(&nb.vf)
                     .map(|(m, v)| m.abs() - v)
                     .fold(f64::INFINITY, f64::min);
-                out.conditions.push(common::exact(
-                    "γ_ė h* ≤ room of q̇_f in the speed box (the bounds stay valid)",
-                    SOURCE,
-                    ed_sup,
-                    Relation::Le,
-                    speed_room,
-                ));
+                out.conditions.push(
+                    common::exact(
+                        "γ_ė h* ≤ room of q̇_f in the speed box (the bounds stay valid)",
+                        SOURCE,
+                        ed_sup,
+                        Relation::Le,
+                        speed_room,
+                    )
+                    .decided_by("kv"),
+                );
                 out.certificates = format!(
                     "Prefilter K1 (ω_f = {}, ζ_f = {}): sup|q̇_f,i| ≤ V_f = [{}], sup|q̈_f,i| ≤ Q_f = [{}] (certified \
                      L1 norms of K1 and sK1, the arm starting at rest at q_d(0)).\n\n\

@@ -1,6 +1,6 @@
 // Craig's small-gain condition in ∞-norms, √n β γ_K < 1, needs enough damping for the certified
 // model error of a 5 % parameter error: with k_p = 400, k_v = 8 it fails, so the instance does not
-// compile (a small-gain check on certified L∞ gains fails).
+// compile, and the errors point at `kv`, the gain that decides the condition at given k_p.
 armgen::arm!(pub mod two_link = "fixtures/book_two_link.toml");
 
 fn main() {
