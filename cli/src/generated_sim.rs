@@ -4,12 +4,15 @@
 //! gains) is written into `armgen-report/<arm>/` under the system's temporary folder, built with
 //! cargo (release; one shared target folder beside it, so later runs only rebuild what changed),
 //! and its `simulate` example is run with `ARMGEN_SAMPLES` set, which makes it write the samples
-//! that the report plots (`samples/<slug>.json`).
+//! that the report plots (`samples/<slug>.json`), read by [`armgen_reports::samples`] as the
+//! example's `verify` feature reads them in process.
 
 use crate::crate_gen;
-use armgen_gen::controllers::{GainInput, Gains, Needs};
+use armgen_gen::controllers::{GainInput, Gains};
 use armgen_gen::write::write_all;
 use armgen_reports::render::Simulation;
+use armgen_reports::report::SampleSource;
+use armgen_reports::samples::GeneratedExample;
 use armgen_reports::scenario::Scenario;
 use armgen_reports::theory::Theory;
 use armgen_sim::suite::Prepared;
@@ -30,14 +33,23 @@ pub fn simulate(
     gains: &Gains,
     sc: &Scenario,
 ) -> Result<Simulation, String> {
+    let run = |_: &str, gains: &Gains, sc: &Scenario| build_and_run(prep, th, gains, sc);
+    // The same reading of the samples as the `verify` feature of the example, in process.
+    let source = GeneratedExample {
+        arm: &prep.arm.name,
+        run: &run,
+    };
+    source.simulate(th, gains, sc)
+}
+
+/// Writes, builds and runs the crate for `th` with `gains` and `sc`; the samples' JSON.
+fn build_and_run(
+    prep: &Prepared,
+    th: &dyn Theory,
+    gains: &Gains,
+    sc: &Scenario,
+) -> Result<String, String> {
     let spec = th.spec();
-    if spec.needs != Needs::Rigid {
-        return Err(format!(
-            "the generated crate's example simulates rigid arms only, and `{}` needs the motor or \
-             elasticity states",
-            spec.slug
-        ));
-    }
     let arm = &prep.arm;
     let (dir, target) = folders(&arm.name);
     let input: GainInput = gains
@@ -78,7 +90,7 @@ pub fn simulate(
         .env("ARMGEN_SAMPLES", &samples)
         .output()
         .map_err(|e| format!("cannot run cargo to build the generated crate: {e}"))?;
-    let text = std::fs::read_to_string(&file).map_err(|_| {
+    std::fs::read_to_string(&file).map_err(|_| {
         let stderr = String::from_utf8_lossy(&out.stderr);
         let tail: Vec<&str> = stderr.lines().rev().take(6).collect();
         let tail: Vec<&str> = tail.into_iter().rev().collect();
@@ -88,88 +100,5 @@ pub fn simulate(
             out.status,
             tail.join(" / ")
         )
-    })?;
-    parse(&text, sc, spec.slug, spec.adaptive, &arm.name)
-}
-
-/// The example's samples as the report's simulation.
-fn parse(
-    text: &str,
-    sc: &Scenario,
-    slug: &str,
-    adaptive: bool,
-    arm: &str,
-) -> Result<Simulation, String> {
-    let bad = |e: String| format!("the generated crate's samples are unreadable: {e}");
-    let v: serde_json::Value = serde_json::from_str(text).map_err(|e| bad(e.to_string()))?;
-    let get = |k: &str| -> Result<Vec<Vec<f64>>, String> {
-        serde_json::from_value(v[k].clone()).map_err(|e| bad(format!("`{k}`: {e}")))
-    };
-    let t: Vec<f64> = serde_json::from_value(v["t"].clone()).map_err(|e| bad(e.to_string()))?;
-    let mut description = format!(
-        "{} The samples come from the compiled generated code: the crate `armgen generate` writes \
-         for `{arm}` with this controller and these gains, built by cargo (release) in \
-         `armgen-report/{arm}/` under the temporary folder and run as its `simulate` example.",
-        sc.description
-    );
-    if slug == "adaptive-robust" {
-        description.push_str(
-            " Unlike the bundled arms' runs, the example's plant has no friction the controller \
-             does not know.",
-        );
-    }
-    if adaptive {
-        description.push_str(" The example does not record the parameter estimates.");
-    }
-    if let Some(ts) = v["stopped_at"].as_f64() {
-        description.push_str(&format!(
-            "\n\n**The simulation stopped at t = {} s: M not positive definite or the state not finite.**",
-            armgen_reports::render::fmt_num(ts)
-        ));
-    }
-    let sim = Simulation {
-        t,
-        q: get("q")?,
-        q_des: get("q_des")?,
-        qd_des: get("qd_des")?,
-        e: get("e")?,
-        tau: get("tau")?,
-        theta_hat: None,
-        description,
-    };
-    sim.validate().map_err(bad)?;
-    Ok(sim)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn samples_are_read_back_and_checked() {
-        let sc = Scenario {
-            duration: 1.0,
-            dt: 0.5,
-            trajectory: armgen_reports::trajectory::Trajectory::SetPoint { q: vec![0.0] },
-            theta_plant: vec![],
-            theta_hat: vec![],
-            q0: vec![0.0],
-            qd0: vec![0.0],
-            disturbance: vec![0.0],
-            disturbance_freq: 0.0,
-            record_every: 1,
-            description: "RK4.".into(),
-        };
-        let ok = r#"{"t":[0.0,0.5],"q":[[0.1],[0.2]],"q_des":[[0.0],[0.0]],"qd_des":[[0.0],[0.0]],"e":[[-0.1],[-0.2]],"tau":[[1.0],[2.0]],"stopped_at":0.5}"#;
-        let sim = parse(ok, &sc, "pd-gravity", false, "a").unwrap();
-        assert_eq!(sim.e[1], vec![-0.2]);
-        assert!(sim.description.contains("stopped at t = 0.5"));
-        // One row short, and a non-finite value written as `null`: refused, with the reason.
-        let short = ok.replace("\"tau\":[[1.0],[2.0]]", "\"tau\":[[1.0]]");
-        assert!(parse(&short, &sc, "pd-gravity", false, "a")
-            .unwrap_err()
-            .contains("tau"));
-        let nan = ok.replace("[[1.0],[2.0]]", "[[1.0],[null]]");
-        assert!(parse(&nan, &sc, "pd-gravity", false, "a").is_err());
-    }
+    })
 }

@@ -67,7 +67,9 @@ enum Command {
     /// The crate has `Cargo.toml` (depending on the armgen runtime of this checkout by path),
     /// `src/lib.rs` with the arm's module (dynamics and the chosen controllers) and
     /// `examples/simulate.rs`, which simulates each controller's closed loop (the scenario of its
-    /// report) and prints the errors: `cd DIR && cargo run --release --example simulate`.
+    /// report), prints the errors and writes simulation reports:
+    /// `cd DIR && cargo run --release --example simulate`. With `--features verify` the example
+    /// writes the verification reports instead, the same files as `armgen report`.
     #[command(
         after_help = "Examples:\n  armgen generate my_arm.toml -o my_arm_crate                     # a crate, every controller\n  armgen generate my_arm.toml -o my_arm_crate --controllers dcal,slotine-li\n  armgen generate my_arm.toml -o my_arm_crate --controllers dcal --gains kv=30,kp=20,ka=10,gamma=5\n  armgen generate generated/src/two_link/arm.toml -o generated/src/two_link   # the module files"
     )]
@@ -278,7 +280,9 @@ fn run(cli: Cli) -> Result<(), Failure> {
             );
             if as_crate {
                 eprintln!(
-                    "a crate with {} controller(s); build and simulate it with:\n  cd {} && cargo run --release --example simulate",
+                    "a crate with {} controller(s); build and simulate it with:\n  cd {} && cargo run --release --example simulate\n\
+                     and for the verification reports (builds the verifier, minutes the first time):\n  \
+                     cargo run --release --example simulate --features verify",
                     selected.len(),
                     out.display()
                 );

@@ -4,8 +4,8 @@
 use crate::Failure;
 use armgen_gen::controllers::{self, GainError, GainInput};
 use armgen_gen::diag::Diagnostic;
-use armgen_gen::write::{write_all, OutFile};
-use armgen_reports::render::{index_file, report_files, Report, ReportSummary};
+use armgen_gen::write::write_all;
+use armgen_reports::render::{Report, ReportSummary};
 use armgen_reports::theory::Context;
 use armgen_reports::verdict::Verdict;
 use armgen_sim::suite::{self, Prepared, SuiteError};
@@ -91,7 +91,6 @@ pub fn run(
         }
     }
     let mut reports = Vec::new();
-    let mut files = Vec::new();
     println!(
         "{:<18} {:<13} {:>10} {:>9} {:>9}",
         "controller", "verdict", "conditions", "checks s", "sim s"
@@ -146,17 +145,11 @@ pub fn run(
                 timing.get("simulate_s").copied().unwrap_or(0.0),
             )
         });
-        files.extend(
-            report_files(&r)
-                .into_iter()
-                .map(|(path, contents)| OutFile { path, contents }),
-        );
         reports.push(r);
     }
     pb.finish();
-    let summaries = index_entries(out, &prep.arm.name, &reports);
-    let (path, contents) = index_file(&prep.arm.name, &summaries);
-    files.push(OutFile { path, contents });
+    // The same files a generated crate's `verify` example writes for these reports.
+    let files = armgen_reports::report::output_files(out, &prep.arm.name, &reports);
     write_all(out, &files)
         .map_err(|e| Failure::Other(format!("cannot write to `{}`: {e}", out.display())))?;
     println!(
@@ -170,32 +163,4 @@ pub fn run(
 /// Whether every report is PASS.
 pub fn all_pass(reports: &[Report]) -> bool {
     reports.iter().all(|r| r.verdict() == Verdict::Pass)
-}
-
-/// The arm's index lists every report in its folder: the ones just made, and the others already
-/// there (read back from their JSON), in catalogue order, so that reporting one controller does
-/// not drop the others from the index.
-fn index_entries(out: &Path, arm: &str, fresh: &[Report]) -> Vec<ReportSummary> {
-    let dir = out.join(armgen_reports::render::slug(arm));
-    let mut all: Vec<Report> = fresh.to_vec();
-    for spec in controllers::CATALOGUE {
-        if all.iter().any(|r| r.controller == spec.slug) {
-            continue;
-        }
-        let path = dir.join(format!("{}.json", spec.slug));
-        if let Some(r) = std::fs::read_to_string(&path)
-            .ok()
-            .and_then(|t| serde_json::from_str::<Report>(&t).ok())
-        {
-            all.push(r);
-        }
-    }
-    let rank = |r: &Report| {
-        controllers::CATALOGUE
-            .iter()
-            .position(|c| c.slug == r.controller)
-            .unwrap_or(usize::MAX)
-    };
-    all.sort_by_key(rank);
-    all.iter().map(ReportSummary::from).collect()
 }

@@ -226,8 +226,8 @@ fn generate_into_a_new_directory_writes_a_crate() {
     assert!(cargo.contains("[workspace]"), "{cargo}");
     let example =
         std::fs::read_to_string(sb.path().join("user_crate/examples/simulate.rs")).unwrap();
-    assert!(example.contains("fn dcal()") && example.contains("fn slotine_li()"));
-    assert!(!example.contains("fn rcl()"));
+    assert!(example.contains("fn dcal(") && example.contains("fn slotine_li("));
+    assert!(!example.contains("fn rcl("));
     // A second run into the now non-empty directory writes the module files only.
     let out = armgen(
         sb.path(),

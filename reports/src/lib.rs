@@ -11,10 +11,15 @@
 //!   that the `armgen::controller!` proc-macro can use it).
 //! * [`macro_api`]: the library side of `armgen::controller!` (compile-time checked controllers).
 //! * [`render`]: Markdown / JSON / SVG rendering; [`verdict`]: PASS / FAIL / INCONCLUSIVE.
+//! * [`report`]: one report (checks + simulation from a [`report::SampleSource`]) and its files,
+//!   the one function `armgen report` and a generated crate's `verify` example both call;
+//!   [`samples`]: the samples a generated crate's example records, read into a report.
 pub mod bounds;
 pub mod lmi;
 pub mod macro_api;
 pub mod render;
+pub mod report;
+pub mod samples;
 pub mod scenario;
 pub mod theory;
 pub mod trajectory;

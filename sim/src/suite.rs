@@ -7,13 +7,13 @@
 
 use crate::simulate::{self, Recorder, Scenario};
 use armgen::nalgebra::SVector;
-use armgen_gen::controllers::{GainError, GainInput, Gains};
+use armgen_gen::controllers::{GainInput, Gains};
 use armgen_gen::describe::{parse_toml, parse_urdf, UrdfOptions};
 use armgen_gen::dynamics::Dynamics;
 use armgen_gen::model::Arm;
 use armgen_reports::render::Report;
-use armgen_reports::theory::{self, common, Checks, Context, Theory};
-use std::time::Instant;
+use armgen_reports::report::SampleSource;
+use armgen_reports::theory::{Checks, Context, Theory};
 
 /// A bundled arm: its name, description path (repository-relative) and text.
 pub struct BundledArm {
@@ -121,14 +121,8 @@ impl Prepared {
     }
 }
 
-/// Why a report could not be made.
-#[derive(Debug)]
-pub enum SuiteError {
-    /// No such controller.
-    UnknownController(String),
-    /// The gains do not fit the controller (shape, sign, names); every problem is listed.
-    Gains(Vec<GainError>),
-}
+/// Why a report could not be made (the shared [`armgen_reports::report::ReportError`]).
+pub use armgen_reports::report::ReportError as SuiteError;
 
 /// Checks and simulates `slug` on the prepared arm with `gains` (the theory's defaults when
 /// `None`) and returns the report. `ctx` must be built from `prep` (it caches the model bounds).
@@ -171,7 +165,9 @@ pub type Simulator<'a> = dyn Fn(&dyn Theory, &Gains, &Scenario) -> Result<armgen
     + 'a;
 
 /// [`report`] with the simulation made by `simulate` (the CLI compiles and runs the generated
-/// crate of an arm that is not bundled).
+/// crate of an arm that is not bundled): [`armgen_reports::report::report`], the function a
+/// generated crate's `verify` example calls too, plus the flexible-joint μ sweep of
+/// `campion-bastin` on the bundled arms.
 pub fn report_with(
     prep: &Prepared,
     ctx: &Context<'_>,
@@ -179,86 +175,33 @@ pub fn report_with(
     gains: Option<&GainInput>,
     simulate: &Simulator<'_>,
 ) -> Result<Report, SuiteError> {
-    let th = theory::theory(slug).ok_or_else(|| SuiteError::UnknownController(slug.into()))?;
-    let defaults = th.default_gains_for(ctx);
-    let gains = Gains::resolve(
-        th.spec(),
-        prep.arm.dof(),
-        prep.arm.params.len(),
-        gains.unwrap_or(&defaults),
-    )
-    .map_err(SuiteError::Gains)?;
-    let t0 = Instant::now();
-    let mut checks = th.check(ctx, &gains);
-    let t_check = t0.elapsed().as_secs_f64();
-    let scenario = th.scenario(&prep.arm);
-    let t1 = Instant::now();
-    let simulation = match simulate(th, &gains, &scenario) {
-        Ok(sim) => Some(sim),
-        Err(why) => {
-            checks
-                .certificates
-                .push_str(&format!("\n\n_No simulation: {why}._"));
-            None
-        }
-    };
-    // Campion-Bastin: the flexible-model μ sweep beside the computed μ* (sim/src/flexible.rs).
-    if slug == "campion-bastin" {
-        if let Some(b) = prep.bundled {
-            crate::flexible::side_by_side(b.name, &gains, &scenario, &mut checks);
-        }
-    }
-    let t_sim = t1.elapsed().as_secs_f64();
-    Ok(assemble(
-        prep,
-        th,
-        &gains,
-        checks,
-        simulation,
-        [t_check, t_sim],
-    ))
+    let source = WithFlexible { prep, simulate };
+    armgen_reports::report::report(ctx, &prep.source, slug, gains, &source)
 }
 
-fn assemble(
-    prep: &Prepared,
-    th: &dyn Theory,
-    gains: &Gains,
-    checks: Checks,
-    simulation: Option<armgen_reports::render::Simulation>,
-    [t_check, t_sim]: [f64; 2],
-) -> Report {
-    let spec = th.spec();
-    let gain_arg: Vec<String> = gains
-        .values
-        .iter()
-        .map(|(k, v)| format!("{k}={}", serde_json::to_string(v).unwrap_or_default()))
-        .collect();
-    Report {
-        arm: prep.arm.name.clone(),
-        arm_source: prep.source.clone(),
-        controller: spec.slug.into(),
-        gains: common::gain_values(gains),
-        theorem: th.theorem(),
-        assumptions: th.assumptions(),
-        conditions: checks.conditions,
-        bounds: checks.bounds,
-        lmis: checks.lmis,
-        certificates: checks.certificates,
-        simulation,
-        regenerate: format!(
-            "armgen report {} --controller {} --gains '{}' -o reports/out",
-            prep.source,
-            spec.slug,
-            gain_arg.join(",")
-        ),
-        timing: Some(
-            [
-                ("check_s".to_string(), t_check),
-                ("simulate_s".to_string(), t_sim),
-            ]
-            .into_iter()
-            .collect(),
-        ),
+/// `simulate`, and for `campion-bastin` on a bundled arm the flexible-model μ sweep beside the
+/// computed μ* (sim/src/flexible.rs).
+struct WithFlexible<'a, 'b> {
+    prep: &'a Prepared,
+    simulate: &'a Simulator<'b>,
+}
+
+impl SampleSource for WithFlexible<'_, '_> {
+    fn simulate(
+        &self,
+        th: &dyn Theory,
+        gains: &Gains,
+        sc: &Scenario,
+    ) -> Result<armgen_reports::render::Simulation, String> {
+        (self.simulate)(th, gains, sc)
+    }
+
+    fn extend(&self, th: &dyn Theory, gains: &Gains, sc: &Scenario, checks: &mut Checks) {
+        if th.spec().slug == "campion-bastin" {
+            if let Some(b) = self.prep.bundled {
+                crate::flexible::side_by_side(b.name, gains, sc, checks);
+            }
+        }
     }
 }
 

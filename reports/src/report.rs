@@ -1,0 +1,179 @@
+//! One verification report, made and laid out the same way wherever it is made.
+//!
+//! `armgen report` (the CLI: the bundled arms' compiled code, or a generated crate built and run
+//! as a subprocess) and the `verify` feature of a generated crate's `simulate` example (its own
+//! compiled code, in process) both call [`report`] and then [`output_files`], so for the same
+//! description, controller, gains and samples they write the same bytes. Only the
+//! [`SampleSource`] differs.
+
+use crate::render::{index_file, report_files, slug, Report, ReportSummary, Simulation};
+use crate::scenario::Scenario;
+use crate::theory::{self, common, Checks, Context, Theory};
+use armgen_gen::controllers::{self, GainError, GainInput, Gains};
+use armgen_gen::write::OutFile;
+use std::path::Path;
+use std::time::Instant;
+
+/// Where a report's closed-loop samples come from.
+pub trait SampleSource {
+    /// The samples of `th`'s controller with `gains` in the scenario `sc`, or why there are
+    /// none (the reason is written into the report).
+    fn simulate(&self, th: &dyn Theory, gains: &Gains, sc: &Scenario)
+        -> Result<Simulation, String>;
+
+    /// Evidence beside the simulation, added to the checks after it (the bundled arms add the
+    /// flexible-joint μ sweep of `campion-bastin`). Nothing by default.
+    fn extend(&self, th: &dyn Theory, gains: &Gains, sc: &Scenario, checks: &mut Checks) {
+        let _ = (th, gains, sc, checks);
+    }
+}
+
+impl<F> SampleSource for F
+where
+    F: Fn(&dyn Theory, &Gains, &Scenario) -> Result<Simulation, String>,
+{
+    fn simulate(
+        &self,
+        th: &dyn Theory,
+        gains: &Gains,
+        sc: &Scenario,
+    ) -> Result<Simulation, String> {
+        self(th, gains, sc)
+    }
+}
+
+/// Why a report could not be made.
+#[derive(Debug)]
+pub enum ReportError {
+    /// No such controller.
+    UnknownController(String),
+    /// The gains do not fit the controller (shape, sign, names); every problem is listed.
+    Gains(Vec<GainError>),
+}
+
+/// Checks the theorem of controller `slug` on `ctx`'s arm with `gains` (the theory's example
+/// gains when `None`), simulates its closed loop with `samples`, and assembles the report.
+/// `source` is the description path as the report cites it (and as its regeneration command
+/// passes it to `armgen report`).
+pub fn report(
+    ctx: &Context<'_>,
+    source: &str,
+    slug: &str,
+    gains: Option<&GainInput>,
+    samples: &dyn SampleSource,
+) -> Result<Report, ReportError> {
+    let arm = ctx.arm;
+    let th = theory::theory(slug).ok_or_else(|| ReportError::UnknownController(slug.into()))?;
+    let defaults = th.default_gains_for(ctx);
+    let gains = Gains::resolve(
+        th.spec(),
+        arm.dof(),
+        arm.params.len(),
+        gains.unwrap_or(&defaults),
+    )
+    .map_err(ReportError::Gains)?;
+    let t0 = Instant::now();
+    let mut checks = th.check(ctx, &gains);
+    let t_check = t0.elapsed().as_secs_f64();
+    let scenario = th.scenario(arm);
+    let t1 = Instant::now();
+    let simulation = match samples.simulate(th, &gains, &scenario) {
+        Ok(sim) => Some(sim),
+        Err(why) => {
+            checks
+                .certificates
+                .push_str(&format!("\n\n_No simulation: {why}._"));
+            None
+        }
+    };
+    samples.extend(th, &gains, &scenario, &mut checks);
+    let t_sim = t1.elapsed().as_secs_f64();
+    let spec = th.spec();
+    Ok(Report {
+        arm: arm.name.clone(),
+        arm_source: source.to_string(),
+        controller: spec.slug.into(),
+        gains: common::gain_values(&gains),
+        theorem: th.theorem(),
+        assumptions: th.assumptions(),
+        conditions: checks.conditions,
+        bounds: checks.bounds,
+        lmis: checks.lmis,
+        certificates: checks.certificates,
+        simulation,
+        regenerate: format!(
+            "armgen report {source} --controller {} --gains '{}' -o reports/out",
+            spec.slug,
+            gain_arg(&gains)
+        ),
+        timing: Some(
+            [
+                ("check_s".to_string(), t_check),
+                ("simulate_s".to_string(), t_sim),
+            ]
+            .into_iter()
+            .collect(),
+        ),
+    })
+}
+
+/// `gains` as `armgen report --gains` takes them: `name=value,...` (values in JSON: a number, a
+/// list or a list of rows), in name order.
+pub fn gain_arg(gains: &Gains) -> String {
+    let items: Vec<String> = gains
+        .values
+        .iter()
+        .map(|(k, v)| format!("{k}={}", serde_json::to_string(v).unwrap_or_default()))
+        .collect();
+    items.join(",")
+}
+
+/// The files of `reports` (all of the arm `arm`) under the output directory `out`:
+/// `<arm>/<controller>.md|json|svg` and `<arm>/index.md`. The index also lists the reports
+/// already in `<out>/<arm>/` (read back from their JSON), so that reporting one controller does
+/// not drop the others from it. Timings are not written (they would make the files differ from
+/// run to run).
+pub fn output_files(out: &Path, arm: &str, reports: &[Report]) -> Vec<OutFile> {
+    let mut files = Vec::new();
+    for r in reports {
+        let untimed = Report {
+            timing: None,
+            ..r.clone()
+        };
+        files.extend(
+            report_files(&untimed)
+                .into_iter()
+                .map(|(path, contents)| OutFile { path, contents }),
+        );
+    }
+    let (path, contents) = index_file(arm, &index_entries(out, arm, reports));
+    files.push(OutFile { path, contents });
+    files
+}
+
+/// The index entries of `<out>/<arm>/`: `fresh` and the reports already there, in catalogue
+/// order.
+fn index_entries(out: &Path, arm: &str, fresh: &[Report]) -> Vec<ReportSummary> {
+    let dir = out.join(slug(arm));
+    let mut all: Vec<Report> = fresh.to_vec();
+    for spec in controllers::CATALOGUE {
+        if all.iter().any(|r| r.controller == spec.slug) {
+            continue;
+        }
+        let path = dir.join(format!("{}.json", spec.slug));
+        if let Some(r) = std::fs::read_to_string(&path)
+            .ok()
+            .and_then(|t| serde_json::from_str::<Report>(&t).ok())
+        {
+            all.push(r);
+        }
+    }
+    let rank = |r: &Report| {
+        controllers::CATALOGUE
+            .iter()
+            .position(|c| c.slug == r.controller)
+            .unwrap_or(usize::MAX)
+    };
+    all.sort_by_key(rank);
+    all.iter().map(ReportSummary::from).collect()
+}

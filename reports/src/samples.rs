@@ -1,0 +1,135 @@
+//! The closed loop of a generated crate's `simulate` example as a report's samples.
+//!
+//! The example records its run as one JSON object (`t`, `q`, `q_des`, `qd_des`, `e`, `tau`, rows
+//! per sample, non-finite values as `null`, and `stopped_at`). `armgen report` gets that text
+//! from the example run as a subprocess (a file under `ARMGEN_SAMPLES`), the example's `verify`
+//! feature hands it over in memory; both read it here, with [`GeneratedExample`], so the two
+//! reports are the same byte for byte. Going through the text in process too costs little and
+//! spares an argument about float round trips: both paths parse the same bytes.
+
+use crate::render::{fmt_num, Simulation};
+use crate::report::SampleSource;
+use crate::scenario::Scenario;
+use crate::theory::Theory;
+use armgen_gen::controllers::{ControllerSpec, Gains, Needs};
+
+/// Why the generated example cannot simulate `spec`, if it cannot (it simulates rigid arms
+/// only).
+pub fn not_simulated(spec: &ControllerSpec) -> Option<String> {
+    (spec.needs != Needs::Rigid).then(|| {
+        format!(
+            "the generated crate's example simulates rigid arms only, and `{}` needs the motor or \
+             elasticity states",
+            spec.slug
+        )
+    })
+}
+
+/// A [`SampleSource`] running the `simulate` example code of the crate generated for the arm
+/// `arm`: `run(slug, gains, scenario)` returns the JSON the example records, or why it could not.
+pub struct GeneratedExample<'a> {
+    /// The arm's name.
+    pub arm: &'a str,
+    /// Runs the example's closed loop of one controller and returns its samples' JSON.
+    pub run: &'a dyn Fn(&str, &Gains, &Scenario) -> Result<String, String>,
+}
+
+impl SampleSource for GeneratedExample<'_> {
+    fn simulate(
+        &self,
+        th: &dyn Theory,
+        gains: &Gains,
+        sc: &Scenario,
+    ) -> Result<Simulation, String> {
+        let spec = th.spec();
+        if let Some(why) = not_simulated(spec) {
+            return Err(why);
+        }
+        let text = (self.run)(spec.slug, gains, sc)?;
+        read(&text, sc, spec.slug, spec.adaptive, self.arm)
+    }
+}
+
+/// The example's samples `text` as the report's simulation of `slug` on `arm` in `sc`.
+pub fn read(
+    text: &str,
+    sc: &Scenario,
+    slug: &str,
+    adaptive: bool,
+    arm: &str,
+) -> Result<Simulation, String> {
+    let bad = |e: String| format!("the generated crate's samples are unreadable: {e}");
+    let v: serde_json::Value = serde_json::from_str(text).map_err(|e| bad(e.to_string()))?;
+    let get = |k: &str| -> Result<Vec<Vec<f64>>, String> {
+        serde_json::from_value(v[k].clone()).map_err(|e| bad(format!("`{k}`: {e}")))
+    };
+    let t: Vec<f64> = serde_json::from_value(v["t"].clone()).map_err(|e| bad(e.to_string()))?;
+    // Says nothing of where the crate was built: `armgen report` builds it under the temporary
+    // folder, the `verify` feature wherever the user generated it, and the text must be the same.
+    let mut description = format!(
+        "{} The samples come from the compiled generated code: the `simulate` example of the \
+         crate `armgen generate` writes for `{arm}` with this controller and these gains, built \
+         by cargo (release).",
+        sc.description
+    );
+    if slug == "adaptive-robust" {
+        description.push_str(
+            " Unlike the bundled arms' runs, the example's plant has no friction the controller \
+             does not know.",
+        );
+    }
+    if adaptive {
+        description.push_str(" The example does not record the parameter estimates.");
+    }
+    if let Some(ts) = v["stopped_at"].as_f64() {
+        description.push_str(&format!(
+            "\n\n**The simulation stopped at t = {} s: M not positive definite or the state not finite.**",
+            fmt_num(ts)
+        ));
+    }
+    let sim = Simulation {
+        t,
+        q: get("q")?,
+        q_des: get("q_des")?,
+        qd_des: get("qd_des")?,
+        e: get("e")?,
+        tau: get("tau")?,
+        theta_hat: None,
+        description,
+    };
+    sim.validate().map_err(bad)?;
+    Ok(sim)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn samples_are_read_back_and_checked() {
+        let sc = Scenario {
+            duration: 1.0,
+            dt: 0.5,
+            trajectory: crate::trajectory::Trajectory::SetPoint { q: vec![0.0] },
+            theta_plant: vec![],
+            theta_hat: vec![],
+            q0: vec![0.0],
+            qd0: vec![0.0],
+            disturbance: vec![0.0],
+            disturbance_freq: 0.0,
+            record_every: 1,
+            description: "RK4.".into(),
+        };
+        let ok = r#"{"t":[0.0,0.5],"q":[[0.1],[0.2]],"q_des":[[0.0],[0.0]],"qd_des":[[0.0],[0.0]],"e":[[-0.1],[-0.2]],"tau":[[1.0],[2.0]],"stopped_at":0.5}"#;
+        let sim = read(ok, &sc, "pd-gravity", false, "a").unwrap();
+        assert_eq!(sim.e[1], vec![-0.2]);
+        assert!(sim.description.contains("stopped at t = 0.5"));
+        // One row short, and a non-finite value written as `null`: refused, with the reason.
+        let short = ok.replace("\"tau\":[[1.0],[2.0]]", "\"tau\":[[1.0]]");
+        assert!(read(&short, &sc, "pd-gravity", false, "a")
+            .unwrap_err()
+            .contains("tau"));
+        let nan = ok.replace("[[1.0],[2.0]]", "[[1.0],[null]]");
+        assert!(read(&nan, &sc, "pd-gravity", false, "a").is_err());
+    }
+}
