@@ -38,7 +38,7 @@ use nalgebra::DMatrix;
 use serde::Serialize;
 
 use super::linalg::{
-    expm_with_integral, log_norm, solve_lyapunov, spectral_abscissa, spectral_norm,
+    expm_with_integral, log_norm, rows, solve_lyapunov, spectral_abscissa, spectral_norm,
     sym_eigenvalues, UNIT_ROUNDOFF,
 };
 use super::statespace::StateSpace;
@@ -146,6 +146,8 @@ impl LinfReport {
 /// Precomputed data shared by all entries.
 struct Shared {
     levels: Vec<(DMatrix<f64>, DMatrix<f64>)>,
+    /// `levels` row-major, for the allocation-free leaves.
+    rows: Vec<(Vec<f64>, Vec<f64>)>,
     dt0: f64,
     mu: f64,
     /// Cholesky factor `L` of `P` (`P = LLᵀ`).
@@ -199,46 +201,87 @@ struct Acc {
     abs_terms: f64,
 }
 
+/// `y = m x` for a row-major `n × n` matrix `m` (`y` and `x` of length `n`).
+// Hand-written: the leaves run millions of times on 3-state systems, where nalgebra's dynamic
+// products spend most of their time allocating the result.
+fn matvec(m: &[f64], x: &[f64], y: &mut [f64]) {
+    let n = x.len();
+    for (i, yi) in y.iter_mut().enumerate() {
+        *yi = m[i * n..(i + 1) * n]
+            .iter()
+            .zip(x)
+            .map(|(a, b)| a * b)
+            .sum();
+    }
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(a, b)| a * b).sum()
+}
+
+fn norm(x: &[f64]) -> f64 {
+    dot(x, x).sqrt()
+}
+
+/// Row-major copy of a square matrix.
+fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
+    rows(m).concat()
+}
+
+/// Per-level buffers of the bisection: `F x`, `E x` and the midpoint state.
+struct Scratch {
+    fx: Vec<f64>,
+    xb: Vec<f64>,
+    xm: Vec<f64>,
+}
+
 struct EntryCtx<'a> {
-    sh: &'a Shared,
-    c: DMatrix<f64>,
-    ca: DMatrix<f64>,
+    /// `(e^{AΔ}, ∫₀^Δ e^{Aτ}dτ)` per level, row-major.
+    levels: &'a [(Vec<f64>, Vec<f64>)],
+    dt0: f64,
+    mu: f64,
+    c: Vec<f64>,
+    ca: Vec<f64>,
     ca2_norm: f64,
     /// Allowed excess per unit time.
     density: f64,
 }
 
 impl EntryCtx<'_> {
-    fn leaf(&self, x: &DMatrix<f64>, level: usize, acc: &mut Acc) {
-        let (e, f) = &self.sh.levels[level];
-        let dt = self.sh.dt0 / 2f64.powi(level as i32);
-        let fx = f * x;
-        let v = (&self.c * &fx)[(0, 0)];
-        let xb = e * x;
-        let ha = (&self.c * x)[(0, 0)];
-        let hb = (&self.c * &xb)[(0, 0)];
-        let growth = (self.sh.mu * dt).exp().max(1.0);
-        let m1 = (&self.ca * x)[(0, 0)].abs() + self.ca2_norm * growth * x.norm() * dt;
+    /// Integrates `|h|` over the level-`level` interval starting in state `x`; `scratch[0]`
+    /// belongs to this level, the rest to the deeper ones.
+    fn leaf(&self, x: &[f64], level: usize, acc: &mut Acc, scratch: &mut [Scratch]) {
+        let (here, deeper) = scratch.split_at_mut(1);
+        let s = &mut here[0];
+        let (e, f) = &self.levels[level];
+        let dt = self.dt0 / 2f64.powi(level as i32);
+        matvec(f, x, &mut s.fx);
+        let v = dot(&self.c, &s.fx);
+        matvec(e, x, &mut s.xb);
+        let ha = dot(&self.c, x);
+        let hb = dot(&self.c, &s.xb);
+        let growth = (self.mu * dt).exp().max(1.0);
+        let m1 = dot(&self.ca, x).abs() + self.ca2_norm * growth * norm(x) * dt;
         let excluded = ha.abs() > m1 * dt || hb.abs() > m1 * dt;
         if excluded {
-            self.finish_leaf(acc, v, v.abs(), &fx, level);
+            self.finish_leaf(acc, v, v.abs(), &s.fx, level);
             return;
         }
         let up = v.abs().max(0.5 * m1 * dt * dt);
         let excess = up - v.abs();
         if excess > self.density * dt && level < MAX_DEPTH {
-            let (eh, _) = &self.sh.levels[level + 1];
-            self.leaf(x, level + 1, acc);
-            let xm = eh * x;
-            self.leaf(&xm, level + 1, acc);
+            let (eh, _) = &self.levels[level + 1];
+            self.leaf(x, level + 1, acc, deeper);
+            matvec(eh, x, &mut s.xm);
+            self.leaf(&s.xm, level + 1, acc, deeper);
             return;
         }
         acc.flagged += 1;
         acc.excess += excess;
-        self.finish_leaf(acc, v, up, &fx, level);
+        self.finish_leaf(acc, v, up, &s.fx, level);
     }
 
-    fn finish_leaf(&self, acc: &mut Acc, v: f64, up: f64, fx: &DMatrix<f64>, level: usize) {
+    fn finish_leaf(&self, acc: &mut Acc, v: f64, up: f64, fx: &[f64], level: usize) {
         acc.lower += v.abs();
         acc.upper += up;
         acc.leaves += 1;
@@ -247,7 +290,7 @@ impl EntryCtx<'_> {
         acc.abs_terms += self
             .c
             .iter()
-            .zip(fx.iter())
+            .zip(fx)
             .map(|(c, y)| (c * y).abs())
             .sum::<f64>();
     }
@@ -261,59 +304,81 @@ fn entry_interval(
     (i, j): (usize, usize),
 ) -> LinfEntry {
     let n = sh.a.nrows();
-    let (e0, f0) = &sh.levels[0];
+    let f0 = &sh.levels[0].1;
     // ‖cL⁻ᵀ‖₂ = ‖L⁻¹cᵀ‖₂ and ‖x‖_P = ‖Lᵀx‖₂.
     let cl =
         sh.l.solve_lower_triangular(&c.transpose())
             .map_or(f64::INFINITY, |w| w.norm());
-    let lt = sh.l.transpose();
-    let tail = |x: &DMatrix<f64>| cl * (&lt * x).norm() / sh.alpha;
+    let lt = row_major(&sh.l.transpose());
+    let mut ltx = vec![0.0; n];
+    let mut p_norm = |x: &[f64]| {
+        matvec(&lt, x, &mut ltx);
+        norm(&ltx)
+    };
+    let (e0r, f0r) = &sh.rows[0];
+    let cr: Vec<f64> = c.iter().copied().collect();
+    let b0: Vec<f64> = b.iter().copied().collect();
+    let mut fx = vec![0.0; n];
+    let mut next = vec![0.0; n];
 
     // Pass 1: coarse lower bound L₀ and the number of steps to the tail target.
-    let mut x = b.clone();
+    let mut x = b0.clone();
     let mut l0 = 0.0;
     let mut steps = 0;
-    let simple = tail(&b);
+    let simple = cl * p_norm(&b0) / sh.alpha;
     loop {
-        l0 += (&c * (f0 * &x))[(0, 0)].abs();
-        x = e0 * &x;
+        matvec(f0r, &x, &mut fx);
+        l0 += dot(&cr, &fx).abs();
+        matvec(e0r, &x, &mut next);
+        std::mem::swap(&mut x, &mut next);
         steps += 1;
         let scale = if l0 > 0.0 { l0 } else { simple };
-        if tail(&x) <= TAIL_REL_TARGET * scale || steps >= MAX_STEPS {
+        if cl * p_norm(&x) / sh.alpha <= TAIL_REL_TARGET * scale || steps >= MAX_STEPS {
             break;
         }
     }
     let horizon = steps as f64 * sh.dt0;
     let scale = if l0 > 0.0 { l0 } else { simple };
     let ctx = EntryCtx {
-        sh,
-        ca: &c * &sh.a,
+        levels: &sh.rows,
+        dt0: sh.dt0,
+        mu: sh.mu,
+        ca: (&c * &sh.a).iter().copied().collect(),
         ca2_norm: (&c * &sh.a * &sh.a).norm(),
-        c,
+        c: cr.clone(),
         density: REL_TARGET * scale / horizon.max(f64::MIN_POSITIVE),
     };
+    let mut scratch: Vec<Scratch> = (0..=MAX_DEPTH)
+        .map(|_| Scratch {
+            fx: vec![0.0; n],
+            xb: vec![0.0; n],
+            xm: vec![0.0; n],
+        })
+        .collect();
 
     // Pass 2: the certified sums, with a drift check every 64 steps.
     let mut acc = Acc::default();
-    let mut x = b.clone();
+    let mut x = b0.clone();
     let mut drift: f64 = 0.0;
-    let b_p = (&lt * &b).norm();
+    let b_p = p_norm(&b0);
     for k in 0..steps {
-        ctx.leaf(&x, 0, &mut acc);
-        x = e0 * &x;
+        ctx.leaf(&x, 0, &mut acc, &mut scratch);
+        matvec(e0r, &x, &mut next);
+        std::mem::swap(&mut x, &mut next);
         if (k + 1) % 64 == 0 || k + 1 == steps {
             let t = (k + 1) as f64 * sh.dt0;
             let direct = (&sh.a * t).exp() * &b;
             if b_p > 0.0 {
-                drift = drift.max((&lt * (&x - direct)).norm() / b_p);
+                let diff: Vec<f64> = x.iter().zip(direct.iter()).map(|(p, q)| p - q).collect();
+                drift = drift.max(p_norm(&diff) / b_p);
             }
         }
     }
-    let tail_bound = tail(&x);
+    let tail_bound = cl * p_norm(&x) / sh.alpha;
     // Drift δ (relative to ‖b‖_P) in every state perturbs each base-step
     // integral by at most ‖c F₀ L⁻ᵀ‖₂·δ·‖b‖_P.
     let cf_l =
-        sh.l.solve_lower_triangular(&(&ctx.c * f0).transpose())
+        sh.l.solve_lower_triangular(&(&c * f0).transpose())
             .map_or(f64::INFINITY, |w| w.norm());
     let rounding =
         32.0 * n as f64 * UNIT_ROUNDOFF * acc.abs_terms + steps as f64 * cf_l * drift * b_p;
@@ -349,11 +414,16 @@ pub fn linf_gain(sys: &StateSpace) -> Result<LinfReport, LmiError> {
     }
     let (l, alpha) = decay_certificate(a)?;
     let dt0 = 0.5 / spectral_norm(a);
-    let levels = (0..=MAX_DEPTH)
+    let levels: Vec<_> = (0..=MAX_DEPTH)
         .map(|k| expm_with_integral(a, dt0 / 2f64.powi(k as i32)))
+        .collect();
+    let row_levels = levels
+        .iter()
+        .map(|(e, f)| (row_major(e), row_major(f)))
         .collect();
     let sh = Shared {
         levels,
+        rows: row_levels,
         dt0,
         mu: log_norm(a),
         l,
