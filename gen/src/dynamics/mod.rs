@@ -12,6 +12,7 @@
 //! between functions.
 
 pub mod base;
+pub(crate) mod coriolis;
 pub mod rnea;
 
 use crate::model::Arm;
@@ -70,6 +71,31 @@ fn at(n: usize, i: usize, j: usize) -> usize {
     i * n + j
 }
 
+/// C(q, q̇) = ½ ∂h/∂q̇, n×n row-major, with h(q, q̇) = RNEA(q, q̇, 0) without gravity. The
+/// Christoffel symbols Γ_ijk are symmetric in j, k, so h is the quadratic form of the bilinear
+/// map (x, y) ↦ C(q, x) y and its derivative is 2C: O(n²) expressions, instead of differentiating
+/// M with respect to q (O(n³)).
+pub(crate) fn coriolis_by_diff(
+    alg: &mut Alg,
+    arm: &Arm,
+    links: &[rnea::Link],
+    inertia: &[rnea::SymInertia],
+) -> Vec<Ex> {
+    let n = arm.dof();
+    let qd: Vec<Ex> = (0..n).map(|i| alg.g.var(Var::Qd(i as u16))).collect();
+    let zeros = vec![alg.g.zero(); n];
+    let h = rnea::rnea(alg, arm, links, inertia, &qd, &zeros, [0.0; 3]);
+    let half = alg.c(0.5);
+    let mut coriolis = vec![alg.g.zero(); n * n];
+    for j in 0..n {
+        let col = alg.g.diff_all(&h, Var::Qd(j as u16));
+        for i in 0..n {
+            coriolis[at(n, i, j)] = alg.g.mul(half, col[i]);
+        }
+    }
+    coriolis
+}
+
 /// Derives the full symbolic dynamics of an arm.
 pub fn derive(arm: &Arm) -> Dynamics {
     let n = arm.dof();
@@ -113,15 +139,19 @@ pub fn derive(arm: &Arm) -> Dynamics {
     // symbols Γ_ijk are symmetric in j, k, so h is the quadratic form of the bilinear map
     // (x, y) ↦ C(q, x) y, hence C(q, q̇) = ½ ∂h/∂q̇ and C(q, q̇) v = ½ D_q̇h[v]: O(n²) and O(n)
     // expressions, instead of differentiating M with respect to q (O(n³)).
-    let h = rnea::rnea(&mut alg, arm, &links, &inertia, &qd, &zeros, [0.0; 3]);
     let half = alg.c(0.5);
-    let mut coriolis = vec![alg.g.zero(); n * n];
-    for (j, _) in qd.iter().enumerate() {
-        let col = alg.g.diff_all(&h, Var::Qd(j as u16));
-        for i in 0..n {
-            coriolis[at(n, i, j)] = alg.g.mul(half, col[i]);
-        }
-    }
+    let by_diff = coriolis_by_diff(&mut alg, arm, &links, &inertia);
+    // The same matrix by the composite recursion (Echeandia-Wensing): O(n) body-level work plus
+    // three force carries per ancestor pair, against one differentiated RNEA per column. Which is
+    // cheaper depends on the geometry (how much folds), so both are built and the one with fewer
+    // operations is kept; ties keep the derivative. Deterministic: op counts only.
+    let by_recursion = coriolis::coriolis(&mut alg, arm, &links, &inertia, &qd);
+    let cost = |g: &Graph, es: &[Ex]| g.op_count(es).arithmetic();
+    let coriolis = if cost(alg.g, &by_recursion) < cost(alg.g, &by_diff) {
+        by_recursion
+    } else {
+        by_diff
+    };
     // Ṁ = C + Cᵀ for the Christoffel C.
     let mut mass_matrix_dot = vec![alg.g.zero(); n * n];
     for i in 0..n {

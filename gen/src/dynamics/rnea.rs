@@ -425,7 +425,7 @@ fn congruence(alg: &mut Alg, r: &M3, s: &M3) -> M3 {
 /// h' = h̃ + m t, I' = R I Rᵀ + m((t·t)1 − t tᵀ) + 2(t·h̃)1 − h̃ tᵀ − t h̃ᵀ.
 /// R = pre · joint is applied in two stages so the constant `pre` (often a signed permutation)
 /// folds, and only the joint rotation costs multiplications.
-fn inertia_to_parent(alg: &mut Alg, l: &Link, it: &SymInertia) -> SymInertia {
+pub(crate) fn inertia_to_parent(alg: &mut Alg, l: &Link, it: &SymInertia) -> SymInertia {
     let i_joint = congruence(alg, &l.joint, &it.i);
     let i_rot = congruence(alg, &l.pre, &i_joint);
     let h_joint = alg.mv(&l.joint, it.h);

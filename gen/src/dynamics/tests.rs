@@ -172,10 +172,9 @@ fn energy_gradient_is_gravity_and_mdot_minus_2c_is_skew() {
     }
 }
 
-/// The CRBA mass matrix equals ∂τ/∂q̈ of the RNEA (exact, τ is linear in q̈) on a 3D tree with a
-/// prismatic joint, tilted axes, rotated fixed transforms, full inertia tensors and a parameter.
-#[test]
-fn crba_mass_matrix_is_the_rnea_derivative() {
+/// A 3D tree: a revolute root with a tilted axis, a prismatic child and a revolute sibling with an
+/// offset, rotated fixed transforms, full inertia tensors and a parameter in both kinds of body.
+fn tilted_tree() -> Arm {
     let mut arm = two_link();
     let full = |k: f64| -> [Affine; 10] {
         let v = [
@@ -215,6 +214,13 @@ fn crba_mass_matrix_is_the_rnea_derivative() {
     arm.bodies.push(third);
     arm.region.q.push([-3.2, 3.2]);
     arm.region.qd.push(5.0);
+    arm
+}
+
+/// The CRBA mass matrix equals ∂τ/∂q̈ of the RNEA (exact, τ is linear in q̈) on [`tilted_tree`].
+#[test]
+fn crba_mass_matrix_is_the_rnea_derivative() {
+    let arm = tilted_tree();
     let mut d = derive(&arm);
     let n = 3;
     let cols: Vec<Vec<Ex>> = (0..n)
@@ -240,5 +246,107 @@ fn crba_mass_matrix_is_the_rnea_derivative() {
                 );
             }
         }
+    }
+}
+
+/// Both Coriolis matrices of an arm in one graph: (graph, ½ ∂h/∂q̇, composite recursion).
+fn both_coriolis(arm: &Arm) -> (Graph, Vec<Ex>, Vec<Ex>) {
+    let mut graph = Graph::new();
+    let frames = rnea::JointFrames::new(arm);
+    let mut alg = Alg { g: &mut graph };
+    let links = rnea::links(&mut alg, arm, &frames);
+    let inertia = rnea::inertias(&mut alg, &frames);
+    let qd: Vec<Ex> = (0..arm.dof())
+        .map(|i| alg.g.var(Var::Qd(i as u16)))
+        .collect();
+    let by_diff = coriolis_by_diff(&mut alg, arm, &links, &inertia);
+    let by_recursion = coriolis::coriolis(&mut alg, arm, &links, &inertia, &qd);
+    (graph, by_diff, by_recursion)
+}
+
+fn bundled(file: &str) -> Arm {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../generated/src")
+        .join(file);
+    crate::describe::load(&path)
+        .unwrap_or_else(|e| panic!("{file}: {}", e.message))
+        .0
+}
+
+const BUNDLED: [&str; 5] = [
+    "two_link/arm.toml",
+    "rled_one_link/arm.toml",
+    "rlfj_one_link/arm.toml",
+    "puma560/arm.toml",
+    "panda/arm.urdf",
+];
+
+/// The composite recursion gives the same C as ½ ∂h/∂q̇ (relative 1e-12 of the matrix's
+/// largest entry) at random states and parameters, on every bundled arm and on a tree with a
+/// prismatic joint and tilted axes.
+#[test]
+fn coriolis_recursion_matches_the_rnea_derivative() {
+    let mut arms: Vec<Arm> = BUNDLED.iter().map(|f| bundled(f)).collect();
+    arms.push(tilted_tree());
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+    for arm in &arms {
+        let (graph, by_diff, by_recursion) = both_coriolis(arm);
+        let (n, p) = (arm.dof(), arm.params.len());
+        for _ in 0..100 {
+            let mut env = Env::zeros(n, p);
+            for i in 0..n {
+                env.q[i] = rng.random_range(-3.0..3.0);
+                env.qd[i] = rng.random_range(-3.0..3.0);
+            }
+            for (j, par) in arm.params.iter().enumerate() {
+                env.theta[j] = if par.max > par.min {
+                    rng.random_range(par.min..par.max)
+                } else {
+                    par.nominal
+                };
+            }
+            let a = graph.eval_all(&by_diff, &env);
+            let b = graph.eval_all(&by_recursion, &env);
+            let scale = a.iter().fold(1e-300_f64, |m, x| m.max(x.abs()));
+            for k in 0..n * n {
+                assert!(
+                    (a[k] - b[k]).abs() <= 1e-12 * scale,
+                    "{}: C[{}][{}] derivative {} vs recursion {}",
+                    arm.name,
+                    k / n,
+                    k % n,
+                    a[k],
+                    b[k]
+                );
+            }
+        }
+    }
+}
+
+/// Prints both formulations' operation counts (`cargo test -p armgen-gen coriolis_costs --
+/// --nocapture`); derive keeps the cheaper one.
+#[test]
+fn coriolis_costs() {
+    for file in BUNDLED {
+        let arm = bundled(file);
+        let (graph, by_diff, by_recursion) = both_coriolis(&arm);
+        let (a, b) = (graph.op_count(&by_diff), graph.op_count(&by_recursion));
+        // Ṁ = C + Cᵀ of each, as derive builds it.
+        let mut graph = graph;
+        let n = arm.dof();
+        let mdot = |g: &mut Graph, c: &[Ex]| -> crate::sym::schedule::OpCount {
+            let m: Vec<Ex> = (0..n * n)
+                .map(|k| g.add(c[k], c[(k % n) * n + k / n]))
+                .collect();
+            g.op_count(&m)
+        };
+        let (ma, mb) = (mdot(&mut graph, &by_diff), mdot(&mut graph, &by_recursion));
+        println!(
+            "{}: C derivative {}+{}, recursion {}+{}; Ṁ derivative {}+{}, recursion {}+{}",
+            arm.name, a.mul, a.add, b.mul, b.add, ma.mul, ma.add, mb.mul, mb.add
+        );
+        let d = derive(&arm);
+        let kept = d.graph.op_count(&d.coriolis).arithmetic();
+        assert_eq!(kept, a.arithmetic().min(b.arithmetic()), "{}", arm.name);
     }
 }
