@@ -49,6 +49,38 @@ pub fn exact(name: &str, source: &str, lhs: f64, rel: Relation, rhs: f64) -> Con
     }
 }
 
+/// Pushes the two conditions every nominal-model theory starts from: μ1 > 0 (M(q) uniformly
+/// positive definite over Θ) and β̂ = sup ‖M̂⁻¹ΔM‖ < 1, the latter labelled with `why` (what
+/// finiteness of β means for this theorem). Both are decided by `theta_error`: Θ is the box of
+/// relative size ε_θ around θ̂, and a smaller ε_θ is the fix.
+pub fn inertia_error_conditions(
+    conditions: &mut Vec<Condition>,
+    mb: &crate::bounds::ModelErrorBounds,
+    source: &str,
+    why: &str,
+) {
+    conditions.push(
+        enclosed(
+            "μ1 > 0 over Θ (M(q) uniformly positive definite)",
+            source,
+            mb.mu1.certified,
+            Relation::Gt,
+            [0.0, 0.0],
+        )
+        .decided_by("theta_error"),
+    );
+    conditions.push(
+        enclosed(
+            &format!("β̂ = sup ‖M̂⁻¹ΔM‖ < 1 ({why})"),
+            source,
+            mb.beta_hat.certified,
+            Relation::Lt,
+            [1.0, 1.0],
+        )
+        .decided_by("theta_error"),
+    );
+}
+
 /// `lhs <rel> rhs` where each side is only known to lie in an interval `[lo, hi]` (from certified
 /// bounds). PASS if it holds for every value in the intervals, FAIL if it holds for none, else
 /// INCONCLUSIVE. The shown sides are the worst case for the condition.

@@ -340,25 +340,11 @@ impl Theory for DawsonSaturation {
         ] {
             out.bounds.insert(k.into(), common::bound_entry(b, d));
         }
-        out.conditions.push(
-            common::enclosed(
-                "μ1 > 0 over Θ (M(q) uniformly positive definite)",
-                SOURCE,
-                mb.mu1.certified,
-                Relation::Gt,
-                [0.0, 0.0],
-            )
-            .decided_by("theta_error"),
-        );
-        out.conditions.push(
-            common::enclosed(
-                "β̂ = sup ‖M̂⁻¹ΔM‖ < 1 (the model's inertia error is invertible: β finite)",
-                SOURCE,
-                mb.beta_hat.certified,
-                Relation::Lt,
-                [1.0, 1.0],
-            )
-            .decided_by("theta_error"),
+        common::inertia_error_conditions(
+            &mut out.conditions,
+            &mb,
+            SOURCE,
+            "the model's inertia error is invertible: β finite",
         );
         if !(t.bh < 1.0 && t.d.iter().all(|x| x.is_finite()) && t.minv.is_finite()) {
             out.certificates = format!("{compare}β̂ ≥ 1 or an unbounded constant: no bound on η.");

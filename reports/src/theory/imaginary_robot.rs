@@ -615,25 +615,11 @@ impl Theory for ImaginaryRobot {
         ] {
             out.bounds.insert(k.into(), common::bound_entry(b, d));
         }
-        out.conditions.push(
-            common::enclosed(
-                "μ1 > 0 over Θ (M(q) uniformly positive definite)",
-                SOURCE,
-                mb.mu1.certified,
-                Relation::Gt,
-                [0.0, 0.0],
-            )
-            .decided_by("theta_error"),
-        );
-        out.conditions.push(
-            common::enclosed(
-                "β̂ = sup ‖M̂⁻¹ΔM‖ < 1 (the ΔN terms relative to M are finite)",
-                SOURCE,
-                mb.beta_hat.certified,
-                Relation::Lt,
-                [1.0, 1.0],
-            )
-            .decided_by("theta_error"),
+        common::inertia_error_conditions(
+            &mut out.conditions,
+            mb,
+            SOURCE,
+            "the ΔN terms relative to M are finite",
         );
         let alpha = nb.alpha.alpha;
         out.conditions.push(common::enclosed(

@@ -373,26 +373,7 @@ pub fn model_conditions(
     ] {
         out.bounds.insert(k.into(), common::bound_entry(b, d));
     }
-    out.conditions.push(
-        common::enclosed(
-            "μ1 > 0 over Θ (M(q) uniformly positive definite)",
-            source,
-            mb.mu1.certified,
-            Relation::Gt,
-            [0.0, 0.0],
-        )
-        .decided_by("theta_error"),
-    );
-    out.conditions.push(
-        common::enclosed(
-            "β̂ = sup ‖M̂⁻¹ΔM‖ < 1 (β finite)",
-            source,
-            mb.beta_hat.certified,
-            Relation::Lt,
-            [1.0, 1.0],
-        )
-        .decided_by("theta_error"),
-    );
+    common::inertia_error_conditions(&mut out.conditions, mb, source, "β finite");
     mb.beta_hat.certified[1] < 1.0
 }
 

@@ -453,26 +453,7 @@ impl Theory for TwoDof {
         ] {
             out.bounds.insert(k.into(), common::bound_entry(b, d));
         }
-        out.conditions.push(
-            common::enclosed(
-                "μ1 > 0 over Θ (M(q) uniformly positive definite)",
-                SOURCE,
-                mb.mu1.certified,
-                Relation::Gt,
-                [0.0, 0.0],
-            )
-            .decided_by("theta_error"),
-        );
-        out.conditions.push(
-            common::enclosed(
-                "β̂ = sup ‖M̂⁻¹ΔM‖ < 1 (β finite)",
-                SOURCE,
-                mb.beta_hat.certified,
-                Relation::Lt,
-                [1.0, 1.0],
-            )
-            .decided_by("theta_error"),
-        );
+        common::inertia_error_conditions(&mut out.conditions, &mb, SOURCE, "β finite");
         if nb.beta[0] >= 1.0 {
             return out;
         }
