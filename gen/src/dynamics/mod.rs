@@ -135,10 +135,7 @@ pub fn derive(arm: &Arm) -> Dynamics {
     // RNEA, which is exact since τ is linear in q̈).
     let mass_matrix = rnea::crba(&mut alg, arm, &links, &inertia);
 
-    // The Coriolis vector h(q, x) = C(q, x) x = RNEA(q, x, 0) without gravity. The Christoffel
-    // symbols Γ_ijk are symmetric in j, k, so h is the quadratic form of the bilinear map
-    // (x, y) ↦ C(q, x) y, hence C(q, q̇) = ½ ∂h/∂q̇ and C(q, q̇) v = ½ D_q̇h[v]: O(n²) and O(n)
-    // expressions, instead of differentiating M with respect to q (O(n³)).
+    // C(q, q̇) = ½ ∂h/∂q̇ (see `coriolis_by_diff`), and below C(q, q̇) v = ½ D_q̇h[v] likewise.
     let half = alg.c(0.5);
     let by_diff = coriolis_by_diff(&mut alg, arm, &links, &inertia);
     // The same matrix by the composite recursion (Echeandia-Wensing): O(n) body-level work plus

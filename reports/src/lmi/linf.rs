@@ -345,7 +345,7 @@ fn entry_interval(
         mu: sh.mu,
         ca: (&c * &sh.a).iter().copied().collect(),
         ca2_norm: (&c * &sh.a * &sh.a).norm(),
-        c: cr.clone(),
+        c: cr,
         density: REL_TARGET * scale / horizon.max(f64::MIN_POSITIVE),
     };
     let mut scratch: Vec<Scratch> = (0..=MAX_DEPTH)
