@@ -1,10 +1,13 @@
-//! imaginary-robot: on the two-link arm the constant decoupled inertia M̄ is far from M(q)
-//! (M12 = m2(1 + cos q2), κ(M) ≈ 80 at q2 = 0), so the small-gain condition fails and the report
-//! is FAIL and names it; the certified α̂ = sup‖M̄⁻¹(M − M̄)‖ is checked against an independent grid
-//! of the generated M(q). On the one-link arm (decoupled, M constant) with an imaginary inertia
-//! 20 % below the true one the report is PASS and the simulated generated closed loop keeps
-//! sup|e| below the certified bound γ_e h* and the measured η = ë + K_v ė + K_p e below h*;
-//! weak damping there gives FAIL at the small-gain condition.
+//! imaginary-robot: on the two-link arm M(q) ranges from diag(1, 2.3) to a matrix of condition
+//! number ≈ 80 (M12 = m2(1 + cos q2)), so no constant M̄ is close to it in the usual sense; armgen's
+//! M̄ (an SDP over samples) gets α_M̄ = sup ‖M⁻¹(M − M̄)‖_M̄ ≈ 0.87 (the M̄-norm √(vᵀM̄v)), and the
+//! loop gain α_M̄γ_K < 1 then needs a heavily overdamped loop (γ_K → 1). With the example gains the
+//! report is PASS; the certified α_M̄ is checked against an independent grid of the generated
+//! M(q, θ) (closed-form eigenvalues of M⁻¹M̄); the simulated generated closed loop keeps sup‖e‖₂
+//! below κγ_e h*/√λ_min(M̄) and the measured ‖η‖_M̄, η = ë + K_v ė + K_p e, below h*; the
+//! literature gains k_p = 400, k_v = 60 give FAIL at the small-gain condition (γ_K = 1.15). On the
+//! one-link arm (decoupled, M constant) with an imaginary inertia 20 % below the true one the
+//! report is PASS and the bound holds; weak damping there gives FAIL at the small-gain condition.
 
 use armgen::nalgebra::{SMatrix, SVector};
 use armgen_arms::{rled_one_link as one, two_link as two};
@@ -14,11 +17,17 @@ use armgen_reports::verdict::Verdict;
 use armgen_sim::simulate;
 use armgen_sim::suite::{self, BundledArm, Prepared};
 
-/// ‖A‖₂ of a 2×2 matrix: σ_max² = (t + √(t² − 4 det(A)²))/2, t = trace(AᵀA).
-fn spectral(a: &SMatrix<f64, 2, 2>) -> f64 {
-    let t = a.iter().map(|x| x * x).sum::<f64>();
-    let det = a[(0, 0)] * a[(1, 1)] - a[(0, 1)] * a[(1, 0)];
-    (0.5 * (t + (t * t - 4.0 * det * det).max(0.0).sqrt())).sqrt()
+/// max |1 − λ| over the eigenvalues λ of M⁻¹M̄ (real: M⁻¹M̄ is similar to M̄^{½}M⁻¹M̄^{½}), in
+/// closed form for 2×2: the α_M̄ of the theorem at one point, computed independently of the
+/// report's generalised eigenvalues.
+fn alpha_2x2(m: &SMatrix<f64, 2, 2>, mbar: &SMatrix<f64, 2, 2>) -> f64 {
+    let x = m.try_inverse().unwrap() * mbar;
+    let (tr, det) = (x.trace(), x.determinant());
+    let r = (tr * tr - 4.0 * det).max(0.0).sqrt();
+    [(tr - r) / 2.0, (tr + r) / 2.0]
+        .iter()
+        .map(|l| (1.0f64 - l).abs())
+        .fold(0.0, f64::max)
 }
 
 fn failed(r: &armgen_reports::render::Report) -> Vec<String> {
@@ -30,7 +39,7 @@ fn failed(r: &armgen_reports::render::Report) -> Vec<String> {
 }
 
 #[test]
-fn two_link_fails_the_small_gain_condition_and_alpha_is_certified() {
+fn two_link_passes_alpha_is_certified_and_the_bound_holds() {
     let p = Prepared::bundled(BundledArm::find("two_link").unwrap());
     let ctx = Context::new(&p.arm, &p.dynamics);
     let th = theory::theory("imaginary-robot").unwrap();
@@ -38,15 +47,14 @@ fn two_link_fails_the_small_gain_condition_and_alpha_is_certified() {
     let r = suite::report(&p, &ctx, "imaginary-robot", Some(&input)).unwrap();
     eprintln!("{}", r.certificates);
     assert!(r.certificates.contains("not decoupled"));
-    assert_eq!(r.verdict(), Verdict::Fail);
-    let f = failed(&r);
-    assert!(f.iter().any(|n| n.starts_with("√n α γ_K < 1")), "{f:?}");
+    assert_eq!(r.verdict(), Verdict::Pass, "{:?}", failed(&r));
 
-    // The certified α̂ against a grid of the generated M(q) (q2 every 0.01 rad from −π; M does not
-    // depend on q1) at the corners of Θ.
+    // The certified α_M̄ against a grid of the generated M(q) (q2 every 0.01 rad from −π; M does not
+    // depend on q1) and a 5×5 grid of Θ.
     let spec = controllers::find("imaginary-robot").unwrap();
     let g = Gains::resolve(spec, 2, p.arm.params.len(), &input).unwrap();
-    let mbar = g.diagonal("mbar");
+    let mbar = g.matrix("mbar", 2);
+    let mb = SMatrix::<f64, 2, 2>::from_fn(|i, j| mbar[(i, j)]);
     let sc = th.scenario(&p.arm);
     let region = {
         let mut r = armgen_reports::bounds::region_box(
@@ -58,33 +66,70 @@ fn two_link_fails_the_small_gain_condition_and_alpha_is_certified() {
         r
     };
     let al = imaginary_robot::certify_alpha(&p.dynamics, &region, &mbar).unwrap();
-    let mb = SMatrix::<f64, 2, 2>::from_diagonal(&SVector::from_fn(|i, _| mbar[i]));
-    let (mut hat_sup, mut alpha_sup) = (0.0f64, 0.0f64);
+    let mut alpha_sup = 0.0f64;
     for k in 0..=628 {
         let q = SVector::from([0.0, -std::f64::consts::PI + 0.01 * k as f64]);
-        for corner in 0..4 {
+        for t in 0..25 {
             let theta = SVector::from_fn(|j, _| {
                 let iv = region.theta[j];
-                if corner >> j & 1 == 1 {
-                    iv.hi()
-                } else {
-                    iv.lo()
-                }
+                let u = [t % 5, t / 5][j] as f64 / 4.0;
+                iv.lo() + u * (iv.hi() - iv.lo())
             });
             let m = two::mass_matrix(&q, &theta);
-            let d = m - mb;
-            hat_sup = hat_sup.max(spectral(&(mb.try_inverse().unwrap() * d)));
-            alpha_sup = alpha_sup.max(spectral(&(m.try_inverse().unwrap() * d)));
+            alpha_sup = alpha_sup.max(alpha_2x2(&m, &mb));
         }
     }
-    let ah = al.alpha_hat.certified;
-    eprintln!(
-        "α̂ certified {ah:?}, grid {hat_sup}; α ∈ {:?}, grid {alpha_sup}",
-        al.alpha
+    let c = al.certified;
+    eprintln!("α certified {c:?}, grid {alpha_sup}");
+    assert!(c[1] >= alpha_sup, "{c:?} < {alpha_sup}");
+    assert!(c[1] <= 1.05 * alpha_sup, "{c:?} loose against {alpha_sup}");
+    assert!(c[0] >= 0.95 * alpha_sup && c[0] <= c[1], "{c:?}");
+
+    // The generated closed loop against the bound.
+    let (bound, h_star) = imaginary_robot::error_bound(&ctx, &g).unwrap();
+    let (kp, kv) = (g.get("kp", 0, 0), g.get("kv", 0, 0));
+    let plant = two::Model {
+        theta: SVector::from_fn(|i, _| sc.theta_plant[i]),
+    };
+    let mut ctl = two::controllers::imaginary_robot::ImaginaryRobot::new(
+        two::controllers::imaginary_robot::Gains::from_fn(|n, i, j| g.get(n, i, j)),
+        SVector::from_fn(|i, _| sc.theta_hat[i]),
     );
-    assert!(ah[1] >= hat_sup, "{ah:?} < {hat_sup}");
-    assert!(ah[1] <= 1.05 * hat_sup, "{ah:?} loose against {hat_sup}");
-    assert!(al.alpha[0] <= alpha_sup * (1.0 + 1e-6) && al.alpha[0] >= 0.95 * alpha_sup);
+    let mut run: Vec<(f64, SVector<f64, 2>, SVector<f64, 2>)> = Vec::new();
+    simulate::run(&plant, &mut ctl, &sc, |s, _| {
+        run.push((s.t, s.desired.q - s.state.q, s.desired.qd - s.state.qd));
+    })
+    .expect("the closed loop runs to the end");
+    let e_sup = run.iter().map(|x| x.1.norm()).fold(0.0f64, f64::max);
+    eprintln!("sup ‖e‖₂ = {e_sup}, bound {bound}");
+    assert!(e_sup <= bound, "{e_sup} > {bound}");
+    assert!(e_sup > 1e-6, "the inertia error should be visible: {e_sup}");
+    let mut eta_sup = 0.0f64;
+    for w in run.windows(3) {
+        let edd = (w[2].2 - w[0].2) / (w[2].0 - w[0].0);
+        let eta = edd + kv * w[1].2 + kp * w[1].1;
+        eta_sup = eta_sup.max((eta.transpose() * mb * eta)[(0, 0)].sqrt());
+    }
+    eprintln!("sup ‖η‖_M̄ measured = {eta_sup}, h* = {h_star}");
+    assert!(eta_sup <= h_star, "{eta_sup} > {h_star}");
+
+    // The literature's gains: γ_K = 1.15, so αγ_K > 1.
+    let soft = controllers::gains::input(&[
+        ("kp", GainValue::Scalar(400.0)),
+        ("kv", GainValue::Scalar(60.0)),
+        (
+            "mbar",
+            GainValue::Matrix(vec![
+                vec![mbar[(0, 0)], mbar[(0, 1)]],
+                vec![mbar[(1, 0)], mbar[(1, 1)]],
+            ]),
+        ),
+        ("theta_error", GainValue::Scalar(0.05)),
+    ]);
+    let r = suite::report(&p, &ctx, "imaginary-robot", Some(&soft)).unwrap();
+    assert_eq!(r.verdict(), Verdict::Fail);
+    let f = failed(&r);
+    assert!(f.iter().any(|n| n.starts_with("κ α_M̄ γ_K < 1")), "{f:?}");
 }
 
 #[test]
@@ -129,12 +174,14 @@ fn one_link_with_a_lighter_imaginary_robot_passes_and_the_bound_holds() {
     eprintln!("sup |e| = {e_sup}, bound {bound}");
     assert!(e_sup <= bound, "{e_sup} > {bound}");
     assert!(e_sup > 1e-6, "the inertia error should be visible: {e_sup}");
+    // h* bounds ‖η‖_M̄ = √m̄ |η| in one dimension.
+    let mbar = g.get("mbar", 0, 0);
     let mut eta_sup = 0.0f64;
     for w in run.windows(3) {
         let edd = (w[2].2 - w[0].2) / (w[2].0 - w[0].0);
-        eta_sup = eta_sup.max((edd + kv * w[1].2 + kp * w[1].1).abs());
+        eta_sup = eta_sup.max(mbar.sqrt() * (edd + kv * w[1].2 + kp * w[1].1).abs());
     }
-    eprintln!("sup |η| measured = {eta_sup}, h* = {h_star}");
+    eprintln!("sup ‖η‖_M̄ measured = {eta_sup}, h* = {h_star}");
     assert!(eta_sup <= h_star, "{eta_sup} > {h_star}");
 
     let weak = controllers::gains::input(&[
@@ -146,5 +193,5 @@ fn one_link_with_a_lighter_imaginary_robot_passes_and_the_bound_holds() {
     let r = suite::report(&p, &ctx, "imaginary-robot", Some(&weak)).unwrap();
     assert_eq!(r.verdict(), Verdict::Fail);
     let f = failed(&r);
-    assert!(f.iter().any(|n| n.starts_with("√n α γ_K < 1")), "{f:?}");
+    assert!(f.iter().any(|n| n.starts_with("κ α_M̄ γ_K < 1")), "{f:?}");
 }

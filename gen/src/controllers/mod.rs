@@ -376,10 +376,10 @@ const THETA_ERROR: GainSpec = GainSpec {
 const MBAR: GainSpec = GainSpec {
     name: "mbar",
     symbol: "M̄",
-    shape: Shape::Diagonal,
+    shape: Shape::Matrix,
     sign: Sign::Positive,
     unit: "kg·m² (kg for prismatic joints)",
-    doc: "constant diagonal inertia of the imaginary robot (M = M̄ + M̃(q)); armgen's example is chosen for the arm",
+    doc: "constant symmetric positive definite inertia of the imaginary robot (M = M̄ + M̃(q)); armgen's example minimises the sampled α_M̄ for the arm",
 };
 
 const KI: GainSpec = GainSpec {
@@ -628,7 +628,7 @@ pub static CATALOGUE: &[ControllerSpec] = &[
     ControllerSpec {
         slug: "imaginary-robot",
         type_name: "ImaginaryRobot",
-        title: "Imaginary robot (constant decoupled inertia, small gain in ∞-norms)",
+        title: "Imaginary robot (constant inertia M̄, small gain in the M̄-norm)",
         family: "robust, ch. 5",
         source: "Gu & Loh (1988), IEEE J. Robotics & Automation; Lewis, Dawson, Abdallah (2004), §5.4, Theorem 5.4-1; condition derived by armgen",
         doc_page: "imaginary-robot.md",

@@ -72,7 +72,7 @@ pub use lyapunov_spr::LyapunovSpr;
 pub mod craig_small_gain;
 pub use craig_small_gain::CraigSmallGain;
 
-/// Imaginary robot (constant decoupled inertia, small gain in ∞-norms) (`imaginary-robot`).
+/// Imaginary robot (constant inertia M̄, small gain in the M̄-norm) (`imaginary-robot`).
 #[rustfmt::skip]
 pub mod imaginary_robot;
 pub use imaginary_robot::ImaginaryRobot;
