@@ -10,6 +10,7 @@
 //! simulation of the flexible model (6)-(7) actually loses tracking (armgen-sim, `flexible`).
 
 use super::common::{self, num};
+use super::spong_saturation::joint_room;
 use super::{Checks, Context, Theory};
 use crate::bounds::{bound_matrix_norm, region_box, Bound, Interval, Options, ThetaRange, VarBox};
 use crate::render::{BoundEntry, Condition, LmiEntry, Relation, Theorem};
@@ -24,6 +25,19 @@ use std::collections::BTreeMap;
 
 /// The Campion-Bastin theory.
 pub struct CampionBastin;
+
+/// The example gains K_p, K_v, Q1, Q2 of the literature (the two-link arm's), with σᵢ² = [`SIGMA`].
+pub const LITERATURE: [f64; 4] = [25.0, 10.0, 25.0, 1.0];
+/// The example adaptation gain σᵢ² of the literature (scaled per parameter on arms with very unequal
+/// joints, see [`common::parameter_scale`]).
+pub const SIGMA: f64 = 20.0;
+
+/// The example design for arms on which the literature's gains give an invariant set D(c) larger
+/// than the region ([`CampionBastin::default_gains_for`]): K_p = 4, K_v = 4 (critically damped at
+/// 2 rad/s), Q1 = 1, Q2 = 10. Its R of (20) is well conditioned for x = [e; ė]
+/// (R3/λ_min(R) ≈ 4.4 against ≈ 113 for K_p = 25, K_v = 10, Q1 = 25, Q2 = 1), and X̄ grows like
+/// √(x(0)ᵀRx(0)/λ_min(R)), so X̄ ≈ 2.3‖e(0)‖ when ρ is a quarter of x(0)ᵀRx(0).
+pub const SLOW_DESIGN: [f64; 4] = [4.0, 4.0, 1.0, 10.0];
 
 const SOURCE: &str = "Campion & Bastin (1989), eqs. (17)-(21)";
 const SOURCE_SEC5: &str =
@@ -135,32 +149,63 @@ impl Theory for CampionBastin {
     }
 
     fn default_gains(&self, _arm: &Arm) -> GainInput {
+        let [kp, kv, q1, q2] = LITERATURE;
         controllers::gains::input(&[
-            ("kp", GainValue::Scalar(25.0)),
-            ("kv", GainValue::Scalar(10.0)),
-            ("q1", GainValue::Scalar(25.0)),
-            ("q2", GainValue::Scalar(1.0)),
-            ("sigma", GainValue::Scalar(20.0)),
+            ("kp", GainValue::Scalar(kp)),
+            ("kv", GainValue::Scalar(kv)),
+            ("q1", GainValue::Scalar(q1)),
+            ("q2", GainValue::Scalar(q2)),
+            ("sigma", GainValue::Scalar(SIGMA)),
         ])
     }
 
+    /// The literature's gains (σᵢ² scaled per parameter on arms with very unequal joints), unless
+    /// their invariant set D(c) does not fit the arm's region (X̄ above [`region_room`], as on an
+    /// arm whose joint boxes are narrower than a turn): then [`SLOW_DESIGN`], with σᵢ² scaled per
+    /// parameter and sized so that the parameter-error part ρ of c is a quarter of the scenario's
+    /// x(0)ᵀRx(0).
     fn default_gains_for(&self, ctx: &Context<'_>) -> GainInput {
-        let mut g = self.default_gains(ctx.arm);
-        if common::example_scale(ctx).is_some() {
-            g.insert(
-                "sigma".into(),
-                (
-                    GainValue::Vector(
-                        common::parameter_scale(ctx.arm)
-                            .iter()
-                            .map(|p| 20.0 * p)
-                            .collect(),
-                    ),
-                    None,
-                ),
-            );
+        let arm = ctx.arm;
+        let (n, np) = (arm.dof(), arm.params.len());
+        let mut g = self.default_gains(arm);
+        let sigma = match common::example_scale(ctx) {
+            None => vec![SIGMA; np],
+            Some(_) => {
+                let s: Vec<f64> = common::parameter_scale(arm)
+                    .iter()
+                    .map(|p| SIGMA * p)
+                    .collect();
+                g.insert("sigma".into(), (GainValue::Vector(s.clone()), None));
+                s
+            }
+        };
+        let sc = self.scenario(arm);
+        let room = region_room(arm, &sc.trajectory);
+        let diag = |x: f64| vec![x; n];
+        let [kp, kv, q1, q2] = LITERATURE;
+        let lit = [diag(kp), diag(kv), diag(q1), diag(q2)];
+        let lit = [&lit[0][..], &lit[1][..], &lit[2][..], &lit[3][..]];
+        if x_bar_for(arm, &sc, lit, &sigma) <= room {
+            return g;
         }
-        g
+        let [kp, kv, q1, q2] = SLOW_DESIGN;
+        let slow = [diag(kp), diag(kv), diag(q1), diag(q2)];
+        let r = r_closed_form(&slow[0], &slow[1], &slow[2], &slow[3]);
+        let r_min = r.clone().symmetric_eigenvalues().min();
+        let ps = common::parameter_scale(arm);
+        // With σᵢ² = σ0·psᵢ, ρ = ρ(ps)/σ0; σ0 makes it x(0)ᵀRx(0)/4.
+        let at_ps = invariant(arm, &sc, &r, r_min, &ps);
+        let sigma0 = at_ps.rho / (0.25 * at_ps.c0_init);
+        controllers::gains::input(&[
+            ("kp", GainValue::Scalar(kp)),
+            ("kv", GainValue::Scalar(kv)),
+            ("q1", GainValue::Scalar(q1)),
+            ("q2", GainValue::Scalar(q2)),
+            (
+                "sigma",
+                GainValue::Vector(ps.iter().map(|p| sigma0 * p).collect()),
+            ),
+        ])
     }
 
     fn scenario(&self, arm: &Arm) -> Scenario {
@@ -307,6 +352,84 @@ pub fn r_closed_form(kp: &[f64], kv: &[f64], q1: &[f64], q2: &[f64]) -> DMatrix<
     r
 }
 
+/// The sublevel set D(c) of V1 that the report's initial condition starts in.
+#[derive(Clone, Copy, Debug)]
+pub struct Invariant {
+    /// ρ = max p̃ᵀΣ⁻¹p̃ over the parameter box.
+    pub rho: f64,
+    /// x(0)ᵀRx(0) for the scenario's x(0) (y(0) = 0).
+    pub c0_init: f64,
+    /// c0 = max(x(0)ᵀRx(0), ρ).
+    pub c0: f64,
+    /// c = c0 + ρ.
+    pub c: f64,
+    /// X̄ = √(c/λ_min(R)) = sup ‖x‖ on D(c).
+    pub x_bar: f64,
+}
+
+/// [`Invariant`] for R (λ_min(R) = `r_min`), the adaptation gains σᵢ² and the scenario's x(0).
+pub fn invariant(
+    arm: &Arm,
+    sc: &Scenario,
+    r: &DMatrix<f64>,
+    r_min: f64,
+    sigma: &[f64],
+) -> Invariant {
+    let n = arm.dof();
+    let rho = arm
+        .params
+        .iter()
+        .zip(sigma)
+        .map(|(p, s)| (p.max - p.min).powi(2) / s)
+        .sum::<f64>()
+        * (1.0 + 1e-12);
+    // c0 from the scenario's initial condition (y(0) = 0: v(0) = u(0), v̇(0) = 0).
+    let x0: Vec<f64> = (0..n)
+        .map(|i| sc.trajectory.joint(i, 0.0)[0] - sc.q0[i])
+        .chain((0..n).map(|i| sc.trajectory.joint(i, 0.0)[1] - sc.qd0[i]))
+        .collect();
+    let c0_init = v1(r, &x0, &vec![0.0; arm.params.len()], sigma);
+    let c0 = c0_init.max(rho);
+    let c = (c0 + rho) * (1.0 + 1e-12);
+    let x_bar = (c / r_min).sqrt() * (1.0 + 1e-12);
+    Invariant {
+        rho,
+        c0_init,
+        c0,
+        c,
+        x_bar,
+    }
+}
+
+/// X̄ of [`invariant`] for diagonal gains, R in closed form (20).
+pub fn x_bar_for(arm: &Arm, sc: &Scenario, gains: [&[f64]; 4], sigma: &[f64]) -> f64 {
+    let [kp, kv, q1, q2] = gains;
+    let r = r_closed_form(kp, kv, q1, q2);
+    let r_min = r.clone().symmetric_eigenvalues().min();
+    invariant(arm, sc, &r, r_min, sigma).x_bar
+}
+
+/// Whether joint `i` is revolute with a box of a full turn (then every q is covered, by
+/// periodicity, and its box does not bound D(c)).
+pub fn full_turn(arm: &Arm, i: usize) -> bool {
+    let [lo, hi] = arm.region.q[i];
+    arm.bodies[i].kind == JointKind::Revolute && hi - lo >= 2.0 * std::f64::consts::PI - 1e-9
+}
+
+/// The largest X̄ the D(c) region conditions admit: the room of q_d in each joint box that is not
+/// a full turn, and q̇_max,i − sup |q̇_d,i| in the speed box.
+pub fn region_room(arm: &Arm, traj: &Trajectory) -> f64 {
+    let (_, vd, _) = traj.sup_norms();
+    let q = (0..arm.dof())
+        .filter(|&i| !full_turn(arm, i))
+        .map(|i| joint_room(arm, traj, i));
+    let v = vd
+        .iter()
+        .zip(&arm.region.qd)
+        .map(|(v, vmax)| vmax.abs() - v);
+    q.chain(v).fold(f64::INFINITY, f64::min)
+}
+
 /// V1 = xᵀRx + p̃ᵀΣ⁻¹p̃.
 pub fn v1(r: &DMatrix<f64>, x: &[f64], p_err: &[f64], sigma: &[f64]) -> f64 {
     let xv = nalgebra::DVector::from_column_slice(x);
@@ -390,24 +513,13 @@ pub fn analysis(ctx: &Context<'_>, gains: &Gains, sc: &Scenario) -> Result<Analy
     };
     let p_eigs = p.clone().symmetric_eigenvalues();
     let (p_min, p_norm) = (p_eigs.min(), p_eigs.max() * (1.0 + 1e-12));
-    // ρ = max p̃ᵀΣ⁻¹p̃ over the box.
-    let rho = ctx
-        .arm
-        .params
-        .iter()
-        .zip(&sigma)
-        .map(|(p, s)| (p.max - p.min).powi(2) / s)
-        .sum::<f64>()
-        * (1.0 + 1e-12);
-    // c0 from the scenario's initial condition (y(0) = 0: v(0) = u(0), v̇(0) = 0).
-    let x0: Vec<f64> = (0..n)
-        .map(|i| sc.trajectory.joint(i, 0.0)[0] - sc.q0[i])
-        .chain((0..n).map(|i| sc.trajectory.joint(i, 0.0)[1] - sc.qd0[i]))
-        .collect();
-    let c0_init = v1(&r, &x0, &vec![0.0; ctx.arm.params.len()], &sigma);
-    let c0 = c0_init.max(rho);
-    let c = (c0 + rho) * (1.0 + 1e-12);
-    let x_bar = (c / r_min).sqrt() * (1.0 + 1e-12);
+    let Invariant {
+        rho,
+        c0_init,
+        c0,
+        c,
+        x_bar,
+    } = invariant(ctx.arm, sc, &r, r_min, &sigma);
     let y_bar = (2.0 * c / p_min).sqrt() * (1.0 + 1e-12);
     for (k, v, m, ds) in [
         (
@@ -461,21 +573,20 @@ pub fn analysis(ctx: &Context<'_>, gains: &Gains, sc: &Scenario) -> Result<Analy
     // X̄ = √(c/λ_min(R)) with c = c0 + ρ, ρ = max p̃ᵀΣ⁻¹p̃: the adaptation gain Σ sets the
     // parameter-error part of c, so the D(c) conditions name `sigma`.
     for i in 0..n {
-        let [lo, hi] = ctx.arm.region.q[i];
-        let full = ctx.arm.bodies[i].kind == JointKind::Revolute
-            && hi - lo >= 2.0 * std::f64::consts::PI - 1e-9;
-        if !full {
-            let (qmax, _, _) = sc.trajectory.sup_norms();
+        if !full_turn(ctx.arm, i) {
+            // q_d,i(t) ± X̄ must stay in [lo, hi]: X̄ ≤ the room the range of q_d,i leaves to
+            // either edge of the box.
             conditions.push(
                 common::exact(
                     &format!(
-                        "D(c) inside the region: joint {} q_d ± X̄ within its box",
+                        "D(c) inside the region: joint {} q_d ± X̄ within its box (X̄ ≤ room of q_d,{})",
+                        i + 1,
                         i + 1
                     ),
                     SOURCE_SEC5,
-                    qmax[i] + x_bar,
+                    x_bar,
                     Relation::Le,
-                    hi.abs().min(lo.abs()),
+                    joint_room(ctx.arm, &sc.trajectory, i),
                 )
                 .decided_by("sigma"),
             );
@@ -712,4 +823,35 @@ pub fn eta_sq(mu: f64, alpha1: f64, alpha2: f64, b: f64, c: f64) -> f64 {
     let xm = (p(b) * ym + (p(b).sqr() * ym.sqr() + p(4.0) * p(alpha1) * p(c) * ym).sqrt())
         / (p(2.0) * p(alpha1));
     (xm.sqr() + ym.sqr()).hi()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// λ_min and λ_max of the symmetric 2×2 [[a, b], [b, d]], by the quadratic formula.
+    fn eig2(a: f64, b: f64, d: f64) -> (f64, f64) {
+        let (m, r) = (0.5 * (a + d), (0.25 * (a - d).powi(2) + b * b).sqrt());
+        (m - r, m + r)
+    }
+
+    /// The closed form (20) solves A1ᵀR + RA1 = −diag(Q1, Q2) for both example designs (checked
+    /// entrywise against A1 = [[0, I], [−K_p, −K_v]]), and the conditioning the doc of
+    /// [`SLOW_DESIGN`] states holds: R3/λ_min(R) ≈ 4.4 against ≈ 113 for the literature's gains.
+    #[test]
+    fn example_designs_solve_the_lyapunov_equation_and_their_conditioning() {
+        for ([kp, kv, q1, q2], ratio) in [(SLOW_DESIGN, 4.4026), (LITERATURE, 113.00)] {
+            let r = r_closed_form(&[kp], &[kv], &[q1], &[q2]);
+            let a = a1(&[kp], &[kv]);
+            let res = a.transpose() * &r + &r * &a;
+            assert!((res[(0, 0)] + q1).abs() < 1e-12 && (res[(1, 1)] + q2).abs() < 1e-12);
+            assert!(res[(0, 1)].abs() < 1e-12 && res[(1, 0)].abs() < 1e-12);
+            let (lmin, _) = eig2(r[(0, 0)], r[(0, 1)], r[(1, 1)]);
+            assert!(
+                (r[(0, 0)] / lmin - ratio).abs() < 1e-3 * ratio,
+                "R3/λ_min = {}",
+                r[(0, 0)] / lmin
+            );
+        }
+    }
 }

@@ -189,21 +189,24 @@ pub fn mass_matrix_at(ctx: &Context<'_>, q: &[f64], theta: &[f64]) -> DMatrix<f6
     DMatrix::from_row_slice(d.n, d.n, &m)
 }
 
+/// The room the desired trajectory leaves inside the q box at joint `i`: the smaller distance
+/// from the range of q_d,i to an edge of the joint's box.
+pub fn joint_room(arm: &Arm, traj: &Trajectory, i: usize) -> f64 {
+    let [lo, hi] = arm.region.q[i];
+    let (a, o) = match traj {
+        Trajectory::Sinusoid {
+            amplitude, offset, ..
+        } => (amplitude[i], offset[i]),
+        Trajectory::SetPoint { q } => (0.0, q[i]),
+    };
+    ((o - a) - lo).min(hi - (o + a))
+}
+
 /// The room the desired trajectory leaves inside the q box: min over joints and sides of the
 /// distance from the range of q_d to the box edge.
 pub fn trajectory_room(arm: &Arm, traj: &Trajectory) -> f64 {
-    let n = arm.dof();
-    (0..n)
-        .map(|i| {
-            let [lo, hi] = arm.region.q[i];
-            let (a, o) = match traj {
-                Trajectory::Sinusoid {
-                    amplitude, offset, ..
-                } => (amplitude[i], offset[i]),
-                Trajectory::SetPoint { q } => (0.0, q[i]),
-            };
-            ((o - a) - lo).min(hi - (o + a))
-        })
+    (0..arm.dof())
+        .map(|i| joint_room(arm, traj, i))
         .fold(f64::INFINITY, f64::min)
 }
 
