@@ -33,6 +33,17 @@ pub const KV_CONDITION: &str =
 pub const SAT_CONDITION: &str = "saturation level above the certified sup |u_d|";
 /// Initial position error of the simulation, rad, every joint.
 pub const E0: f64 = 0.05;
+/// The literature's saturation levels β (the two-link arm's), N·m.
+const BETA_LITERATURE: [f64; 2] = [400.0, 200.0];
+
+/// `x` rounded up to two significant digits (a gain that is printed and re-read).
+fn round_up_2(x: f64) -> f64 {
+    if x <= 0.0 {
+        return 1e-3;
+    }
+    let p = 10f64.powi(1 - x.log10().floor() as i32);
+    (x * p).ceil() / p
+}
 
 /// Certified enclosures of sup |u_d,i|, u_d = τ(q_d, q̇_d, q̈_d), over the desired box and every θ.
 pub fn ud_bounds(
@@ -227,9 +238,26 @@ impl Theory for Rcl {
             ("kp", GainValue::Scalar(200.0)),
             ("ka", GainValue::Scalar(10.0)),
             ("kl", GainValue::Scalar(200.0)),
-            ("beta", GainValue::Vector(vec![400.0, 200.0])),
+            ("beta", GainValue::Vector(BETA_LITERATURE.to_vec())),
             ("period", GainValue::Scalar(2.0)),
         ])
+    }
+
+    /// The literature's gains; β is the literature's where it has one entry per joint above the
+    /// arm's certified sup |u_d,i|, else 1.25 × that bound, rounded up to two digits (so that
+    /// `armgen report` runs on any arm without `--gains`).
+    fn default_gains_for(&self, ctx: &Context<'_>) -> GainInput {
+        let mut g = self.default_gains(ctx.arm);
+        let sc = self.scenario(ctx.arm);
+        if let Ok((ud, _)) = ud_bounds(ctx, &sc.trajectory) {
+            let fits = ud.len() == BETA_LITERATURE.len()
+                && ud.iter().zip(BETA_LITERATURE).all(|(u, b)| b > u.hi());
+            if !fits {
+                let beta = ud.iter().map(|u| round_up_2(1.25 * u.hi())).collect();
+                g.insert("beta".into(), (GainValue::Vector(beta), None));
+            }
+        }
+        g
     }
 
     fn scenario(&self, arm: &Arm) -> Scenario {
@@ -328,5 +356,44 @@ impl Theory for Rcl {
             }
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn round_up_keeps_two_digits_and_never_rounds_down() {
+        assert_eq!(round_up_2(677.875), 680.0);
+        assert_eq!(round_up_2(0.008_612), 0.0087);
+        assert_eq!(round_up_2(40.0), 40.0);
+        for x in [1.2345e-4, 0.051, 7.77, 123.4, 9.99e5] {
+            let r = round_up_2(x);
+            assert!(r >= x && r <= x * 1.1, "{x} → {r}");
+        }
+    }
+
+    #[test]
+    fn beta_has_one_entry_per_joint_above_the_certified_sup() {
+        let arm = armgen_gen::describe::parse_toml(
+            "t.toml",
+            include_str!("../../../generated/src/rled_one_link/arm.toml"),
+        )
+        .unwrap();
+        let d = armgen_gen::dynamics::derive(&arm);
+        let ctx = Context::new(&arm, &d);
+        let g = Rcl.default_gains_for(&ctx);
+        let (ud, _) = ud_bounds(&ctx, &Rcl.scenario(&arm).trajectory).unwrap();
+        match &g["beta"].0 {
+            GainValue::Vector(b) => {
+                assert_eq!(b.len(), 1);
+                assert!(
+                    b[0] > ud[0].hi() && b[0] <= 1.25 * 1.1 * ud[0].hi(),
+                    "{b:?} vs {ud:?}"
+                );
+            }
+            other => panic!("{other:?}"),
+        }
     }
 }
