@@ -567,8 +567,7 @@ pub fn loop_coefficients(
     let up = 1.0 + 1e-12;
     let (gk, ged) = (kappa * g.k[1], kappa * g.ed[1]);
     let (sl, sh) = (w[0].sqrt(), w[1].sqrt());
-    let d1 = 2.0 * t.nu_c * t.vm / (1.0 - t.bh);
-    let d2 = t.nu_c / (1.0 - t.bh);
+    let [_, d1, d2] = t.d;
     let c = sh * (alpha * t.qm + (t.nu_g + t.nu_c * t.vm * t.vm) / (1.0 - t.bh) + df) * up;
     let b = (alpha * gk + sh / sl * d1 * ged) * up;
     let a = sh / (sl * sl) * d2 * ged * ged * up;
@@ -630,33 +629,18 @@ pub fn error_bound(ctx: &Context<'_>, gains: &Gains) -> Option<(f64, f64)> {
 const KP: f64 = 10_000.0;
 const KV: f64 = 1_000.0;
 
+/// M̄ as a gain value (rows).
+fn mbar_value(m: &DMatrix<f64>) -> GainValue {
+    GainValue::Matrix(m.row_iter().map(|r| r.iter().copied().collect()).collect())
+}
+
 fn example_gains(mbar: &DMatrix<f64>) -> GainInput {
-    let n = mbar.nrows();
     controllers::gains::input(&[
         ("kp", GainValue::Scalar(KP)),
         ("kv", GainValue::Scalar(KV)),
-        (
-            "mbar",
-            GainValue::Matrix(
-                (0..n)
-                    .map(|i| (0..n).map(|j| mbar[(i, j)]).collect())
-                    .collect(),
-            ),
-        ),
+        ("mbar", mbar_value(mbar)),
         ("theta_error", GainValue::Scalar(EPS)),
     ])
-}
-
-/// M̄ as text, row by row.
-fn matrix_text(m: &DMatrix<f64>) -> String {
-    let rows: Vec<String> = m
-        .row_iter()
-        .map(|r| {
-            let v: Vec<String> = r.iter().map(|x| num(*x)).collect();
-            format!("[{}]", v.join(", "))
-        })
-        .collect();
-    format!("[{}]", rows.join(", "))
 }
 
 impl Theory for ImaginaryRobot {
@@ -849,7 +833,13 @@ impl Theory for ImaginaryRobot {
             "Imaginary robot M̄ = {} (λ ∈ [{}, {}] kg·m²); α_M̄ = sup ‖M⁻¹(M − M̄)‖_M̄ ∈ [{}, {}] (certified; \
              M = M(q, θ) over the q box and Θ; ‖v‖_M̄ = √(vᵀM̄v)). κ = {} ({}). Small gain needs \
              α_M̄ < 1/(κγ_K) = {}.",
-            matrix_text(&gains.matrix("mbar", n)),
+            crate::render::fmt_gain(&crate::render::GainValue::Matrix(
+                gains
+                    .matrix("mbar", n)
+                    .row_iter()
+                    .map(|r| r.iter().copied().collect())
+                    .collect()
+            )),
             num(wl),
             num(wh),
             num(alpha[0]),
@@ -920,8 +910,8 @@ impl Theory for ImaginaryRobot {
                     num(eps),
                     num((t.nu_g + t.nu_c * t.vm * t.vm) / (1.0 - t.bh)),
                     num(nb.df),
-                    num(2.0 * t.nu_c * t.vm / (1.0 - t.bh)),
-                    num(t.nu_c / (1.0 - t.bh)),
+                    num(t.d[1]),
+                    num(t.d[2]),
                     num(t.nu_g),
                     num(t.nu_c),
                     num(t.bh),
