@@ -90,6 +90,10 @@ int main(int argc, char **argv) {
   expect(in, "armgen-pinocchio");
   int version;
   in >> version;
+  if (version != 2) {
+    std::cerr << "model file: format version " << version << ", this bench reads 2 (rerun pinocchio_export)\n";
+    return 2;
+  }
   std::string name;
   expect(in, "name");
   in >> name;
@@ -100,6 +104,7 @@ int main(int argc, char **argv) {
   expect(in, "bodies");
   in >> n;
   std::vector<pin::JointIndex> ids;
+  std::vector<double> armature(n);
   for (int i = 0; i < n; ++i) {
     int parent;
     char kind;
@@ -107,7 +112,7 @@ int main(int argc, char **argv) {
     in >> parent >> kind >> axis(0) >> axis(1) >> axis(2);
     pin::SE3 placement = read_pose(in), body = read_pose(in);
     double m, ixx, ixy, ixz, iyy, iyz, izz;
-    in >> m >> c(0) >> c(1) >> c(2) >> ixx >> ixy >> ixz >> iyy >> iyz >> izz;
+    in >> m >> c(0) >> c(1) >> c(2) >> ixx >> ixy >> ixz >> iyy >> iyz >> izz >> armature[i];
     Eigen::Matrix3d i_com;
     i_com << ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz;
     pin::JointIndex p = parent < 0 ? 0 : ids[parent];
@@ -115,6 +120,8 @@ int main(int argc, char **argv) {
     model.appendBodyToJoint(id, pin::Inertia(m, c, i_com), body);
     ids.push_back(id);
   }
+  // One-DOF joints: joint i's velocity index is i (rnea adds armature·q̈, crba the diagonal).
+  for (int i = 0; i < n; ++i) model.armature(model.joints[ids[i]].idx_v()) = armature[i];
   int k;
   expect(in, "states");
   in >> k;

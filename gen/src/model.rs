@@ -199,6 +199,10 @@ pub struct Body {
     pub viscous: Affine,
     /// Coulomb friction level, N·m (or N): F_c · sign(q̇).
     pub coulomb: Affine,
+    /// Armature: the rotor inertia reflected to the joint, J_m·G² (kg·m², or kg for a prismatic
+    /// joint), added to M_ii; the rotor's gyroscopic coupling is neglected, as in Pinocchio's
+    /// `armature` and MuJoCo's.
+    pub armature: Affine,
     /// Joint position limits `[min, max]` (rad or m); `None` for continuous joints.
     pub limits: Option<[f64; 2]>,
     /// Speed limit |q̇| ≤ this (rad/s or m/s), if given.
@@ -229,6 +233,11 @@ pub enum ParamKind {
     },
     /// Coulomb friction of a joint.
     Coulomb {
+        /// Joint index (0-based).
+        joint: usize,
+    },
+    /// Armature (reflected rotor inertia) of a joint.
+    Armature {
         /// Joint index (0-based).
         joint: usize,
     },

@@ -7,11 +7,11 @@
 //!
 //! Format (whitespace separated; numbers with 17 significant digits):
 //! ```text
-//! armgen-pinocchio 1
+//! armgen-pinocchio 2
 //! name NAME
 //! gravity gx gy gz
 //! bodies N
-//! (per body) parent kind ax ay az  R00..R22 px py pz  S00..S22 sx sy sz  m cx cy cz  Ixx Ixy Ixz Iyy Iyz Izz
+//! (per body) parent kind ax ay az  R00..R22 px py pz  S00..S22 sx sy sz  m cx cy cz  Ixx Ixy Ixz Iyy Iyz Izz  armature
 //! states K
 //! (per state) q[N] qd[N] qdd[N]
 //! check_rnea τ[N]   check_crba M[N·N] (column-major)   check_gravity g[N]   (state 0, oracle)
@@ -19,7 +19,8 @@
 //! `parent` is −1 for the base; `kind` is R (revolute) or P (prismatic), axis in the joint frame;
 //! R, p is the joint placement in the parent joint frame (the parent's `post` then this `pre`);
 //! S, s is the body placement in the joint frame (`post`); the inertia is about the CoM in body
-//! axes. q includes the joint offset (Pinocchio has none). The model is θ nominal.
+//! axes; `armature` is the joint's reflected rotor inertia (Pinocchio's `model.armature`). q
+//! includes the joint offset (Pinocchio has none). The model is θ nominal.
 
 use std::fmt::Write as _;
 
@@ -60,7 +61,7 @@ fn main() {
     };
     let theta: Vec<f64> = arm.params.iter().map(|p| p.nominal).collect();
     let mut out = String::new();
-    writeln!(out, "armgen-pinocchio 1\nname {}", arm.name).unwrap();
+    writeln!(out, "armgen-pinocchio 2\nname {}", arm.name).unwrap();
     let g = arm.gravity;
     writeln!(out, "gravity {:.17e} {:.17e} {:.17e}", g[0], g[1], g[2]).unwrap();
     writeln!(out, "bodies {}", arm.bodies.len()).unwrap();
@@ -100,6 +101,7 @@ fn main() {
         for x in i_com {
             write!(out, " {x:.17e}").unwrap();
         }
+        write!(out, " {:.17e}", b.armature.eval(&theta)).unwrap();
         out.push('\n');
     }
     let states = bench_states(&arm);

@@ -84,6 +84,7 @@ pub fn body(
         inertia,
         viscous: Affine::known(0.0),
         coulomb: Affine::known(0.0),
+        armature: Affine::known(0.0),
         limits: None,
         speed_limit: None,
         effort_limit: None,
@@ -233,7 +234,8 @@ fn random_com_inertia(rng: &mut ChaCha8Rng, m: f64) -> [[f64; 3]; 3] {
 
 /// A random 3D arm with `n` bodies: random `pre`/`post` poses and axes, about one joint in four
 /// prismatic, random consistent inertias (every other body's mass uncertain), random friction
-/// (the first joint's viscous coefficient uncertain), joint offsets, gravity `(0, 0, −9.81)`.
+/// (the first joint's viscous coefficient uncertain), armatures (joint 1's uncertain), joint
+/// offsets, gravity `(0, 0, −9.81)`.
 /// With `tree`, parents are random earlier bodies (or the base), so the arm branches.
 pub fn random_arm(seed: u64, n: usize, tree: bool) -> Arm {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -293,6 +295,23 @@ pub fn random_arm(seed: u64, n: usize, tree: bool) -> Arm {
             Affine::known(fv)
         };
         b.coulomb = Affine::known(rng.random_range(0.0..1.0));
+        // Armature without drawing from the rng, so the rest of the fixture stays as it was:
+        // known on even joints, uncertain on joint 1, none on the other odd joints.
+        let ia = 0.05 * (i + 1) as f64;
+        b.armature = match i {
+            1 => {
+                params.push(Param {
+                    name: format!("{name}_ia"),
+                    kind: ParamKind::Armature { joint: i },
+                    nominal: ia,
+                    min: 0.5 * ia,
+                    max: 1.5 * ia,
+                });
+                Affine::param(params.len() - 1, 1.0)
+            }
+            _ if i % 2 == 0 => Affine::known(ia),
+            _ => Affine::known(0.0),
+        };
         bodies.push(b);
     }
     arm(

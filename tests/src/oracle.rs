@@ -49,6 +49,8 @@ pub struct NumericModel {
     inertia: Vec<RigidInertia>,
     viscous: Vec<f64>,
     coulomb: Vec<f64>,
+    /// Reflected rotor inertia per joint: τ_i gets `armature[i]·q̈_i`, M_ii gets `armature[i]`.
+    armature: Vec<f64>,
     gravity: Vector3<f64>,
     // Scratch.
     xup: Vec<Xform>,
@@ -84,6 +86,7 @@ impl NumericModel {
             inertia: Vec::with_capacity(n),
             viscous: Vec::with_capacity(n),
             coulomb: Vec::with_capacity(n),
+            armature: Vec::with_capacity(n),
             gravity: Vector3::new(arm.gravity[0], arm.gravity[1], arm.gravity[2]),
             xup: vec![Xform::identity(); n],
             v: vec![Motion::zero(); n],
@@ -123,6 +126,7 @@ impl NumericModel {
                 .push(RigidInertia::from_params(&p10).to_parent(&post));
             m.viscous.push(b.viscous.eval(theta));
             m.coulomb.push(b.coulomb.eval(theta));
+            m.armature.push(b.armature.eval(theta));
         }
         m
     }
@@ -247,6 +251,11 @@ impl NumericModel {
             self.a[i] = a;
         }
         self.backward(tau);
+        if let Some(qdd) = qdd {
+            for i in 0..n {
+                tau[i] += self.armature[i] * qdd[i];
+            }
+        }
     }
 
     fn backward(&mut self, tau: &mut [f64]) {
@@ -275,7 +284,7 @@ impl NumericModel {
         }
         for i in 0..n {
             let mut f = self.ic[i].mul_motion(&self.s[i]);
-            m[(i, i)] = self.s[i].dot(&f);
+            m[(i, i)] = self.s[i].dot(&f) + self.armature[i];
             let mut j = i;
             while let Some(p) = self.parent[j] {
                 f = self.xup[j].inv_apply_force(&f);
@@ -337,7 +346,7 @@ impl NumericModel {
         out
     }
 
-    /// Kinetic energy `½ Σ vᵢᵀ Iᵢ vᵢ`.
+    /// Kinetic energy `½ Σ vᵢᵀ Iᵢ vᵢ + ½ Σ I_a,i q̇ᵢ²` (bodies and rotors).
     pub fn kinetic_energy(&mut self, q: &[f64], qd: &[f64]) -> f64 {
         let n = self.dof();
         let mut t = 0.0;
@@ -349,6 +358,8 @@ impl NumericModel {
             };
             self.v[i] = x.apply_motion(&vp).add(&self.s[i].scale(qd[i]));
             t += 0.5 * self.v[i].dot(&self.inertia[i].mul_motion(&self.v[i]));
+            // The rotor spins with the joint (times the gear ratio, folded into the armature).
+            t += 0.5 * self.armature[i] * qd[i] * qd[i];
         }
         t
     }

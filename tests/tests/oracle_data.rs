@@ -143,10 +143,10 @@ fn puma_gravity_matches_published_toolbox_values() {
     }
 }
 
-/// The joint-space inertia at qn, as printed by Corke's toolbox (`p560.inertia(qn)`, same source),
-/// minus the armature inertias Jm·G² the toolbox adds to the diagonal (not modelled by armgen),
-/// plus the effect of the link-3 ixx correction documented in the file (+0.008 kg·m² about the
-/// link-3 x axis, which at qn is (−1, 0, −1)/√2 in base axes: only M11 changes, by 0.008/2).
+/// The joint-space inertia at qn, as printed by Corke's toolbox (`p560.inertia(qn)`, same source,
+/// armature inertias Jm·G² on the diagonal included, as in the arm file), plus the effect of the
+/// link-3 ixx correction documented in the file (+0.008 kg·m² about the link-3 x axis, which at
+/// qn is (−1, 0, −1)/√2 in base axes: only M11 changes, by 0.008/2).
 #[test]
 fn puma_inertia_matches_published_toolbox_values() {
     let arm = puma();
@@ -160,12 +160,7 @@ fn puma_inertia_matches_published_toolbox_values() {
          0.0000,  0.0024,  0.0015,  0.0000,  0.1713,  0.0000,
         -0.0000,  0.0000,  0.0000,  0.0000,  0.0000,  0.1941,
     ]);
-    let jm = [200e-6, 200e-6, 200e-6, 33e-6, 33e-6, 33e-6];
-    let gear: [f64; 6] = [-62.6111, 107.815, -53.7063, 76.0364, 71.923, 76.686];
     let mut expect = published;
-    for i in 0..6 {
-        expect[(i, i)] -= jm[i] * gear[i] * gear[i];
-    }
     expect[(0, 0)] += 0.004;
     for i in 0..6 {
         for j in 0..6 {

@@ -106,6 +106,8 @@ pub(crate) struct RawLink {
     pub inertial: Option<RawInertial>,
     pub viscous: Option<Uq>,
     pub coulomb: Option<Uq>,
+    /// Reflected rotor inertia J_m·G², kg·m² (kg for prismatic).
+    pub armature: Option<Uq>,
     pub motor: Option<(Motor, Span)>,
     pub elasticity: Option<(Elasticity, Span)>,
     /// The link as a whole (`[[link]]` header, `<link>` / `<joint>` element).
@@ -633,6 +635,7 @@ pub(crate) fn build(ctx: &Ctx, raw: RawArm, source_label: &str) -> Result<Arm, D
                     inertia: zero_params(),
                     viscous: Affine::known(0.0),
                     coulomb: Affine::known(0.0),
+                    armature: Affine::known(0.0),
                     limits: l.limits,
                     speed_limit: l.velocity,
                     effort_limit: l.effort,
@@ -649,6 +652,7 @@ pub(crate) fn build(ctx: &Ctx, raw: RawArm, source_label: &str) -> Result<Arm, D
                 for (what, uq) in [
                     ("`viscous` friction", &l.viscous),
                     ("`coulomb` friction", &l.coulomb),
+                    ("an `armature`", &l.armature),
                 ] {
                     if let Some(uq) = uq {
                         return Err(ctx
@@ -659,9 +663,7 @@ pub(crate) fn build(ctx: &Ctx, raw: RawArm, source_label: &str) -> Result<Arm, D
                                     l.name
                                 ),
                             )
-                            .help(
-                                "remove the friction, or make the joint `revolute` or `prismatic`",
-                            ));
+                            .help("remove it, or make the joint `revolute` or `prismatic`"));
                     }
                 }
                 if let Some((_, s)) = &l.motor {
@@ -786,21 +788,22 @@ pub(crate) fn build(ctx: &Ctx, raw: RawArm, source_label: &str) -> Result<Arm, D
             }
         }
 
-        // Friction (moving joints only, checked above).
+        // Friction and armature (moving joints only, checked above).
         if let Some(b) = this_body.filter(|_| l.kind != RawKind::Fixed) {
             let jid = model::ident(&l.joint_name);
-            for (suffix, uq) in [("fv", &l.viscous), ("fc", &l.coulomb)] {
+            for (suffix, uq) in [("fv", &l.viscous), ("fc", &l.coulomb), ("ia", &l.armature)] {
                 let Some(uq) = uq else { continue };
+                let kind = match suffix {
+                    "fv" => ParamKind::Viscous { joint: b },
+                    "fc" => ParamKind::Coulomb { joint: b },
+                    _ => ParamKind::Armature { joint: b },
+                };
                 let value = match uq.range {
                     None => Affine::known(uq.nominal),
                     Some((min, max)) => {
                         params.push(Param {
                             name: format!("{jid}_{suffix}"),
-                            kind: if suffix == "fv" {
-                                ParamKind::Viscous { joint: b }
-                            } else {
-                                ParamKind::Coulomb { joint: b }
-                            },
+                            kind: kind.clone(),
                             nominal: uq.nominal,
                             min,
                             max,
@@ -808,11 +811,12 @@ pub(crate) fn build(ctx: &Ctx, raw: RawArm, source_label: &str) -> Result<Arm, D
                         Affine::param(params.len() - 1, 1.0)
                     }
                 };
-                if suffix == "fv" {
-                    bodies[b].viscous = value;
-                } else {
-                    bodies[b].coulomb = value;
-                }
+                let slot = match kind {
+                    ParamKind::Viscous { .. } => &mut bodies[b].viscous,
+                    ParamKind::Coulomb { .. } => &mut bodies[b].coulomb,
+                    _ => &mut bodies[b].armature,
+                };
+                *slot = value;
             }
         }
     }

@@ -2,7 +2,7 @@
 
 use super::raw::motion;
 use super::*;
-use crate::model::{JointKind, ParamKind, Pose};
+use crate::model::{Affine, JointKind, ParamKind, Pose};
 
 /// Frames of all bodies at `q` (world ← body).
 fn fk(arm: &Arm, q: &[f64]) -> Vec<Pose> {
@@ -161,14 +161,22 @@ mass = { nominal = 2.0, min = 1.0, max = 3.0 }
 com = [0.1, 0.2, 0.3]
 inertia = { ixx = 0.1, iyy = 0.2, izz = 0.25, ixy = 0.01 }
 friction = { viscous = { nominal = 0.5, min = 0.1, max = 1.0 }, coulomb = 0.2 }
+armature = 0.3
 [[link]]
 name = "l2"
 mass = 1.0
+armature = { nominal = 0.2, min = 0.1, max = 0.4 }
 uncertain = { izz = { min = 0.0, max = 0.5 }, mcx = { nominal = 0.1, min = 0.0, max = 0.2 } }
 "#;
     let arm = parse_toml("u.toml", src).unwrap();
     let names: Vec<&str> = arm.params.iter().map(|p| p.name.as_str()).collect();
-    assert_eq!(names, ["l1_m", "joint1_fv", "l2_mcx", "l2_izz"]);
+    assert_eq!(
+        names,
+        ["l1_m", "joint1_fv", "l2_mcx", "l2_izz", "joint2_ia"]
+    );
+    assert_eq!(arm.params[4].kind, ParamKind::Armature { joint: 1 });
+    assert_eq!(arm.bodies[0].armature, Affine::known(0.3));
+    assert_eq!(arm.bodies[1].armature, Affine::param(4, 1.0));
     assert_eq!(arm.params[0].kind, ParamKind::Mass { body: 0 });
     assert_eq!(
         arm.params[3].kind,
@@ -642,6 +650,8 @@ fn urdf_extension_elements() {
     <mass link="a" min="1" max="3"/>
     <param link="b" name="izz" min="0.001" max="0.1"/>
     <friction joint="j1" viscous="0.5" viscous_min="0.1" viscous_max="1.0" coulomb="0.2"/>
+    <armature joint="*" value="0.1"/>
+    <armature joint="j2" value="0.2" min="0.1" max="0.3"/>
     <motor joint="*" inductance="0.025" resistance="5" back_emf="0.9" torque_constant="0.9"/>
     <elasticity joint="*" stiffness="100" rotor_inertia="1" damping="0.5"/>
     <region joint="*" qd="2.0"/>
@@ -654,7 +664,9 @@ fn urdf_extension_elements() {
     assert_eq!(arm.gravity, [0.0, -9.8, 0.0]);
     assert_eq!(arm.description, "two joints");
     let names: Vec<&str> = arm.params.iter().map(|p| p.name.as_str()).collect();
-    assert_eq!(names, ["a_m", "j1_fv", "b_izz"]);
+    assert_eq!(names, ["a_m", "j1_fv", "b_izz", "j2_ia"]);
+    assert_eq!(arm.bodies[0].armature.constant, 0.1);
+    assert_eq!(arm.bodies[1].armature, Affine::param(3, 1.0));
     assert_eq!(arm.bodies[0].coulomb.constant, 0.2);
     assert_eq!(arm.motors.as_ref().map(Vec::len), Some(2));
     assert_eq!(arm.elasticity.as_ref().map(Vec::len), Some(2));
@@ -682,4 +694,41 @@ fn degenerate_inputs_do_not_panic() {
         let e = parse_urdf("x.urdf", src, &UrdfOptions::default()).unwrap_err();
         assert!(e.help.is_some(), "{e}");
     }
+}
+
+#[test]
+fn armature_errors_point_at_the_value() {
+    let base = r#"
+name = "a"
+gravity = [0, 0, -9.81]
+kinematics = "origin"
+[[link]]
+name = "l1"
+mass = 1
+"#;
+    let e = parse_toml("a.toml", &format!("{base}armature = -0.1\n")).unwrap_err();
+    assert!(
+        e.message.contains("armature of link `l1` is negative"),
+        "{e}"
+    );
+    let (from, to) = e.span.expect("spanned");
+    assert_eq!(&format!("{base}armature = -0.1\n")[from..to], "-0.1");
+    let fixed =
+        format!("{base}[[link]]\nname = \"tool\"\ntype = \"fixed\"\nmass = 0.1\narmature = 0.2\n");
+    let e = parse_toml("a.toml", &fixed).unwrap_err();
+    assert!(
+        e.message
+            .contains("fixed joint, which cannot have an `armature`"),
+        "{e}"
+    );
+    let e = parse_urdf(
+        "x.urdf",
+        &URDF_ARM.replace(
+            "</robot>",
+            "<armgen><armature joint=\"j1\"/></armgen></robot>",
+        ),
+        &UrdfOptions::default(),
+    )
+    .unwrap_err();
+    assert!(e.message.contains("`<armature>` has no `value`"), "{e}");
 }

@@ -258,6 +258,7 @@ const LINK_KEYS: &[&str] = &[
     "inertia",
     "uncertain",
     "friction",
+    "armature",
     "motor",
     "elasticity",
 ];
@@ -750,6 +751,15 @@ fn parse_link(
             }
         }
     }
+    let armature = match t.get("armature") {
+        None => None,
+        Some(v) => {
+            let (u, spans) = uq(ctx, v, "armature")?;
+            check_uq(ctx, &u, &format!("armature of {what}"), false, spans)?;
+            Limit::ANY.check_uq(ctx, &u, spans, &format!("the armature of {what}"))?;
+            Some(u)
+        }
+    };
     let motor = match t.get("motor") {
         None => None,
         Some(mv) => {
@@ -834,6 +844,7 @@ fn parse_link(
         }),
         viscous,
         coulomb,
+        armature,
         motor,
         elasticity,
         span,

@@ -547,6 +547,7 @@ fn parse_joint(
         inertial,
         viscous,
         coulomb,
+        armature: None,
         motor: None,
         elasticity: None,
         span: el_span(jn),
@@ -707,6 +708,7 @@ fn apply_extension(
         "mass",
         "param",
         "friction",
+        "armature",
         "motor",
         "elasticity",
         "region",
@@ -934,6 +936,34 @@ fn apply_extension(
                             links[i].coulomb = Some(uq);
                         }
                     }
+                }
+            }
+            "armature" => {
+                check_attrs(ctx, e, &["joint", "value", "min", "max"])?;
+                let t = target(ctx, e, "joint", &moving_refs, "moving joint")?;
+                let help = "write `<armature joint=\"…\" value=\"0.2\"/>` (kg·m², J_m·G²), \
+                            with `min=\"…\" max=\"…\"` if uncertain";
+                let Some(nominal) = num_attr(ctx, e, "value")? else {
+                    return Err(ctx
+                        .err(el_span(e), "`<armature>` has no `value`")
+                        .help(help));
+                };
+                let range = range_attrs(ctx, e, "")?;
+                let span = attr_span(e, "value");
+                let uq = Uq {
+                    nominal,
+                    range: range.map(|(_, lo, hi)| (lo, hi)),
+                    span,
+                };
+                for i in targets_joints(t) {
+                    check_uq(
+                        ctx,
+                        &uq,
+                        &format!("armature of joint `{}`", links[i].joint_name),
+                        false,
+                        [span, attr_span(e, "min"), attr_span(e, "max")],
+                    )?;
+                    links[i].armature = Some(uq.clone());
                 }
             }
             "motor" => {

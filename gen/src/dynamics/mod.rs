@@ -1,6 +1,7 @@
 //! Dynamics of an arm as symbolic expressions: everything DESIGN §4 lists.
 //!
-//! * τ = M(q) q̈ + C(q, q̇) q̇ + G(q) + F(q̇) from a symbolic RNEA ([`rnea`]) plus friction;
+//! * τ = M(q) q̈ + C(q, q̇) q̇ + G(q) + F(q̇) from a symbolic RNEA ([`rnea`]) plus friction and
+//!   the armature (I_a,i q̈_i; M gets I_a on its diagonal);
 //! * M(q) by the composite-rigid-body algorithm (equal to ∂τ/∂q̈), G(q) = RNEA(q, 0, 0);
 //! * C(q, q̇) from the Christoffel symbols of M, so Ṁ − 2C is skew-symmetric;
 //! * Y = ∂τ/∂θ (τ is affine in θ), so τ = Y θ + τ₀ exactly, with τ₀ the known part;
@@ -129,11 +130,22 @@ pub fn derive(arm: &Arm) -> Dynamics {
             alg.g.add(vis, cou)
         })
         .collect();
-    let inverse_dynamics: Vec<Ex> = (0..n).map(|i| alg.g.add(rigid[i], friction[i])).collect();
+    // The armature I_a,i (reflected rotor inertia) adds I_a,i q̈_i to τ_i and I_a,i to M_ii.
+    let armature: Vec<Ex> = arm.bodies.iter().map(|b| alg.affine(&b.armature)).collect();
+    let inverse_dynamics: Vec<Ex> = (0..n)
+        .map(|i| {
+            let rotor = alg.g.mul(armature[i], qdd[i]);
+            let t = alg.g.add(rigid[i], rotor);
+            alg.g.add(t, friction[i])
+        })
+        .collect();
 
     // M by the composite-rigid-body algorithm (the unit tests check it against ∂τ/∂q̈ of the
-    // RNEA, which is exact since τ is linear in q̈).
-    let mass_matrix = rnea::crba(&mut alg, arm, &links, &inertia);
+    // RNEA, which is exact since τ is linear in q̈), plus the armature on the diagonal.
+    let mut mass_matrix = rnea::crba(&mut alg, arm, &links, &inertia);
+    for (i, &ia) in armature.iter().enumerate() {
+        mass_matrix[at(n, i, i)] = alg.g.add(mass_matrix[at(n, i, i)], ia);
+    }
 
     // C(q, q̇) = ½ ∂h/∂q̇ (see `coriolis_by_diff`), and below C(q, q̇) v = ½ D_q̇h[v] likewise.
     let half = alg.c(0.5);
@@ -174,7 +186,9 @@ pub fn derive(arm: &Arm) -> Dynamics {
     let sl: Vec<Ex> = (0..n)
         .map(|i| {
             let half_cv = alg.g.mul(half, cv[i]);
-            let s = alg.g.add(ma[i], half_cv);
+            let rotor = alg.g.mul(armature[i], a[i]);
+            let s = alg.g.add(ma[i], rotor);
+            let s = alg.g.add(s, half_cv);
             let s = alg.g.add(s, gravity[i]);
             alg.g.add(s, friction[i])
         })

@@ -27,6 +27,7 @@ pub(crate) fn two_link() -> Arm {
         }),
         viscous: Affine::known(0.0),
         coulomb: Affine::known(0.0),
+        armature: Affine::known(0.0),
         limits: None,
         speed_limit: None,
         effort_limit: None,
