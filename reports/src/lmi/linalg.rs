@@ -1,8 +1,8 @@
 //! Dense linear-algebra helpers used by the certificates and their cross-checks.
 //!
-//! Everything here uses nalgebra only — never clarabel — so that the
-//! re-checks built on top of it are independent of the solver whose output
-//! they judge.
+//! Everything here uses nalgebra (and faer for non-symmetric eigenvalues), never
+//! clarabel, so that the re-checks built on top of it are independent of the
+//! solver whose output they judge.
 
 use nalgebra::{Complex, DMatrix, DVector};
 
@@ -126,16 +126,21 @@ pub fn log_norm(a: &DMatrix<f64>) -> f64 {
 }
 
 /// Eigenvalues of a real square `n × n` matrix as `[re, im]` pairs, sorted by
-/// decreasing real part.
+/// decreasing real part (all NaN if the QR iteration does not converge).
 pub fn eigenvalues(a: &DMatrix<f64>) -> Vec<[f64; 2]> {
     if a.nrows() == 0 {
         return Vec::new();
     }
-    let mut ev: Vec<[f64; 2]> = a
-        .complex_eigenvalues()
-        .iter()
-        .map(|z| [z.re, z.im])
-        .collect();
+    // faer, not nalgebra's `complex_eigenvalues`: nalgebra's Schur iteration has no iteration cap
+    // and loops forever on some matrices (dimforge/nalgebra#611, #764, #1528; seen here on a
+    // 12×12 frozen error system of the PUMA 560). faer's reports non-convergence instead.
+    let n = a.nrows();
+    let m = faer::Mat::<f64>::from_fn(n, n, |i, j| a[(i, j)]);
+    let mut ev: Vec<[f64; 2]> = match m.eigenvalues() {
+        Ok(v) => v.iter().map(|z| [z.re, z.im]).collect(),
+        // NaN compares false everywhere, so no caller reads a verdict into it.
+        Err(_) => vec![[f64::NAN, f64::NAN]; n],
+    };
     ev.sort_by(|x, y| y[0].total_cmp(&x[0]).then(y[1].total_cmp(&x[1])));
     ev
 }
@@ -305,6 +310,27 @@ mod tests {
         let (e, f) = expm_with_integral(&a, 0.5);
         assert!((e[(0, 0)] - (-1.0f64).exp()).abs() < 1e-15);
         assert!((f[(0, 0)] - (1.0 - (-1.0f64).exp()) / 2.0).abs() < 1e-15);
+    }
+
+    /// The companion matrix of x¹¹ − c on which nalgebra's Schur iteration loops forever
+    /// (dimforge/nalgebra#611): every eigenvalue has modulus c^(1/11), and they are the 11
+    /// rotations of the real root, so their real parts sum to the trace 0.
+    #[test]
+    fn eigenvalues_of_a_matrix_nalgebra_hangs_on() {
+        let c = 1.7748092111017977;
+        let mut a = DMatrix::zeros(11, 11);
+        a[(0, 10)] = c;
+        for i in 1..11 {
+            a[(i, i - 1)] = 1.0;
+        }
+        let ev = eigenvalues(&a);
+        assert_eq!(ev.len(), 11);
+        let r = c.powf(1.0 / 11.0);
+        for z in &ev {
+            assert!((z[0].hypot(z[1]) - r).abs() < 1e-12, "{z:?}");
+        }
+        assert!((ev[0][0] - r).abs() < 1e-12 && ev[0][1].abs() < 1e-12);
+        assert!(ev.iter().map(|z| z[0]).sum::<f64>().abs() < 1e-12);
     }
 
     #[test]
