@@ -125,12 +125,13 @@ enum Command {
     /// and run, as `armgen simulate` does), and writes `<out>/<arm>/<controller>.md|json|svg`. Exits 0 when the reports were written,
     /// whatever the verdicts, unless `--deny-fail` is given.
     #[command(
-        after_help = "Examples:\n  armgen report generated/src/two_link/arm.toml --controller slotine-li -o reports/out\n  armgen report generated/src/two_link/arm.toml --controller computed-torque --gains kp=100,kv=[20,30] -o /tmp/r\n  armgen report generated/src/two_link/arm.toml --controller all -o reports/out --deny-fail"
+        after_help = "Examples:\n  armgen report generated/src/two_link/arm.toml --controller slotine-li -o reports/out\n  armgen report generated/src/two_link/arm.toml --controller computed-torque --gains kp=100,kv=[20,30] -o /tmp/r\n  armgen report generated/src/two_link/arm.toml --controller all -o reports/out --deny-fail\n  armgen report generated/src/puma560/arm.toml --controller approximate-ct,craig-small-gain -o reports/out"
     )]
     Report {
         /// The description file.
         file: PathBuf,
-        /// Controller slug (see `armgen list`), or `all`.
+        /// Controller slug (see `armgen list`), several separated by commas (they share the
+        /// model bounds, computed once), or `all`.
         #[arg(long)]
         controller: String,
         /// Gains: `k=v,...` (values are numbers, `[a,b]` lists or `[[..],[..]]` matrices) or a TOML
@@ -345,7 +346,7 @@ fn report_cmd(
             .map(|c| c.slug)
             .collect()
     } else {
-        vec![controller]
+        controller.split(',').map(str::trim).collect()
     };
     let g = match gains {
         Some(g) => report::GainsArg::Given(g),

@@ -99,7 +99,8 @@ impl Ord for Node {
 /// Whether `[lower, upper]` is within the requested gap.
 pub(crate) fn gap_reached(lower: f64, upper: f64, opts: &Options) -> bool {
     let diff = upper - lower;
-    diff <= opts.abs_tol || diff <= opts.gap * lower.abs().max(upper.abs())
+    // An infinite end is never within a relative gap (∞ ≤ gap·∞ would say it is).
+    diff.is_finite() && (diff <= opts.abs_tol || diff <= opts.gap * lower.abs().max(upper.abs()))
 }
 
 /// Bisects `b` along `k`.

@@ -197,6 +197,9 @@ pub struct Forms {
     /// Per output: value and gradient enclosures of removed negligible terms (see
     /// [`Forms::specialize`]), valid on every sub-box of the box they were computed on.
     remainders: Vec<Option<(Interval, Vec<Interval>)>>,
+    /// Per output: the earlier output with the same expression, whose enclosure it reuses (the
+    /// two triangles of a symmetric matrix); its own term list is then empty.
+    alias: Vec<Option<usize>>,
 }
 
 /// Enclosures of the outputs with forms over a box: values and gradients (`outputs × dims`);
@@ -231,6 +234,7 @@ impl Forms {
             monos: Vec::new(),
             dims: dims.len(),
             remainders: vec![None; outputs.len()],
+            alias: vec![None; outputs.len()],
         };
         if trig_joint.len() > MAX_SLOTS || poly_var.len() > MAX_SLOTS {
             return none;
@@ -294,11 +298,21 @@ impl Forms {
         let mut harmonics = Vec::new();
         let mut monos = Vec::new();
         let mut compiled = Vec::with_capacity(outputs.len());
-        for e in outputs {
+        let mut first: HashMap<Ex, usize> = HashMap::new();
+        let mut alias = Vec::with_capacity(outputs.len());
+        for (i, e) in outputs.iter().enumerate() {
             let Some(f) = &form[e] else {
                 compiled.push(None);
+                alias.push(None);
                 continue;
             };
+            let earlier = *first.entry(*e).or_insert(i);
+            if earlier != i {
+                compiled.push(Some(Vec::new()));
+                alias.push(Some(earlier));
+                continue;
+            }
+            alias.push(None);
             let mut keys: Vec<(&Key, &Interval)> =
                 f.iter().filter(|(_, c)| **c != Interval::ZERO).collect();
             keys.sort_by_key(|(k, _)| **k);
@@ -342,6 +356,7 @@ impl Forms {
             monos,
             dims: dims.len(),
             remainders,
+            alias,
         }
     }
 
@@ -352,6 +367,7 @@ impl Forms {
 
     /// Number of terms of output `i` (0 without a form).
     pub fn terms(&self, i: usize) -> usize {
+        let i = self.alias[i].unwrap_or(i);
         self.outputs[i].as_ref().map_or(0, |t| t.len())
     }
 
@@ -484,6 +500,7 @@ impl Forms {
             monos,
             dims: self.dims,
             remainders,
+            alias: self.alias.clone(),
         };
         // Move negligible terms into the remainder.
         let (_, mono) = f.ranges(root);
@@ -564,8 +581,13 @@ impl Forms {
         let d = self.dims;
         let (trig, mono) = self.ranges(x);
         let mut values = Vec::with_capacity(self.outputs.len());
-        let mut grads = Vec::with_capacity(self.outputs.len());
-        for (out, rem) in self.outputs.iter().zip(&self.remainders) {
+        let mut grads: Vec<Option<Vec<Interval>>> = Vec::with_capacity(self.outputs.len());
+        for (i, (out, rem)) in self.outputs.iter().zip(&self.remainders).enumerate() {
+            if let Some(j) = self.alias[i] {
+                values.push(values[j]);
+                grads.push(grads[j].clone());
+                continue;
+            }
             let Some(terms) = out else {
                 values.push(None);
                 grads.push(None);

@@ -576,19 +576,33 @@ impl EigObjective {
                         .max(enc.grad[(j * n + i) * d + k].mag())
                 })
                 .collect();
-            // (|V|ᵀ G |V|)ᵢⱼ scaled by the pencil's diagonal.
+            // (|V|ᵀ G |V|)ᵢⱼ scaled by the pencil's diagonal, as two products (n³, not n⁴).
+            let mut gv = vec![0.0; n * n];
+            for p in 0..n {
+                for q in 0..n {
+                    let gpq = g[p * n + q];
+                    if gpq != 0.0 {
+                        for j in 0..n {
+                            gv[p * n + j] += gpq * av[q * n + j];
+                        }
+                    }
+                }
+            }
+            let mut vgv = vec![0.0; n * n];
+            for p in 0..n {
+                for i in 0..n {
+                    let a = av[p * n + i];
+                    if a != 0.0 {
+                        for j in 0..=i {
+                            vgv[i * n + j] += a * gv[p * n + j];
+                        }
+                    }
+                }
+            }
             let mut best = 0.0f64;
             for i in 0..n {
                 for j in 0..=i {
-                    let mut acc = 0.0;
-                    for p in 0..n {
-                        let mut row = 0.0;
-                        for q in 0..n {
-                            row += g[p * n + q] * av[q * n + j];
-                        }
-                        acc += av[p * n + i] * row;
-                    }
-                    best = best.max(acc / (sigma[i] * sigma[j]).sqrt());
+                    best = best.max(vgv[i * n + j] / (sigma[i] * sigma[j]).sqrt());
                 }
             }
             *o = best * enc.radius[k];
@@ -746,6 +760,9 @@ pub(crate) struct NormObjective {
     pub rel_tol: f64,
     /// Most dimensions of the first-order vertex bound.
     pub vertex_dims: usize,
+    /// `Some(n)`: the tape's outputs are M (n×n) and then D (n×cols), and the matrix bounded is
+    /// `M⁻¹D` (rows = n, one block), enclosed by [`super::solve::inverse_product`].
+    pub solve: Option<usize>,
 }
 
 impl NormObjective {
@@ -789,8 +806,20 @@ impl NormObjective {
 
 impl Objective for NormObjective {
     fn lower_bound(&mut self, b: &[Interval], _target: f64) -> BoxBound {
-        let enc = self.tape.enclose(b);
-        let split = split_by_sensitivity(&enc, 0..self.tape.n_outputs());
+        let mut enc = self.tape.enclose(b);
+        if let Some(n) = self.solve {
+            match super::solve::inverse_product(&enc, n, self.cols) {
+                Some(f) => enc = f,
+                // M not shown nonsingular on this box: no bound; split where M varies most.
+                None => {
+                    return BoxBound {
+                        lower: f64::NEG_INFINITY,
+                        split: split_by_sensitivity(&enc, 0..n * n),
+                    }
+                }
+            }
+        }
+        let split = split_by_sensitivity(&enc, 0..enc.best.len());
         let total = Interval::sum(
             (0..self.blocks).map(|k| Interval::point(self.block_upper(&enc, k)).sqr()),
         );
@@ -801,7 +830,17 @@ impl Objective for NormObjective {
     }
 
     fn at_point(&mut self, x: &[f64]) -> PointValue {
-        let a = self.tape.eval_point(x);
+        let mut a = self.tape.eval_point(x);
+        if let Some(n) = self.solve {
+            let Some(inv) = super::solve::inverse(&a[..n * n], n) else {
+                // Singular at the point: only the trivial bounds.
+                return PointValue {
+                    value: 0.0,
+                    upper: 0.0,
+                };
+            };
+            a = super::solve::mat_mul(&inv, &a[n * n..], n, n, self.cols);
+        }
         let len = self.rows * self.cols;
         let mut value = 0.0;
         let mut lower = Interval::ZERO;

@@ -20,11 +20,12 @@
 //! * [`matrix`]: certified eigenvalue / norm bounds of interval matrices (interval Cholesky, in
 //!   the eigenbasis and unrotated; Rayleigh quotients; first-order vertex enumeration) and the
 //!   matrix objectives;
+//! * [`solve`]: enclosures of M⁻¹D over a box by interval linear algebra;
 //! * [`arm`]: the arm-level [`ModelBounds`];
 //! * [`model_error`]: bounds of the error between the plant at θ and a model at θ̂ (relative
 //!   inertia error ‖I − M⁻¹M̂‖₂ by a matrix inequality, ΔG, ΔF, ΔC).
 //!
-//! Entry points: [`bound_expr`], [`bound_eigs_sym`], [`bound_matrix_norm`], [`bound_coriolis`],
+//! Entry points: [`bound_expr`], [`bound_eigs_sym`], [`bound_eig_min`], [`bound_inverse_product_norm`], [`bound_matrix_norm`], [`bound_coriolis`],
 //! [`inverse_norm`], [`arm::model_bounds`], [`arm::arm_bounds`].
 //!
 //! What is assumed: IEEE 754 binary64 with round-to-nearest (the Rust default) and a platform
@@ -43,6 +44,7 @@ pub mod fourier;
 pub mod interval;
 pub mod matrix;
 pub mod model_error;
+pub mod solve;
 #[cfg(test)]
 mod tests;
 
@@ -320,40 +322,76 @@ pub fn bound_eigs_sym(
     region: &VarBox,
     opts: &Options,
 ) -> Result<(Bound, Bound), BoundsError> {
-    let n = square(matrix.len(), "bound_eigs_sym")?;
-    let tape = Tape::new(graph, matrix);
-    let root = tape.root_box(region)?;
-    let dims = tape.dims().to_vec();
-    // λ_min(±M) is a minimum of affine functions of the affine dimensions (θ), so concave.
-    let corners = tape.affine_dims();
-    let run = |sign: f64| {
-        minimise_corners(&root, &corners, opts, |b| EigObjective {
-            tape: tape.specialize(b),
+    let search = EigSearch::new(graph, matrix, region)?;
+    let (lo, hi) = std::thread::scope(|s| {
+        let h = s.spawn(|| search.run(Sense::Max, opts));
+        let lo = search.run(Sense::Min, opts);
+        (lo, h.join().expect("λ_max search panicked"))
+    });
+    Ok((lo, hi))
+}
+
+/// Certified enclosure of `inf λ_min(M)` alone (see [`bound_eigs_sym`]), on the calling thread:
+/// the matrix inequalities of [`model_error`] only need its sign.
+pub fn bound_eig_min(
+    graph: &Graph,
+    matrix: &[Ex],
+    region: &VarBox,
+    opts: &Options,
+) -> Result<Bound, BoundsError> {
+    Ok(EigSearch::new(graph, matrix, region)?.run(Sense::Min, opts))
+}
+
+/// One symmetric matrix expression compiled over a region, ready for either eigenvalue search.
+struct EigSearch {
+    tape: Tape,
+    n: usize,
+    root: Vec<Interval>,
+    dims: Vec<Var>,
+    corners: Vec<usize>,
+}
+
+impl EigSearch {
+    fn new(graph: &Graph, matrix: &[Ex], region: &VarBox) -> Result<EigSearch, BoundsError> {
+        let n = square(matrix.len(), "bound_eigs_sym")?;
+        let tape = Tape::new(graph, matrix);
+        let root = tape.root_box(region)?;
+        let dims = tape.dims().to_vec();
+        // λ_min(±M) is a minimum of affine functions of the affine dimensions (θ), so concave.
+        let corners = tape.affine_dims();
+        Ok(EigSearch {
+            tape,
             n,
+            root,
+            dims,
+            corners,
+        })
+    }
+
+    /// `Sense::Min`: inf λ_min; `Sense::Max`: sup λ_max (as inf λ_min of −M).
+    fn run(&self, sense: Sense, opts: &Options) -> Bound {
+        let sign = if sense == Sense::Min { 1.0 } else { -1.0 };
+        let out = minimise_corners(&self.root, &self.corners, opts, |b| EigObjective {
+            tape: self.tape.specialize(b),
+            n: self.n,
             sign,
             rel_tol: opts.inner_tol(),
             abs_tol: opts.abs_tol * 0.01,
             vertex_dims: opts.vertex_dims,
-        })
-    };
-    let (lo, hi) = std::thread::scope(|s| {
-        let h = s.spawn(|| run(-1.0));
-        let lo = run(1.0);
-        (lo, h.join().expect("λ_max search panicked"))
-    });
-    let note = corner_note(&root, &corners, &dims);
-    let m_min = format!(
-        "inf of λ_min: {ENCLOSURE}{note}; per box λ_min ≥ t certified by interval Cholesky of [M] − tI and of the \
-         first-order vertex matrices; upper end: interval Rayleigh quotient at the best sample"
-    );
-    let m_max = format!(
-        "sup of λ_max: {ENCLOSURE}{note}; per box λ_max ≤ t certified by interval Cholesky of tI − [M] and of the \
-         first-order vertex matrices; lower end: interval Rayleigh quotient at the best sample"
-    );
-    Ok((
-        Bound::from_outcome(lo, Sense::Min, m_min, &dims),
-        Bound::from_outcome(hi, Sense::Max, m_max, &dims),
-    ))
+        });
+        let note = corner_note(&self.root, &self.corners, &self.dims);
+        let method = match sense {
+            Sense::Min => format!(
+                "inf of λ_min: {ENCLOSURE}{note}; per box λ_min ≥ t certified by interval Cholesky of [M] − tI and of the \
+                 first-order vertex matrices; upper end: interval Rayleigh quotient at the best sample"
+            ),
+            Sense::Max => format!(
+                "sup of λ_max: {ENCLOSURE}{note}; per box λ_max ≤ t certified by interval Cholesky of tI − [M] and of the \
+                 first-order vertex matrices; lower end: interval Rayleigh quotient at the best sample"
+            ),
+        };
+        Bound::from_outcome(out, sense, method, &self.dims)
+    }
 }
 
 /// Certified enclosure of `sup ‖A‖₂` (spectral norm) over `region` for a rows×cols matrix
@@ -384,10 +422,61 @@ pub fn bound_matrix_norm(
         blocks: 1,
         rel_tol: opts.inner_tol(),
         vertex_dims: opts.vertex_dims,
+        solve: None,
     });
     let method = format!(
         "sup of the spectral norm: {ENCLOSURE}{}; per box ‖A‖₂ ≤ min(‖[A]‖_F, √λ_max([A]ᵀ[A]) by interval Cholesky, \
          first-order vertex bound); lower end: ‖[A]u‖/‖u‖ at the best sample",
+        corner_note(&root, &corners, &dims)
+    );
+    Ok(Bound::from_outcome(out, Sense::Max, method, &dims))
+}
+
+/// Certified enclosure of `sup ‖M⁻¹D‖₂` over `region` for an n×n matrix expression M that is
+/// nonsingular on the region and an n×cols expression D (both row-major), without forming M⁻¹:
+/// per box, F = M⁻¹D is enclosed by interval linear algebra ([`solve`]) and bounded like any
+/// matrix norm. The θ corners are used only for dimensions M does not depend on (there F is
+/// affine, so −‖F‖ concave).
+pub fn bound_inverse_product_norm(
+    graph: &Graph,
+    mass: &[Ex],
+    d: &[Ex],
+    n: usize,
+    cols: usize,
+    region: &VarBox,
+    opts: &Options,
+) -> Result<Bound, BoundsError> {
+    if mass.len() != n * n || d.len() != n * cols || d.is_empty() {
+        return Err(BoundsError::Shape(format!(
+            "bound_inverse_product_norm: {} and {} entries for {n}×{n} and {n}×{cols}",
+            mass.len(),
+            d.len()
+        )));
+    }
+    let outputs: Vec<Ex> = mass.iter().chain(d).copied().collect();
+    let tape = Tape::new(graph, &outputs);
+    let root = tape.root_box(region)?;
+    let dims = tape.dims().to_vec();
+    let m_deps = (0..n * n).fold(0u64, |acc, i| acc | tape.output_deps(i));
+    let corners: Vec<usize> = tape
+        .affine_dims()
+        .into_iter()
+        .filter(|&k| k < 64 && m_deps >> k & 1 == 0)
+        .collect();
+    let out = minimise_corners(&root, &corners, opts, |b| NormObjective {
+        tape: tape.specialize(b),
+        rows: n,
+        cols,
+        blocks: 1,
+        rel_tol: opts.inner_tol(),
+        vertex_dims: opts.vertex_dims,
+        solve: Some(n),
+    });
+    let method = format!(
+        "sup of ‖M⁻¹D‖₂: {ENCLOSURE}{}; per box M⁻¹D enclosed by interval linear algebra (C + [I − C[M]]C ± \
+         a second-order remainder, C ≈ mid[M]⁻¹) with the mean-value form of ∂(M⁻¹D) = M⁻¹(∂D − ∂M·M⁻¹D), and \
+         bounded by min(‖·‖_F, √λ_max(AᵀA) by interval Cholesky, first-order vertex bound); lower end: \
+         ‖[M⁻¹D]u‖/‖u‖ at the best sample",
         corner_note(&root, &corners, &dims)
     );
     Ok(Bound::from_outcome(out, Sense::Max, method, &dims))
@@ -478,6 +567,7 @@ pub fn bound_coriolis(
         blocks: n,
         rel_tol: opts.inner_tol(),
         vertex_dims: opts.vertex_dims,
+        solve: None,
     });
     let phi_upper = -out.lower;
 

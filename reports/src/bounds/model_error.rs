@@ -6,21 +6,23 @@
 //! computed-torque and the small-gain designs need, over the region and every θ in a box Θ:
 //!
 //! * `β = sup ‖M⁻¹ΔM‖₂ = sup ‖I − M⁻¹M̂‖₂`, the relative inertia error;
-//! * `sup ‖M⁻¹‖₂` over Θ, and `sup ‖ΔG‖₂`, `sup ‖ΔF‖₂`, the Coriolis constant `ζ_Δc` of ΔC.
+//! * `sup ‖M⁻¹‖₂` over Θ, `ν_G = sup ‖M̂⁻¹ΔG‖₂`, `ν_C` of `M̂⁻¹ΔC(q, q̇)q̇` and `sup ‖ΔF‖₂`.
 //!
-//! **β is certified through a symmetric matrix inequality**, not as ‖M⁻¹‖·‖ΔM‖ (which is off by
-//! the condition number of M, a factor 10-40 on the bundled arms). First the error relative to
-//! the *model*, `β̂ = sup ‖M̂⁻¹ΔM‖₂`: with M̂ symmetric positive definite and ΔM symmetric,
-//! `‖ΔM M̂⁻¹‖₂ ≤ β̂ ⟺ ΔM² ⪯ β̂²M̂² ⟺ S = [[β̂M̂², ΔM], [ΔM, β̂I]] ⪰ 0` (congruence by M̂, then a
-//! Schur complement), and `‖M̂⁻¹ΔM‖₂ = ‖(ΔM M̂⁻¹)ᵀ‖₂`. M̂ does not depend on θ and ΔM is affine in
-//! θ, so S is affine in θ: its λ_min is concave there and the θ box is covered by its corners,
-//! leaving only q to branch on. A trial β̂ is certified when the branch and bound of
-//! [`super::bound_eigs_sym`] proves `inf λ_min(S) > 0`; a trial whose certified *upper* end of that
-//! infimum is negative proves β̂ below the supremum (a certified lower end). Trials start at a
-//! sampled estimate and grow geometrically. Then, with X = M̂⁻¹ΔM, `M⁻¹ΔM = (I + X)⁻¹X`, so
-//! `β ≤ β̂/(1 − β̂)` when β̂ < 1 (Neumann series).
+//! **The norms of `M̂⁻¹D` are bounded directly**, not as ‖M̂⁻¹‖·‖D‖ (which is off by the
+//! condition number of M, a factor 10-40 on the bundled arms): [`bound_inverse_product_norm`]
+//! encloses F = M̂⁻¹D on each box of a branch and bound over q by interval linear algebra on the
+//! canonical-form enclosures of M̂ and D (see [`super::solve`]), and bounds ‖F‖₂ with the
+//! first-order vertex bound of the other norms. M̂ does not depend on θ and D is affine in θ, so
+//! F is affine there, −‖F‖ concave, and the θ box is covered by its corners: only q is branched
+//! on. First the error relative to the *model*, `β̂ = sup ‖M̂⁻¹ΔM‖₂`; then, with X = M̂⁻¹ΔM,
+//! `M⁻¹ΔM = (I + X)⁻¹X`, so `β ≤ β̂/(1 − β̂)` when β̂ < 1 (Neumann series).
+//!
+//! (Until 2026-12 these constants were certified through the matrix inequality
+//! `[[sM̂², D], [Dᵀ, sI]] ⪰ 0` for a ladder of trial s; on the PUMA 560 ν_C alone did not finish
+//! in 15 minutes, because M̂² has ~10⁵ trigonometric terms and the 42 × 42 pencil is costly. The
+//! direct enclosure gives all of them, tighter, in ~4 minutes.)
 
-use super::{bound_coriolis, bound_eigs_sym, bound_matrix_norm, inverse_norm, Bound};
+use super::{bound_eig_min, bound_inverse_product_norm, bound_matrix_norm, inverse_norm, Bound};
 use super::{BoundsError, ModelExprs, Options, Sense, Tape, VarBox};
 use armgen_gen::sym::{Ex, Graph, Var};
 use nalgebra::DMatrix;
@@ -40,19 +42,12 @@ pub struct ModelErrorBounds {
     pub mu1: Bound,
     /// sup ‖M⁻¹‖₂ over Θ, 1/(kg·m²).
     pub minv_norm: Bound,
-    /// sup ‖ΔN‖₂ over the region (q̇ in its speed box), ΔN = ΔC(q,q̇)q̇ + ΔG + ΔF, N·m.
-    /// (The sharper sup ‖M̂⁻¹ΔN‖₂ by the matrix inequality of β̂ costs ~40 s on the two-link arm
-    /// for a factor-2 enclosure, because q̇ must be branched on too; not worth it yet.)
-    pub dn_max: Bound,
     /// ν_G = sup ‖M̂⁻¹ΔG‖₂ over q and Θ, rad/s² (certified like β̂).
     pub nu_g: Bound,
-    /// ν_C = sup ‖M̂⁻¹D_C‖₂ with ΔC(q, q̇)q̇ = D_C(q)(q̇ ⊗ q̇), D_C n×n² (half the Hessian in q̇),
-    /// so ‖M̂⁻¹ΔC(q, q̇)q̇‖ ≤ ν_C‖q̇‖², 1 (rad⁻¹; certified like β̂).
+    /// ν_C with ‖M̂⁻¹ΔC(q, q̇)q̇‖ ≤ ν_C‖q̇‖² (1, i.e. rad⁻¹; certified like β̂): ΔC(q, q̇)q̇ =
+    /// D_C(q)(q̇ ⊗ q̇) with D_C n×n² (half the Hessian in q̇), restricted to the symmetric tensors
+    /// (the n × n(n+1)/2 matrix D_s of `model_error_bounds`), ν_C = sup ‖M̂⁻¹D_s‖₂.
     pub nu_c: Bound,
-    /// ζ_Δc with ‖ΔC(q, x)y‖ ≤ ζ_Δc‖x‖‖y‖, kg·m².
-    pub dzeta_c: Bound,
-    /// sup ‖G(q,θ) − G(q,θ̂)‖₂, N·m.
-    pub dg_max: Bound,
     /// sup ‖F(q̇,θ) − F(q̇,θ̂)‖₂, N·m.
     pub df_max: Bound,
 }
@@ -80,26 +75,13 @@ pub fn model_error_bounds(
     let (_, dc) = diff(&mut g, m.coriolis);
     let (_, dgv) = diff(&mut g, m.gravity);
     let (_, dfv) = diff(&mut g, m.friction);
-    let (mu1, _) = bound_eigs_sym(&g, m.mass_matrix, region, opts)?;
+    let mu1 = bound_eig_min(&g, m.mass_matrix, region, opts)?;
     let minv_norm = inverse_norm(&mu1);
-    let beta_hat = relative_inertia_error(&mut g, &m_hat, &dm, n, region, opts)?;
+    let beta_hat = relative_inertia_error(&g, &m_hat, &dm, n, region, opts)?;
     // The sampled sup of ‖M⁻¹ΔM‖ itself (M at θ), to show beside the bound.
-    let (beta_est, _, _) = sampled_sup(&g, m.mass_matrix, &dm, n, n, region, opts)?;
+    let beta_est = sampled_sup(&g, m.mass_matrix, &dm, n, n, region, opts)?;
     let beta = through_inverse(&beta_hat, beta_est);
-    let dn: Vec<Ex> = (0..n)
-        .map(|i| {
-            let terms: Vec<Ex> = (0..n)
-                .map(|j| {
-                    let qd = g.var(Var::Qd(j as u16));
-                    g.mul(dc[i * n + j], qd)
-                })
-                .chain([dgv[i], dfv[i]])
-                .collect();
-            g.sum(terms)
-        })
-        .collect();
-    let dn_max = bound_matrix_norm(&g, &dn, n, 1, region, opts)?;
-    let nu_g = model_inverse_gain(&mut g, &m_hat, &dgv, n, 1, region, opts)?;
+    let nu_g = model_inverse_gain(&g, &m_hat, &dgv, n, 1, region, opts)?;
     // D_C[i, (j, k)] = ½ ∂²(ΔC q̇)_i/∂q̇_j∂q̇_k: (ΔC q̇)_i is a quadratic form in q̇.
     let cq: Vec<Ex> = (0..n)
         .map(|i| {
@@ -112,57 +94,38 @@ pub fn model_error_bounds(
             g.sum(terms)
         })
         .collect();
+    // D_C q̇⊗q̇ only sees the symmetric part of q̇⊗q̇, whose coordinates v_jj = q̇_j²,
+    // v_jk = √2 q̇_j q̇_k (j < k) have ‖v‖ = ‖q̇‖²: so ν_C = sup ‖M̂⁻¹D_s‖₂ with D_s the n × n(n+1)/2
+    // matrix of columns D_C[:, jj] and √2·D_C[:, jk] (exact: both columns of a pair are equal),
+    // which is no larger and cheaper to bound (6 DOF: 21 columns instead of 36).
     let half = g.constant(0.5);
-    let mut d_c = vec![g.zero(); n * n * n];
+    // The f64 nearest √2 rounded up: a column scale ≥ √2 only enlarges the norm.
+    let root2 = g.constant(std::f64::consts::SQRT_2.next_up());
+    let cols = n * (n + 1) / 2;
+    let mut d_s = vec![g.zero(); n * cols];
+    let mut col = 0;
     for j in 0..n {
         let dj = g.diff_all(&cq, Var::Qd(j as u16));
-        for k in 0..n {
+        for k in j..n {
             let djk = g.diff_all(&dj, Var::Qd(k as u16));
             for i in 0..n {
-                d_c[i * n * n + j * n + k] = g.mul(half, djk[i]);
+                let e = g.mul(half, djk[i]);
+                d_s[i * cols + col] = if k == j { e } else { g.mul(root2, e) };
             }
+            col += 1;
         }
     }
-    let nu_c = model_inverse_gain(&mut g, &m_hat, &d_c, n, n * n, region, opts)?;
-    let dzeta_c = bound_coriolis(&g, &dc, region, opts)?;
-    let dg_max = bound_matrix_norm(&g, &dgv, n, 1, region, opts)?;
+    let nu_c = model_inverse_gain(&g, &m_hat, &d_s, n, cols, region, opts)?;
     let df_max = bound_matrix_norm(&g, &dfv, n, 1, region, opts)?;
     Ok(ModelErrorBounds {
         beta_hat,
         beta,
         mu1,
         minv_norm,
-        dn_max,
         nu_g,
         nu_c,
-        dzeta_c,
-        dg_max,
         df_max,
     })
-}
-
-/// Trial bounds, as multiples of the (pattern-searched) sampled supremum, with the
-/// branch-and-bound budget of each: close trials are cheap to give up on, wide ones get more.
-const TRIALS: [(f64, usize); 7] = [
-    (1.005, 2_000),
-    (1.02, 4_000),
-    (1.05, 4_000),
-    (1.2, 20_000),
-    (1.5, 20_000),
-    (2.0, 50_000),
-    (3.0, 50_000),
-];
-
-/// Row-major product of two n×n expression matrices.
-fn mat_mul(g: &mut Graph, a: &[Ex], b: &[Ex], n: usize) -> Vec<Ex> {
-    let mut out = Vec::with_capacity(n * n);
-    for i in 0..n {
-        for j in 0..n {
-            let terms: Vec<Ex> = (0..n).map(|k| g.mul(a[i * n + k], b[k * n + j])).collect();
-            out.push(g.sum(terms));
-        }
-    }
-    out
 }
 
 /// `β ≤ β̂/(1 − β̂)` from a bound of β̂ (unbounded unless β̂ < 1).
@@ -194,7 +157,7 @@ fn through_inverse(beta_hat: &Bound, sampled: f64) -> Bound {
 
 /// Certified enclosure of `sup ‖M̂⁻¹ΔM‖₂` (see the module docs); `mass_hat` must not depend on θ.
 pub fn relative_inertia_error(
-    g: &mut Graph,
+    g: &Graph,
     mass: &[Ex],
     dm: &[Ex],
     n: usize,
@@ -205,10 +168,10 @@ pub fn relative_inertia_error(
 }
 
 /// Certified enclosure of `sup ‖M̂⁻¹D‖₂` for an n×m expression matrix D (row-major; a vector
-/// when m = 1) through `[[sM̂², D], [Dᵀ, sI]] ⪰ 0 ⟺ DᵀM̂⁻²D ⪯ s²I` (see the module docs).
-/// `mass` (M̂) must not depend on θ; D may, affinely for the θ corners to apply.
+/// when m = 1), by [`bound_inverse_product_norm`]: D may depend on θ, affinely for the θ corners
+/// to apply; `mass` (M̂) must not.
 pub fn model_inverse_gain(
-    g: &mut Graph,
+    g: &Graph,
     mass: &[Ex],
     dm: &[Ex],
     n: usize,
@@ -216,10 +179,7 @@ pub fn model_inverse_gain(
     region: &VarBox,
     opts: &Options,
 ) -> Result<Bound, BoundsError> {
-    let (est, witness, samples) = sampled_sup(g, mass, dm, n, m, region, opts)?;
-    let method_base = "sup ‖M̂⁻¹D‖₂ via [[sM̂², D], [Dᵀ, sI]] ⪰ 0 (congruence and Schur complement; affine in θ, \
-                       so the θ corners suffice), each trial s certified by the branch and bound of its inf λ_min > 0";
-    if est == 0.0 && dm.iter().all(|&e| g.is_const(e, 0.0)) {
+    if dm.iter().all(|&e| g.is_const(e, 0.0)) {
         return Ok(Bound {
             sense: Sense::Max,
             certified: [0.0, 0.0],
@@ -227,109 +187,15 @@ pub fn model_inverse_gain(
             gap: 0.0,
             boxes_explored: 0,
             converged: true,
-            method: "ΔM ≡ 0: θ̂ is the only admissible θ".into(),
+            method: "D ≡ 0: θ̂ is the only admissible θ".into(),
             witness: Vec::new(),
         });
     }
-    let m2 = mat_mul(g, mass, mass, n);
-    let k = n + m;
-    let schur = |beta: f64, m2: &DMatrix<f64>, d: &DMatrix<f64>| {
-        let mut s = DMatrix::zeros(k, k);
-        s.view_mut((0, 0), (n, n)).copy_from(&(m2 * beta));
-        s.view_mut((0, n), (n, m)).copy_from(d);
-        s.view_mut((n, 0), (m, n)).copy_from(&d.transpose());
-        s.view_mut((n, n), (m, m)).fill_with_identity();
-        s.view_mut((n, n), (m, m)).scale_mut(beta);
-        s
-    };
-    // The smallest sampled λ_min(S): the search only has to prove the infimum positive, so it
-    // may stop once its enclosure is narrower than half of that (`abs_tol`).
-    let sampled_lambda = |beta: f64| {
-        samples
-            .iter()
-            .map(|(mm, dd)| schur(beta, &(mm * mm), dd).symmetric_eigenvalues().min())
-            .fold(f64::INFINITY, f64::min)
-    };
-    let gap_of = |g: &mut Graph, beta: f64, budget: usize| -> Result<Bound, BoundsError> {
-        let trial = Options {
-            abs_tol: (0.5 * sampled_lambda(beta)).max(opts.abs_tol),
-            // A trial too close to the supremum cannot be decided; a small budget moves on to
-            // the next, wider one sooner.
-            max_boxes: opts.max_boxes.min(budget),
-            ..opts.clone()
-        };
-        let b = g.constant(beta);
-        let zero = g.zero();
-        let mut s = vec![zero; k * k];
-        for i in 0..n {
-            for j in 0..n {
-                s[i * k + j] = g.mul(b, m2[i * n + j]);
-            }
-            for j in 0..m {
-                s[i * k + n + j] = dm[i * m + j];
-                s[(n + j) * k + i] = dm[i * m + j];
-            }
-        }
-        for j in 0..m {
-            s[(n + j) * k + n + j] = b;
-        }
-        Ok(bound_eigs_sym(g, &s, region, &trial)?.0)
-    };
-    let base = est.max(1e-12);
-    // Certified lower end: a trial just under the estimate whose λ_min is certified negative
-    // somewhere (a Rayleigh quotient at a point) proves the supremum exceeds it.
-    let below = base * (1.0 - 1e-6);
-    let lower = if gap_of(g, below, 2_000)?.certified[1] < 0.0 {
-        below
-    } else {
-        0.0
-    };
-    let mut boxes = 0;
-    for (k, &(factor, budget)) in TRIALS.iter().enumerate() {
-        let beta = base * factor;
-        let b = gap_of(g, beta, budget)?;
-        boxes += b.boxes_explored;
-        if b.certified[0] > 0.0 {
-            let certified = [lower, beta];
-            return Ok(Bound {
-                sense: Sense::Max,
-                certified,
-                sampled: [0.0, est],
-                gap: (beta - lower) / beta,
-                boxes_explored: boxes,
-                converged: true,
-                method: format!(
-                    "{method_base}; certified at s = {beta:.6e} (trial {k}, {factor}× the sampled sup: λ_min ≥ {:.3e}); lower end: {}",
-                    b.certified[0],
-                    if lower > 0.0 {
-                        "a trial below the estimate with a certified negative eigenvalue at a point"
-                    } else {
-                        "0 (the trial below the estimate was not decided)"
-                    }
-                ),
-                witness: witness.clone(),
-            });
-        }
-    }
-    Ok(Bound {
-        sense: Sense::Max,
-        certified: [lower, f64::INFINITY],
-        sampled: [0.0, est],
-        gap: f64::INFINITY,
-        boxes_explored: boxes,
-        converged: false,
-        method: format!(
-            "{method_base}; no trial up to {:.3e} was certified",
-            base * TRIALS[TRIALS.len() - 1].0
-        ),
-        witness,
-    })
+    bound_inverse_product_norm(g, mass, dm, n, m, region, opts)
 }
 
-/// Sampled estimate of sup ‖M⁻¹ΔM‖₂: random points and the corners of the region, in floating
-/// point (a starting point for the certified trials, never a bound). Returns the value, where, and
-/// the sampled (M, ΔM).
-#[allow(clippy::type_complexity)]
+/// Sampled estimate of sup ‖M⁻¹D‖₂ (M depending on θ): random points, the corners of the region
+/// and a pattern search from the best, in floating point (shown beside a bound, never one).
 fn sampled_sup(
     g: &Graph,
     mass: &[Ex],
@@ -338,7 +204,7 @@ fn sampled_sup(
     m: usize,
     region: &VarBox,
     opts: &Options,
-) -> Result<(f64, Vec<(String, f64)>, Vec<(DMatrix<f64>, DMatrix<f64>)>), BoundsError> {
+) -> Result<f64, BoundsError> {
     let outs: Vec<Ex> = mass.iter().chain(dm).copied().collect();
     let tape = Tape::new(g, &outs);
     let root = tape.root_box(region)?;
@@ -358,7 +224,6 @@ fn sampled_sup(
     let corners = if d <= 12 { 1usize << d } else { 0 };
     let samples = opts.samples.max(64) * 8;
     let (mut best, mut at) = (0.0f64, vec![0.0; d]);
-    let mut kept = Vec::new();
     for s in 0..corners + samples {
         let x: Vec<f64> = root
             .iter()
@@ -392,9 +257,8 @@ fn sampled_sup(
             best = val;
             at = x;
         }
-        kept.push((mm, dd));
     }
-    // Pattern search from the best sample: the trials should start just above the supremum.
+    // Pattern search from the best sample, so that the estimate comes close to the supremum.
     let value = |x: &[f64]| {
         let v = tape.eval_f64(x);
         let mm = DMatrix::from_row_slice(n, n, &v[..n * n]);
@@ -419,10 +283,5 @@ fn sampled_sup(
             step.iter_mut().for_each(|s| *s *= 0.5);
         }
     }
-    let witness = dims
-        .iter()
-        .zip(at)
-        .map(|(&v, x)| (super::var_name(v), x))
-        .collect();
-    Ok((best, witness, kept))
+    Ok(best)
 }

@@ -547,12 +547,9 @@ fn relative_inertia_error_of_two_link() {
             b.beta_hat
         );
         let truth = two_link_beta_truth(hat, lo, hi, false);
-        println!(
-            "beta: truth {truth}, bound {}; dn_max {:?}",
-            b.beta.certified[1], b.dn_max.certified
-        );
+        println!("beta: truth {truth}, bound {}", b.beta.certified[1]);
         assert!(truth <= b.beta.certified[1]);
-        // ν_G ≥ ‖M̂⁻¹ΔG‖ at q = 0 with both masses at +ε (closed form), and not far above it.
+        // ν_G ≥ ‖M̂⁻¹ΔG‖ at q = 0 with both masses at +ε (closed form), and within the gap of it.
         let mh = [(M1 + M2) + M2 + 2.0 * M2, M2 + M2, M2 + M2, M2];
         let dg = [9.8 * eps * (M1 + 2.0 * M2), 9.8 * eps * M2];
         let det = mh[0] * mh[3] - mh[1] * mh[2];
@@ -565,15 +562,112 @@ fn relative_inertia_error_of_two_link() {
             "nu_g {:?} (at q = 0: {at_zero}); nu_c {:?}",
             b.nu_g.certified, b.nu_c.certified
         );
+        assert!(at_zero <= b.nu_g.certified[1]);
         assert!(
-            at_zero <= b.nu_g.certified[1]
-                && b.nu_g.certified[1] < 3.0 * at_zero.max(b.nu_g.sampled[1])
+            b.nu_g.certified[0] <= b.nu_g.certified[1] && b.nu_g.gap <= 0.02,
+            "{:?}",
+            b.nu_g
         );
-        // ΔG at q = 0 with both masses at +ε: g·ε·√((m1 + 2 m2)² + m2²) is attained.
-        let dg = 9.8 * eps * ((M1 + 2.0 * M2).powi(2) + M2 * M2).sqrt();
+        bounds_hold_at_points(&dynamics, &hat, &region, &b, 2000);
+    }
+}
+
+/// The model-error bounds checked at random (q, q̇, θ) from the plain f64 dynamics, not from the
+/// matrices the bounds were computed from: ‖M̂⁻¹ΔM‖ ≤ β̂, ‖M⁻¹ΔM‖ ≤ β, ‖M̂⁻¹ΔG‖ ≤ ν_G and
+/// ‖M̂⁻¹(C(θ) − C(θ̂))q̇‖ ≤ ν_C‖q̇‖² (the last checks the symmetric-tensor reduction of D_C). Also
+/// that the certified lower ends are not above what the points reach by more than the gap.
+fn bounds_hold_at_points(
+    dynamics: &armgen_gen::dynamics::Dynamics,
+    hat: &[f64],
+    region: &VarBox,
+    b: &model_error::ModelErrorBounds,
+    points: usize,
+) {
+    use nalgebra::{DMatrix, DVector};
+    let n = dynamics.n;
+    let outs: Vec<Ex> = dynamics
+        .mass_matrix
+        .iter()
+        .chain(&dynamics.coriolis)
+        .chain(&dynamics.gravity)
+        .copied()
+        .collect();
+    let tape = Tape::new(&dynamics.graph, &outs);
+    let dims = tape.dims().to_vec();
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let mut uniform = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let eval = |q: &[f64], qd: &[f64], theta: &[f64]| {
+        let x: Vec<f64> = dims
+            .iter()
+            .map(|v| match *v {
+                Var::Q(i) => q[i as usize],
+                Var::Qd(i) => qd[i as usize],
+                Var::Theta(i) => theta[i as usize],
+                other => panic!("unexpected {other:?}"),
+            })
+            .collect();
+        let v = tape.eval_f64(&x);
+        (
+            DMatrix::from_row_slice(n, n, &v[..n * n]),
+            DMatrix::from_row_slice(n, n, &v[n * n..2 * n * n]),
+            DVector::from_row_slice(&v[2 * n * n..]),
+        )
+    };
+    let mut reached = [0.0f64; 4];
+    for k in 0..points {
+        let pick = |iv: &Interval, u: f64| iv.lo() + u * (iv.hi() - iv.lo());
+        let q: Vec<f64> = region.q.iter().map(|iv| pick(iv, uniform())).collect();
+        let qd: Vec<f64> = region.qd.iter().map(|iv| pick(iv, uniform())).collect();
+        // Half the plants at corners of Θ, where the suprema are.
+        let theta: Vec<f64> = region
+            .theta
+            .iter()
+            .map(|iv| {
+                pick(
+                    iv,
+                    if k % 2 == 0 {
+                        uniform().round()
+                    } else {
+                        uniform()
+                    },
+                )
+            })
+            .collect();
+        let (m, c, g) = eval(&q, &qd, &theta);
+        let (mh, ch, gh) = eval(&q, &qd, hat);
+        let mh_inv = mh.clone().try_inverse().unwrap();
+        let m_inv = m.clone().try_inverse().unwrap();
+        let dm = &m - &mh;
+        let qdv = DVector::from_row_slice(&qd);
+        let vals = [
+            (&mh_inv * &dm).singular_values().max(),
+            (&m_inv * &dm).singular_values().max(),
+            (&mh_inv * (&g - &gh)).norm(),
+            (&mh_inv * ((&c - &ch) * &qdv)).norm() / qdv.norm_squared().max(1e-300),
+        ];
+        let bounds = [&b.beta_hat, &b.beta, &b.nu_g, &b.nu_c];
+        for (i, (&v, bd)) in vals.iter().zip(bounds).enumerate() {
+            assert!(
+                v <= bd.certified[1] * (1.0 + 1e-9),
+                "bound {i}: {v} > {:?}",
+                bd.certified
+            );
+            reached[i] = reached[i].max(v);
+        }
+    }
+    println!("reached at points: {reached:?}");
+    for (i, bd) in [&b.beta_hat, &b.nu_g].iter().enumerate() {
+        assert!(bd.certified[0] <= bd.certified[1]);
+        let r = reached[if i == 0 { 0 } else { 2 }];
         assert!(
-            b.dg_max.certified[0] <= dg * (1.0 + 1e-9)
-                && dg <= b.dg_max.certified[1] * (1.0 + 1e-9)
+            r >= 0.9 * bd.certified[0],
+            "bound {i}: points reach {r}, certified lower end {:?}",
+            bd.certified
         );
     }
 }
