@@ -6,7 +6,7 @@
 //! and the result is an [`Enclosure`] of F like any other: the norm objective then bounds it
 //! with the same vertex machinery (see [`super::matrix`]).
 //!
-//! **Inverse.** For every A in an interval matrix `[A]`, with C ≈ mid[A]⁻¹ (any float matrix) and
+//! **Inverse.** For every A in an interval matrix `[A]`, with C ≈ `mid[A]⁻¹` (any float matrix) and
 //! `E = I − C[A]` in interval arithmetic: if `e = ‖E‖_∞ < 1` then A is nonsingular and
 //! `A⁻¹ = (I − E)⁻¹C = C + EC + E²(I − E)⁻¹C`, whose last term has every entry at most
 //! `e²‖C‖_∞/(1 − e)` in magnitude (an entry is at most its row sum). So
