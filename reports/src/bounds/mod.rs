@@ -331,8 +331,8 @@ pub fn bound_eigs_sym(
     Ok((lo, hi))
 }
 
-/// Certified enclosure of `inf λ_min(M)` alone (see [`bound_eigs_sym`]), on the calling thread:
-/// the matrix inequalities of [`model_error`] only need its sign.
+/// Certified enclosure of `inf λ_min(M)` alone (see [`bound_eigs_sym`]), on the calling thread,
+/// for callers that need no λ_max (μ1 in [`model_error`]).
 pub fn bound_eig_min(
     graph: &Graph,
     matrix: &[Ex],
