@@ -13,9 +13,9 @@ use armgen_gen::write::write_all;
 use armgen_reports::render::Simulation;
 use armgen_reports::report::SampleSource;
 use armgen_reports::samples::GeneratedExample;
-use armgen_reports::scenario::Scenario;
-use armgen_reports::theory::Theory;
 use armgen_sim::suite::Prepared;
+use armgen_theory::scenario::Scenario;
+use armgen_theory::Theory;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 

@@ -2,7 +2,7 @@
 
 use crate::Failure;
 use armgen_gen::controllers::{self, ControllerSpec, GainSpec, GainValue, Needs, Shape, Sign};
-use armgen_reports::theory;
+use armgen_theory as theory;
 
 fn shape(s: Shape) -> &'static str {
     match s {

@@ -2,13 +2,13 @@
 //! (`<out>/<arm>/<controller>.md|json|svg` and `<out>/<arm>/index.md`), and a summary table.
 
 use crate::Failure;
+use armgen_certify::verdict::Verdict;
 use armgen_gen::controllers::{self, GainError, GainInput};
 use armgen_gen::diag::Diagnostic;
 use armgen_gen::write::write_all;
 use armgen_reports::render::{Report, ReportSummary};
-use armgen_reports::theory::Context;
-use armgen_reports::verdict::Verdict;
 use armgen_sim::suite::{self, Prepared, SuiteError};
+use armgen_theory::Context;
 use std::path::Path;
 
 /// Where the gains come from.
@@ -69,7 +69,7 @@ pub fn run(
     let ctx = Context::new(&prep.arm, &prep.dynamics);
     // Unknown controllers and bad gains are refused before anything is printed.
     for slug in slugs {
-        let th = armgen_reports::theory::theory(slug).ok_or_else(|| {
+        let th = armgen_theory::theory(slug).ok_or_else(|| {
             Failure::Input(
                 Box::new(
                     Diagnostic::file("--controller", format!("unknown controller `{slug}`"))
@@ -105,9 +105,9 @@ pub fn run(
         };
         pb.message(format!("{slug}: model bounds, LMIs, {how}"));
         let simulate =
-            |th: &dyn armgen_reports::theory::Theory,
+            |th: &dyn armgen_theory::Theory,
              g: &controllers::Gains,
-             sc: &armgen_reports::scenario::Scenario| match prep.bundled {
+             sc: &armgen_theory::scenario::Scenario| match prep.bundled {
                 Some(_) => suite::simulate_prepared(prep, th, g, sc),
                 None => crate::generated_sim::simulate(prep, th, g, sc),
             };

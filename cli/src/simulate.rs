@@ -11,9 +11,9 @@ use crate::Failure;
 use armgen_gen::controllers::Gains;
 use armgen_gen::write::{write_all, OutFile};
 use armgen_reports::render::Simulation;
-use armgen_reports::theory::{self, Context};
 use armgen_sim::simulate::Scenario;
 use armgen_sim::suite::Prepared;
+use armgen_theory::{self as theory, Context};
 use std::path::Path;
 use std::time::Instant;
 

@@ -11,8 +11,8 @@ mod common;
 use armgen_gen::controllers::{gains::parse_assignments, Gains};
 use armgen_reports::report::{output_files, report};
 use armgen_reports::samples::GeneratedExample;
-use armgen_reports::scenario::Scenario;
-use armgen_reports::theory::Context;
+use armgen_theory::scenario::Scenario;
+use armgen_theory::Context;
 use common::{armgen, snapshot, Sandbox};
 
 fn text(b: &[u8]) -> String {

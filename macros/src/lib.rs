@@ -1,6 +1,6 @@
 //! armgen's proc-macros, re-exported by the runtime crate `armgen` (feature `macros`, on by
 //! default). Thin wrappers: they parse their input with `syn` and call
-//! [`armgen_gen::macro_api`] / [`armgen_reports::macro_api`], where the real work is done and
+//! [`armgen_gen::macro_api`] / [`armgen_theory::macro_api`], where the real work is done and
 //! tested as ordinary code.
 
 extern crate proc_macro;
@@ -55,5 +55,5 @@ pub fn arm(input: TokenStream) -> TokenStream {
 #[proc_macro]
 pub fn controller(input: TokenStream) -> TokenStream {
     let manifest_dir = std::env::var("CARGO_MANIFEST_DIR").ok();
-    armgen_reports::macro_api::expand_controller(input.into(), manifest_dir.as_deref()).into()
+    armgen_theory::macro_api::expand_controller(input.into(), manifest_dir.as_deref()).into()
 }

@@ -7,10 +7,10 @@
 //! [`SampleSource`] differs.
 
 use crate::render::{index_file, report_files, slug, Report, ReportSummary, Simulation};
-use crate::scenario::Scenario;
-use crate::theory::{self, common, Checks, Context, Theory};
 use armgen_gen::controllers::{self, GainError, GainInput, Gains};
 use armgen_gen::write::OutFile;
+use armgen_theory::scenario::Scenario;
+use armgen_theory::{self as theory, common, Checks, Context, Theory};
 use std::path::Path;
 use std::time::Instant;
 

@@ -9,9 +9,9 @@
 
 use crate::render::{fmt_num, Simulation};
 use crate::report::SampleSource;
-use crate::scenario::Scenario;
-use crate::theory::Theory;
 use armgen_gen::controllers::{ControllerSpec, Gains, Needs};
+use armgen_theory::scenario::Scenario;
+use armgen_theory::Theory;
 
 /// Why the generated example cannot simulate `spec`, if it cannot (it simulates rigid arms
 /// only).
@@ -110,7 +110,7 @@ mod tests {
         let sc = Scenario {
             duration: 1.0,
             dt: 0.5,
-            trajectory: crate::trajectory::Trajectory::SetPoint { q: vec![0.0] },
+            trajectory: armgen_theory::trajectory::Trajectory::SetPoint { q: vec![0.0] },
             theta_plant: vec![],
             theta_hat: vec![],
             q0: vec![0.0],

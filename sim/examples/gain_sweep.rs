@@ -5,8 +5,8 @@
 //!
 //! `cargo run --release -p armgen-sim --example gain_sweep -- <arm.toml> <controller> 'k=v,...' ...`
 use armgen_gen::controllers::gains::parse_assignments;
-use armgen_reports::theory::Context;
 use armgen_sim::suite::{report_with, simulate_prepared, Prepared};
+use armgen_theory::Context;
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -34,7 +34,7 @@ fn main() {
                 let failing: Vec<String> = r
                     .conditions
                     .iter()
-                    .filter(|c| c.verdict != armgen_reports::verdict::Verdict::Pass)
+                    .filter(|c| c.verdict != armgen_certify::verdict::Verdict::Pass)
                     .map(|c| {
                         format!(
                             "{:?} {} (lhs {:.6}, rhs {:.6})",

@@ -14,7 +14,7 @@
 use crate::simulate::{desired, Recorder, SimFailure, Step};
 use armgen::{ActuatedController, Desired, Dynamics, State, Vector};
 use armgen_reports::render::Simulation;
-use armgen_reports::scenario::Scenario;
+use armgen_theory::scenario::Scenario;
 
 /// An arm driven by DC motors (RLED).
 #[derive(Clone, Copy, Debug)]

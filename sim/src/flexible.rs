@@ -2,7 +2,7 @@
 //! controller, and the μ sweep that finds where tracking is actually lost.
 //!
 //! Plant: M(q, p) q̈ + f(q, q̇, p) = v + μC1 v̇ (6), μ²C2 v̈ + μC1 v̇ + v = u (7), with diagonal
-//! C1 = c1·I, C2 = c2·I (the numbers of `armgen_reports::theory::campion_bastin::FLEX_C1/C2`). The
+//! C1 = c1·I, C2 = c2·I (the numbers of `armgen_theory::campion_bastin::FLEX_C1/C2`). The
 //! controller runs once per step `dt` and its command u is held over the step (as in
 //! [`crate::simulate::run`]); the plant is integrated by RK4 with `m` sub-steps per step, m chosen
 //! so that ω h ≤ 0.25 for the parasitic mode ω = 1/(μ√c2). v(0) = u(0), v̇(0) = 0 (y(0) = 0 in the
@@ -11,8 +11,8 @@
 use crate::simulate::{desired, Scenario, SimFailure};
 use armgen::{Controller, Desired, Dynamics, State, Vector};
 use armgen_reports::render::fmt_num;
-use armgen_reports::theory::campion_bastin::{FLEX_C1, FLEX_C2};
-use armgen_reports::theory::Checks;
+use armgen_theory::campion_bastin::{FLEX_C1, FLEX_C2};
+use armgen_theory::Checks;
 
 /// What one flexible run did.
 #[derive(Clone, Debug, PartialEq)]

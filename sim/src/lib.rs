@@ -1,9 +1,10 @@
 //! armgen-sim: closed-loop simulation of generated arm and controller code, and the verification
-//! reports of the bundled arms (theory checks from `armgen-reports` + simulation of the code in
-//! `armgen-arms`).
+//! reports of the bundled arms (theory checks from `armgen-theory` + simulation of the code in
+//! `armgen-arms`, rendered by `armgen-reports`).
 //!
-//! A crate of its own because the verifier (`armgen-reports`) must not depend on the runtime: the
-//! runtime re-exports the `armgen::controller!` proc-macro, which runs the verifier.
+//! A crate of its own because the verifier (`armgen-theory`, `armgen-certify`) must not depend on
+//! the runtime: the runtime re-exports the `armgen::controller!` proc-macro, which runs the
+//! verifier.
 //!
 //! * [`simulate`]: RK4 with a zero-order-held controller, disturbances, failure detection.
 //! * [`suite`]: one report per (bundled arm, controller).

@@ -7,8 +7,8 @@
 
 use armgen::{Controller, Desired, Dynamics, State, Vector};
 use armgen_reports::render::Simulation;
-pub use armgen_reports::scenario::Scenario;
-use armgen_reports::trajectory::Trajectory;
+pub use armgen_theory::scenario::Scenario;
+use armgen_theory::trajectory::Trajectory;
 use serde::Serialize;
 
 /// Why a run stopped early.

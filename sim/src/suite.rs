@@ -13,7 +13,7 @@ use armgen_gen::dynamics::Dynamics;
 use armgen_gen::model::Arm;
 use armgen_reports::render::Report;
 use armgen_reports::report::SampleSource;
-use armgen_reports::theory::{Checks, Context, Theory};
+use armgen_theory::{Checks, Context, Theory};
 
 /// A bundled arm: its name, description path (repository-relative) and text.
 pub struct BundledArm {
@@ -280,7 +280,7 @@ macro_rules! dispatch {
             }
             "rcl" => {
                 let mut c = Box::new(a::controllers::rcl::Rcl::<
-                    { armgen_reports::theory::rcl::MEMORY_SLOTS },
+                    { armgen_theory::rcl::MEMORY_SLOTS },
                 >::new(
                     a::controllers::rcl::Gains::from_fn(lookup), theta_hat
                 ));
@@ -311,7 +311,7 @@ macro_rules! dispatch {
                     a::controllers::adaptive_robust::Gains::from_fn(lookup),
                     theta_hat,
                 );
-                let (fv, fc) = armgen_reports::theory::adaptive_robust::plant_friction(a::DOF);
+                let (fv, fc) = armgen_theory::adaptive_robust::plant_friction(a::DOF);
                 let plant = crate::friction::WithFriction::<_, { a::DOF }>::new(plant, &fv, &fc);
                 record(&plant, &mut c, $sc, $adaptive, |c| {
                     c.delta_hat.as_slice().to_vec()

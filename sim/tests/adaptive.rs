@@ -4,11 +4,11 @@
 use armgen::nalgebra::{SMatrix, SVector};
 use armgen::Controller;
 use armgen_arms::two_link as tl;
+use armgen_certify::verdict::Verdict;
 use armgen_gen::controllers::{self, GainInput, GainValue, Gains};
-use armgen_reports::theory::{self, Context, Theory};
-use armgen_reports::verdict::Verdict;
 use armgen_sim::simulate;
 use armgen_sim::suite::{self, BundledArm, Prepared};
+use armgen_theory::{self as theory, Context, Theory};
 
 type V2 = SVector<f64, 2>;
 

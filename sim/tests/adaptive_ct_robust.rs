@@ -5,12 +5,12 @@
 use armgen::nalgebra::SVector;
 use armgen::Dynamics;
 use armgen_arms::two_link as tl;
+use armgen_certify::verdict::Verdict;
 use armgen_gen::controllers::{GainInput, GainValue, Gains};
-use armgen_reports::theory::{self, adaptive_ct, adaptive_robust, Context, Theory};
-use armgen_reports::verdict::Verdict;
 use armgen_sim::friction::WithFriction;
 use armgen_sim::simulate;
 use armgen_sim::suite::{self, BundledArm, Prepared};
+use armgen_theory::{self as theory, adaptive_ct, adaptive_robust, Context, Theory};
 
 type V2 = SVector<f64, 2>;
 

@@ -6,11 +6,11 @@
 
 use armgen::nalgebra::SVector;
 use armgen_arms::two_link as a;
+use armgen_certify::verdict::Verdict;
 use armgen_gen::controllers::{self, GainValue, Gains};
-use armgen_reports::theory::{self, approximate_ct, Context};
-use armgen_reports::verdict::Verdict;
 use armgen_sim::simulate;
 use armgen_sim::suite::{self, BundledArm, Prepared};
+use armgen_theory::{self as theory, approximate_ct, Context};
 
 #[test]
 fn approximate_ct() {

@@ -5,12 +5,12 @@
 
 use armgen::nalgebra::SVector;
 use armgen_arms::two_link as arm;
+use armgen_certify::verdict::Verdict;
 use armgen_gen::controllers::gains::input;
 use armgen_gen::controllers::{GainValue, Gains};
-use armgen_reports::theory::{self, computed_torque, Context};
-use armgen_reports::verdict::Verdict;
 use armgen_sim::simulate;
 use armgen_sim::suite::{self, BundledArm, Prepared, SuiteError};
+use armgen_theory::{self as theory, computed_torque, Context};
 
 fn prepared() -> Prepared {
     Prepared::bundled(BundledArm::find("two_link").unwrap())

@@ -5,12 +5,12 @@
 use armgen::nalgebra::{SMatrix, SVector};
 use armgen::Dynamics;
 use armgen_arms::two_link as tl;
+use armgen_certify::verdict::Verdict;
 use armgen_gen::controllers::{GainInput, GainValue, Gains};
-use armgen_reports::theory::campion_bastin::{self as cbt, CampionBastin};
-use armgen_reports::theory::{self, Context, Theory};
-use armgen_reports::verdict::Verdict;
 use armgen_sim::suite::{self, BundledArm, Prepared};
 use armgen_sim::{flexible, simulate};
+use armgen_theory::campion_bastin::{self as cbt, CampionBastin};
+use armgen_theory::{self as theory, Context, Theory};
 use tl::controllers::campion_bastin as cb;
 
 type V2 = SVector<f64, 2>;

@@ -13,13 +13,13 @@
 use armgen::nalgebra::SVector;
 use armgen::{Desired, State};
 use armgen_arms::{rled_one_link as led, rlfj_one_link as lfj};
+use armgen_certify::verdict::Verdict;
 use armgen_gen::controllers::gains::input;
 use armgen_gen::controllers::{GainValue, Gains};
-use armgen_reports::theory::{self, rled_corrective, rlfj_corrective, Context};
-use armgen_reports::verdict::Verdict;
 use armgen_sim::actuated::{self, FlexiblePlant, MotorPlant};
 use armgen_sim::simulate::Scenario;
 use armgen_sim::suite::{self, BundledArm, Prepared};
+use armgen_theory::{self as theory, rled_corrective, rlfj_corrective, Context};
 
 type V1 = SVector<f64, 1>;
 

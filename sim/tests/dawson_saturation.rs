@@ -7,11 +7,11 @@
 
 use armgen::nalgebra::SVector;
 use armgen_arms::two_link as a;
+use armgen_certify::verdict::Verdict;
 use armgen_gen::controllers::{self, GainInput, GainValue, Gains};
-use armgen_reports::theory::{self, dawson_saturation, Context};
-use armgen_reports::verdict::Verdict;
 use armgen_sim::simulate::{self, Scenario};
 use armgen_sim::suite::{self, BundledArm, Prepared};
+use armgen_theory::{self as theory, dawson_saturation, Context};
 
 fn failed(r: &armgen_reports::render::Report) -> Vec<String> {
     r.conditions

@@ -11,11 +11,11 @@
 
 use armgen::nalgebra::{SMatrix, SVector};
 use armgen_arms::{rled_one_link as one, two_link as two};
+use armgen_certify::verdict::Verdict;
 use armgen_gen::controllers::{self, GainValue, Gains};
-use armgen_reports::theory::{self, imaginary_robot, Context};
-use armgen_reports::verdict::Verdict;
 use armgen_sim::simulate;
 use armgen_sim::suite::{self, BundledArm, Prepared};
+use armgen_theory::{self as theory, imaginary_robot, Context};
 
 /// max |1 − λ| over the eigenvalues λ of M⁻¹M̄ (real: M⁻¹M̄ is similar to M̄^{½}M⁻¹M̄^{½}), in
 /// closed form for 2×2: the α_M̄ of the theorem at one point, computed independently of the
@@ -57,12 +57,12 @@ fn two_link_passes_alpha_is_certified_and_the_bound_holds() {
     let mb = SMatrix::<f64, 2, 2>::from_fn(|i, j| mbar[(i, j)]);
     let sc = th.scenario(&p.arm);
     let region = {
-        let mut r = armgen_reports::bounds::region_box(
+        let mut r = armgen_certify::bounds::region_box(
             &p.arm.region,
             &p.arm.params,
-            armgen_reports::bounds::ThetaRange::Nominal,
+            armgen_certify::bounds::ThetaRange::Nominal,
         );
-        r.theta = armgen_reports::theory::approximate_ct::theta_box(&p.arm, &sc.theta_hat, 0.05);
+        r.theta = armgen_theory::approximate_ct::theta_box(&p.arm, &sc.theta_hat, 0.05);
         r
     };
     let al = imaginary_robot::certify_alpha(&p.dynamics, &region, &mbar).unwrap();

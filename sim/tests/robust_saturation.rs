@@ -6,12 +6,12 @@
 
 use armgen::nalgebra::SVector;
 use armgen_arms::two_link as a;
+use armgen_certify::verdict::Verdict;
 use armgen_gen::controllers::{self, GainInput, GainValue, Gains};
 use armgen_reports::render::Report;
-use armgen_reports::theory::{self, spong_saturation as sp, Context};
-use armgen_reports::verdict::Verdict;
 use armgen_sim::simulate;
 use armgen_sim::suite::{self, BundledArm, Prepared};
+use armgen_theory::{self as theory, spong_saturation as sp, Context};
 use nalgebra::DMatrix;
 
 fn two_link() -> Prepared {
@@ -93,7 +93,7 @@ fn spong_saturation() {
         let m = sp::mass_matrix_at(&ctx, &q, &theta);
         let am = sp::frozen_error_system(&m, &kv, &lambda).unwrap();
         let qm = sp::q_matrix(&kv, &lambda);
-        let d = armgen_reports::lmi::lyapunov::lyapunov_direct(&am, &qm).unwrap();
+        let d = armgen_certify::lmi::lyapunov::lyapunov_direct(&am, &qm).unwrap();
         let ps = DMatrix::from_fn(4, 4, |i, j| d.p[i][j]);
         let pc = sp::closed_form_p(&m, &kv, &lambda);
         let rel = (&ps - &pc).norm() / pc.norm();
@@ -102,7 +102,7 @@ fn spong_saturation() {
 
     // The envelope from the certified bounds.
     let mb = ctx
-        .bounds(armgen_reports::bounds::ThetaRange::Uncertain)
+        .bounds(armgen_certify::bounds::ThetaRange::Uncertain)
         .unwrap();
     let env = sp::envelope(
         &kv,
@@ -204,7 +204,7 @@ fn spong_saturation() {
 
 #[test]
 fn sliding_mode() {
-    use armgen_reports::theory::sliding_mode as sm;
+    use armgen_theory::sliding_mode as sm;
     let p = two_link();
     let ctx = Context::new(&p.arm, &p.dynamics);
     let th = theory::theory("sliding-mode").unwrap();
@@ -229,7 +229,7 @@ fn sliding_mode() {
         "the scenario has a disturbance"
     );
     let mb = ctx
-        .bounds(armgen_reports::bounds::ThetaRange::Uncertain)
+        .bounds(armgen_certify::bounds::ThetaRange::Uncertain)
         .unwrap();
     let env = sm::envelope(&kv, &eps, mb.mu1.certified[0], mb.mu2.certified[1]).unwrap();
 

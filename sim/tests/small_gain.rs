@@ -5,12 +5,12 @@
 
 use armgen::{Desired, State};
 use armgen_arms::two_link as arm;
+use armgen_certify::verdict::Verdict;
 use armgen_gen::controllers::{self, GainInput, GainValue, Gains};
 use armgen_reports::render::Report;
-use armgen_reports::theory::{self, passive_spr, Context};
-use armgen_reports::verdict::Verdict;
 use armgen_sim::simulate::{self, Scenario};
 use armgen_sim::suite::{self, BundledArm, Prepared};
+use armgen_theory::{self as theory, passive_spr, Context};
 use nalgebra::{DMatrix, SVector};
 
 type V2 = SVector<f64, 2>;
@@ -105,7 +105,7 @@ fn passive_spr_default_gains_pass_and_the_error_stays_in_the_ultimate_bound() {
     assert_eq!(cert.verdict, Verdict::Pass);
     let ctx = Context::new(&p.arm, &p.dynamics);
     let mb = ctx
-        .bounds(armgen_reports::bounds::ThetaRange::Uncertain)
+        .bounds(armgen_certify::bounds::ThetaRange::Uncertain)
         .unwrap();
     let beta = passive_spr::ultimate_factor(
         cert.kappa,

@@ -7,12 +7,12 @@
 
 use armgen::nalgebra::SVector;
 use armgen_arms::two_link as a;
+use armgen_certify::verdict::Verdict;
 use armgen_gen::controllers::{self, GainValue, Gains};
-use armgen_reports::theory::{self, two_dof, Context};
-use armgen_reports::trajectory::Trajectory;
-use armgen_reports::verdict::Verdict;
 use armgen_sim::simulate;
 use armgen_sim::suite::{self, BundledArm, Prepared};
+use armgen_theory::trajectory::Trajectory;
+use armgen_theory::{self as theory, two_dof, Context};
 
 type Ctl = a::controllers::two_dof::TwoDof;
 

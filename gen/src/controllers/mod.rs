@@ -2,7 +2,7 @@
 //! sign constraints) and the tera template that instantiates it for an arm.
 //!
 //! This is the single source of truth shared by the generator (templates), the verifier (the
-//! theory modules in `armgen-reports` look their controller up here), the CLI (`armgen list`) and
+//! theory modules in `armgen-theory` look their controller up here), the CLI (`armgen list`) and
 //! the controller macro (shape checks). A controller is listed only once its template, theory,
 //! checks, simulation and tests exist.
 

@@ -1,7 +1,7 @@
 //! The per-arm index page (`<arm>/index.md`).
 
 use super::{markdown::render_template, Report};
-use crate::verdict::Verdict;
+use armgen_certify::verdict::Verdict;
 use serde::Serialize;
 use std::path::PathBuf;
 

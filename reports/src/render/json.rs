@@ -5,7 +5,7 @@
 use super::{
     svg, BoundEntry, Condition, GainValue, LmiEntry, Report, SimSummary, Simulation, Theorem,
 };
-use crate::verdict::Verdict;
+use armgen_certify::verdict::Verdict;
 use serde::Serialize;
 use std::collections::BTreeMap;
 

@@ -7,7 +7,7 @@ use super::{
     fmt_gain, fmt_interval, fmt_interval_outward, fmt_num, fmt_side, svg, Condition, LmiEntry,
     Matrix, Report,
 };
-use crate::verdict::Verdict;
+use armgen_certify::verdict::Verdict;
 use serde::Serialize;
 
 const REPORT_TEMPLATE: &str = include_str!("../../templates/report.md.tera");

@@ -30,18 +30,25 @@ pub mod svg;
 #[cfg(test)]
 mod tests;
 
-use crate::verdict::Verdict;
-use serde::{Deserialize, Deserializer, Serialize};
+use armgen_certify::verdict::Verdict;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
+
+// The check data and the number formatting live beside the theories (`armgen-theory`), which
+// fill them in without depending on rendering; re-exported here as part of a report's model.
+pub use armgen_theory::checks::{
+    overall_verdict, BoundEntry, Condition, GainValue, LmiEntry, LmiKind, Matrix, Relation, Theorem,
+};
+pub use armgen_theory::format::{
+    fmt_gain, fmt_interval, fmt_interval_outward, fmt_num, fmt_num_dir, fmt_side, fmt_vec, Round,
+    SIG_DIGITS,
+};
 
 pub use index::{index_file, render_index, ReportSummary};
 pub use json::render_json;
 pub use markdown::render_markdown;
 pub use svg::render_svgs;
-
-/// A row-major matrix.
-pub type Matrix = Vec<Vec<f64>>;
 
 /// One verification report: an arm, a controller and everything used to reach
 /// the verdict.
@@ -82,183 +89,6 @@ pub struct Report {
     /// `timing`, never in the Markdown, so that everything else is deterministic.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub timing: Option<BTreeMap<String, f64>>,
-}
-
-/// A controller gain: a scalar, a vector (e.g. a diagonal) or a matrix.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
-pub enum GainValue {
-    /// A scalar gain.
-    Scalar(f64),
-    /// A vector (for a diagonal gain matrix, its diagonal).
-    Vector(Vec<f64>),
-    /// A full matrix, row-major.
-    Matrix(Matrix),
-}
-
-/// The theorem a report checks.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Theorem {
-    /// Short name, e.g. "Computed-torque tracking (exponential stability)".
-    pub name: String,
-    /// The statement, in Markdown.
-    pub statement: String,
-    /// Citation (paper, section, equation numbers).
-    pub source: String,
-    /// Link to the derivation in the docs, relative to the report file.
-    pub derivation_link: String,
-}
-
-/// The relation a condition requires between its two sides.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Relation {
-    /// `lhs < rhs`
-    #[serde(rename = "<")]
-    Lt,
-    /// `lhs <= rhs`
-    #[serde(rename = "<=")]
-    Le,
-    /// `lhs > rhs`
-    #[serde(rename = ">")]
-    Gt,
-    /// `lhs >= rhs`
-    #[serde(rename = ">=")]
-    Ge,
-}
-
-impl Relation {
-    /// Symbol shown in the Markdown.
-    pub fn symbol(self) -> &'static str {
-        match self {
-            Relation::Lt => "<",
-            Relation::Le => "≤",
-            Relation::Gt => ">",
-            Relation::Ge => "≥",
-        }
-    }
-}
-
-fn default_relation() -> Relation {
-    Relation::Lt
-}
-
-/// One scalar condition of a theorem, `lhs <relation> rhs`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Condition {
-    /// Name, e.g. "Kv > 0 (damping)".
-    pub name: String,
-    /// Where the condition comes from (theorem, equation).
-    pub source: String,
-    /// Left side, evaluated with certified bounds.
-    pub lhs: f64,
-    /// Right side, evaluated with certified bounds.
-    pub rhs: f64,
-    /// Required relation between the sides (default `<`).
-    #[serde(default = "default_relation")]
-    pub relation: Relation,
-    /// Margin, positive when the condition holds (as computed by the checker).
-    pub margin: f64,
-    /// Verdict of this condition.
-    #[serde(deserialize_with = "de_verdict")]
-    pub verdict: Verdict,
-    /// Explanation, in particular of any non-PASS verdict.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub note: Option<String>,
-    /// The gain (its name in the catalogue, `kv`) a user would change to fix this condition when
-    /// it fails; `None` for conditions on the model alone. `controller!` points a failed
-    /// condition's error at this gain. Not serialised: the report names gains in the condition
-    /// text, and a new JSON field would change every report for a compile-time concern.
-    #[serde(skip)]
-    pub gain: Option<String>,
-}
-
-/// One model bound.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct BoundEntry {
-    /// Certified enclosure `[lo, hi]`; `None` if the bound could not be
-    /// certified (then it may be shown only with its sampled estimate, and
-    /// anything depending on it cannot PASS).
-    pub certified: Option<[f64; 2]>,
-    /// Range `[min, max]` seen on samples of the region, shown beside the
-    /// certified bound, never instead of it.
-    #[serde(default)]
-    pub sampled: Option<[f64; 2]>,
-    /// How the certified bound was obtained (e.g. "interval B&B, 4096 boxes").
-    pub method: String,
-    /// What the bound is, e.g. "λ_min(M(q)) over the region".
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub description: Option<String>,
-}
-
-/// The kind of an LMI check.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum LmiKind {
-    /// Lyapunov equation / inequality.
-    Lyapunov,
-    /// Strict positive realness (KYP lemma).
-    Spr,
-    /// L2 gain (bounded-real lemma).
-    L2Gain,
-    /// L∞ (peak-to-peak) gain.
-    LinfGain,
-    /// Anything else.
-    Other,
-}
-
-impl LmiKind {
-    /// The serialised name.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            LmiKind::Lyapunov => "lyapunov",
-            LmiKind::Spr => "spr",
-            LmiKind::L2Gain => "l2_gain",
-            LmiKind::LinfGain => "linf_gain",
-            LmiKind::Other => "other",
-        }
-    }
-}
-
-/// One LMI / SDP check with its system realization and certificate.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct LmiEntry {
-    /// Name of the check.
-    pub name: String,
-    /// Kind of the check.
-    pub kind: LmiKind,
-    /// System matrix `A`, where one exists.
-    #[serde(rename = "A", default)]
-    pub a: Option<Matrix>,
-    /// Input matrix `B`, where one exists.
-    #[serde(rename = "B", default)]
-    pub b: Option<Matrix>,
-    /// Output matrix `C`, where one exists.
-    #[serde(rename = "C", default)]
-    pub c: Option<Matrix>,
-    /// Feedthrough `D`, where one exists.
-    #[serde(rename = "D", default)]
-    pub d: Option<Matrix>,
-    /// The solution (certificate) `P`.
-    #[serde(rename = "P", default)]
-    pub p: Option<Matrix>,
-    /// The value the check produced (e.g. a gain bound γ, or a margin).
-    #[serde(default)]
-    pub value: Option<f64>,
-    /// Verdict of the check.
-    #[serde(deserialize_with = "de_verdict")]
-    pub verdict: Verdict,
-    /// Smallest eigenvalue of the re-checked certificate (independent of the solver).
-    #[serde(default)]
-    pub min_eig: Option<f64>,
-    /// Tolerance the re-check used.
-    #[serde(default)]
-    pub tolerance: Option<f64>,
-    /// Explanation (solver status, why INCONCLUSIVE, what `value` means).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub note: Option<String>,
-    /// The gain that decides the check, as for [`Condition::gain`] (not serialised either).
-    #[serde(skip)]
-    pub gain: Option<String>,
 }
 
 /// Closed-loop simulation samples, time-major.
@@ -332,50 +162,6 @@ impl Report {
     }
 }
 
-impl Relation {
-    /// Whether `lhs <relation> rhs` holds (false if either side is NaN).
-    pub fn holds(self, lhs: f64, rhs: f64) -> bool {
-        match self {
-            Relation::Lt => lhs < rhs,
-            Relation::Le => lhs <= rhs,
-            Relation::Gt => lhs > rhs,
-            Relation::Ge => lhs >= rhs,
-        }
-    }
-}
-
-impl Condition {
-    /// The condition with `gain` as its deciding gain (see [`Condition::gain`]).
-    pub fn decided_by(mut self, gain: &str) -> Condition {
-        self.gain = Some(gain.into());
-        self
-    }
-
-    /// Whether a stored PASS is backed by the numbers: the relation holds on
-    /// `lhs`/`rhs` and the margin is not negative (or NaN).
-    pub fn pass_is_consistent(&self) -> bool {
-        self.relation.holds(self.lhs, self.rhs) && self.margin >= 0.0
-    }
-
-    /// The verdict used for this condition: the stored one, except that a
-    /// PASS contradicted by its own numbers counts as INCONCLUSIVE.
-    pub fn effective_verdict(&self) -> Verdict {
-        if self.verdict.is_pass() && !self.pass_is_consistent() {
-            Verdict::Inconclusive
-        } else {
-            self.verdict
-        }
-    }
-}
-
-impl LmiEntry {
-    /// The check with `gain` as its deciding gain (see [`Condition::gain`]).
-    pub fn decided_by(mut self, gain: &str) -> LmiEntry {
-        self.gain = Some(gain.into());
-        self
-    }
-}
-
 impl Report {
     /// The report as rendered: every condition whose stored PASS contradicts
     /// its numbers is downgraded to INCONCLUSIVE, with a note saying so. All
@@ -399,25 +185,6 @@ impl Report {
             }
         }
         r
-    }
-}
-
-/// The overall verdict rule: FAIL if any condition or LMI is FAIL; PASS only if
-/// there is at least one and all are PASS; INCONCLUSIVE otherwise (including
-/// when there is nothing to check). Conditions count with their
-/// [`Condition::effective_verdict`].
-pub fn overall_verdict(conditions: &[Condition], lmis: &[LmiEntry]) -> Verdict {
-    let all: Vec<Verdict> = conditions
-        .iter()
-        .map(Condition::effective_verdict)
-        .chain(lmis.iter().map(|l| l.verdict))
-        .collect();
-    if all.contains(&Verdict::Fail) {
-        Verdict::Fail
-    } else if !all.is_empty() && all.iter().all(|v| v.is_pass()) {
-        Verdict::Pass
-    } else {
-        Verdict::Inconclusive
     }
 }
 
@@ -457,160 +224,6 @@ pub fn slug(name: &str) -> String {
         "unnamed".to_string()
     } else {
         s
-    }
-}
-
-fn de_verdict<'de, D: Deserializer<'de>>(d: D) -> Result<Verdict, D::Error> {
-    let s = String::deserialize(d)?;
-    match s.as_str() {
-        "PASS" => Ok(Verdict::Pass),
-        "FAIL" => Ok(Verdict::Fail),
-        "INCONCLUSIVE" => Ok(Verdict::Inconclusive),
-        other => Err(serde::de::Error::custom(format!(
-            "unknown verdict `{other}` (expected PASS, FAIL or INCONCLUSIVE)"
-        ))),
-    }
-}
-
-/// Significant digits shown in the Markdown.
-pub const SIG_DIGITS: usize = 6;
-
-/// Rounding direction for [`fmt_num_dir`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Round {
-    /// Round to nearest.
-    Nearest,
-    /// Round towards −∞ (for lower ends of certified intervals).
-    Down,
-    /// Round towards +∞ (for upper ends of certified intervals).
-    Up,
-}
-
-/// Formats a number with [`SIG_DIGITS`] significant digits, rounded to nearest.
-pub fn fmt_num(x: f64) -> String {
-    fmt_num_dir(x, Round::Nearest)
-}
-
-/// A side or margin of a condition as shown: [`fmt_num`], except that a side the theory could not
-/// compute (NaN) reads "not computed" (the condition's note says why) instead of `NaN`.
-pub fn fmt_side(x: f64) -> String {
-    if x.is_nan() {
-        "not computed".into()
-    } else {
-        fmt_num(x)
-    }
-}
-
-/// Formats a number with [`SIG_DIGITS`] significant digits in the given
-/// rounding direction (directed rounding is exact: the shown value is ≤ `x`
-/// for [`Round::Down`] and ≥ `x` for [`Round::Up`]). Plain decimal notation for
-/// magnitudes in [1e-3, 1e6), scientific otherwise; trailing zeros trimmed.
-pub fn fmt_num_dir(x: f64, dir: Round) -> String {
-    if x.is_nan() {
-        return "NaN".into();
-    }
-    if x.is_infinite() {
-        return if x > 0.0 {
-            "∞".into()
-        } else {
-            "−∞".into()
-        };
-    }
-    if x == 0.0 {
-        return "0".into();
-    }
-    let neg = x < 0.0;
-    let a = x.abs();
-    // Exact decimal expansion of `a` (an f64 has at most 767 significant digits).
-    let exact = format!("{:.780e}", a);
-    let (mant, exp) = exact.split_once('e').expect("scientific format");
-    let mut exp: i32 = exp.parse().expect("exponent");
-    let digits: Vec<u8> = mant
-        .bytes()
-        .filter(u8::is_ascii_digit)
-        .map(|b| b - b'0')
-        .collect();
-    let mut n: u64 = digits[..SIG_DIGITS]
-        .iter()
-        .fold(0, |acc, &d| acc * 10 + u64::from(d));
-    let rest = &digits[SIG_DIGITS..];
-    let rest_nonzero = rest.iter().any(|&d| d != 0);
-    // Direction on the magnitude: rounding `x` down means rounding |x| up when x < 0.
-    let up = match dir {
-        Round::Nearest => {
-            rest[0] > 5 || (rest[0] == 5 && (rest[1..].iter().any(|&d| d != 0) || n % 2 == 1))
-        }
-        Round::Down => neg && rest_nonzero,
-        Round::Up => !neg && rest_nonzero,
-    };
-    if up {
-        n += 1;
-        if n == 10u64.pow(SIG_DIGITS as u32) {
-            n /= 10;
-            exp += 1;
-        }
-    }
-    let s = format_digits(n, exp);
-    if neg {
-        format!("-{s}")
-    } else {
-        s
-    }
-}
-
-/// Renders the SIG_DIGITS-digit integer `n` (leading digit nonzero) times
-/// 10^(exp - SIG_DIGITS + 1).
-fn format_digits(n: u64, exp: i32) -> String {
-    let ds = n.to_string();
-    debug_assert_eq!(ds.len(), SIG_DIGITS);
-    if (-3..6).contains(&exp) {
-        let s = if exp >= 0 {
-            let int_len = exp as usize + 1;
-            format!("{}.{}", &ds[..int_len], &ds[int_len..])
-        } else {
-            format!("0.{}{}", "0".repeat((-exp - 1) as usize), ds)
-        };
-        let s = s.trim_end_matches('0').trim_end_matches('.');
-        s.to_string()
-    } else {
-        let frac = ds[1..].trim_end_matches('0');
-        if frac.is_empty() {
-            format!("{}e{}", &ds[..1], exp)
-        } else {
-            format!("{}.{}e{}", &ds[..1], frac, exp)
-        }
-    }
-}
-
-/// Formats a certified interval outwards: `[lo↓, hi↑]`.
-pub fn fmt_interval_outward(iv: [f64; 2]) -> String {
-    format!(
-        "[{}, {}]",
-        fmt_num_dir(iv[0], Round::Down),
-        fmt_num_dir(iv[1], Round::Up)
-    )
-}
-
-/// Formats an interval to nearest: `[lo, hi]`.
-pub fn fmt_interval(iv: [f64; 2]) -> String {
-    format!("[{}, {}]", fmt_num(iv[0]), fmt_num(iv[1]))
-}
-
-/// Formats a vector `[a, b, …]`.
-pub fn fmt_vec(v: &[f64]) -> String {
-    let parts: Vec<String> = v.iter().map(|&x| fmt_num(x)).collect();
-    format!("[{}]", parts.join(", "))
-}
-
-/// Formats a gain value.
-pub fn fmt_gain(g: &GainValue) -> String {
-    match g {
-        GainValue::Scalar(x) => fmt_num(*x),
-        GainValue::Vector(v) => fmt_vec(v),
-        GainValue::Matrix(m) => {
-            let rows: Vec<String> = m.iter().map(|r| fmt_vec(r)).collect();
-            format!("[{}]", rows.join(", "))
-        }
     }
 }
 

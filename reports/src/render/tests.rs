@@ -1,5 +1,5 @@
 use super::*;
-use crate::verdict::Verdict;
+use armgen_certify::verdict::Verdict;
 use serde_json::Value;
 
 const KP: f64 = 100.0;

@@ -1,0 +1,265 @@
+//! The data a theory's check produces: the theorem, its scalar conditions, the model bounds they
+//! use and the LMI checks, each with its verdict. Plain serde structs: the theories fill them in,
+//! `armgen-reports` renders them, `controller!` turns failed ones into compile errors.
+//!
+//! Conventions: matrices are row-major `Vec<Vec<f64>>`. A condition's verdict is the stored one
+//! unless its own numbers contradict a PASS ([`Condition::effective_verdict`]); the overall
+//! verdict is computed by [`overall_verdict`], never stored.
+
+use armgen_certify::verdict::Verdict;
+use serde::{Deserialize, Deserializer, Serialize};
+
+/// A row-major matrix.
+pub type Matrix = Vec<Vec<f64>>;
+
+/// A controller gain: a scalar, a vector (e.g. a diagonal) or a matrix.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum GainValue {
+    /// A scalar gain.
+    Scalar(f64),
+    /// A vector (for a diagonal gain matrix, its diagonal).
+    Vector(Vec<f64>),
+    /// A full matrix, row-major.
+    Matrix(Matrix),
+}
+
+/// The theorem a report checks.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Theorem {
+    /// Short name, e.g. "Computed-torque tracking (exponential stability)".
+    pub name: String,
+    /// The statement, in Markdown.
+    pub statement: String,
+    /// Citation (paper, section, equation numbers).
+    pub source: String,
+    /// Link to the derivation in the docs, relative to the report file.
+    pub derivation_link: String,
+}
+
+/// The relation a condition requires between its two sides.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Relation {
+    /// `lhs < rhs`
+    #[serde(rename = "<")]
+    Lt,
+    /// `lhs <= rhs`
+    #[serde(rename = "<=")]
+    Le,
+    /// `lhs > rhs`
+    #[serde(rename = ">")]
+    Gt,
+    /// `lhs >= rhs`
+    #[serde(rename = ">=")]
+    Ge,
+}
+
+impl Relation {
+    /// Symbol shown in the Markdown.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Relation::Lt => "<",
+            Relation::Le => "≤",
+            Relation::Gt => ">",
+            Relation::Ge => "≥",
+        }
+    }
+}
+
+fn default_relation() -> Relation {
+    Relation::Lt
+}
+
+/// One scalar condition of a theorem, `lhs <relation> rhs`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Condition {
+    /// Name, e.g. "Kv > 0 (damping)".
+    pub name: String,
+    /// Where the condition comes from (theorem, equation).
+    pub source: String,
+    /// Left side, evaluated with certified bounds.
+    pub lhs: f64,
+    /// Right side, evaluated with certified bounds.
+    pub rhs: f64,
+    /// Required relation between the sides (default `<`).
+    #[serde(default = "default_relation")]
+    pub relation: Relation,
+    /// Margin, positive when the condition holds (as computed by the checker).
+    pub margin: f64,
+    /// Verdict of this condition.
+    #[serde(deserialize_with = "de_verdict")]
+    pub verdict: Verdict,
+    /// Explanation, in particular of any non-PASS verdict.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
+    /// The gain (its name in the catalogue, `kv`) a user would change to fix this condition when
+    /// it fails; `None` for conditions on the model alone. `controller!` points a failed
+    /// condition's error at this gain. Not serialised: the report names gains in the condition
+    /// text, and a new JSON field would change every report for a compile-time concern.
+    #[serde(skip)]
+    pub gain: Option<String>,
+}
+
+/// One model bound.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BoundEntry {
+    /// Certified enclosure `[lo, hi]`; `None` if the bound could not be
+    /// certified (then it may be shown only with its sampled estimate, and
+    /// anything depending on it cannot PASS).
+    pub certified: Option<[f64; 2]>,
+    /// Range `[min, max]` seen on samples of the region, shown beside the
+    /// certified bound, never instead of it.
+    #[serde(default)]
+    pub sampled: Option<[f64; 2]>,
+    /// How the certified bound was obtained (e.g. "interval B&B, 4096 boxes").
+    pub method: String,
+    /// What the bound is, e.g. "λ_min(M(q)) over the region".
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub description: Option<String>,
+}
+
+/// The kind of an LMI check.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LmiKind {
+    /// Lyapunov equation / inequality.
+    Lyapunov,
+    /// Strict positive realness (KYP lemma).
+    Spr,
+    /// L2 gain (bounded-real lemma).
+    L2Gain,
+    /// L∞ (peak-to-peak) gain.
+    LinfGain,
+    /// Anything else.
+    Other,
+}
+
+impl LmiKind {
+    /// The serialised name.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            LmiKind::Lyapunov => "lyapunov",
+            LmiKind::Spr => "spr",
+            LmiKind::L2Gain => "l2_gain",
+            LmiKind::LinfGain => "linf_gain",
+            LmiKind::Other => "other",
+        }
+    }
+}
+
+/// One LMI / SDP check with its system realization and certificate.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LmiEntry {
+    /// Name of the check.
+    pub name: String,
+    /// Kind of the check.
+    pub kind: LmiKind,
+    /// System matrix `A`, where one exists.
+    #[serde(rename = "A", default)]
+    pub a: Option<Matrix>,
+    /// Input matrix `B`, where one exists.
+    #[serde(rename = "B", default)]
+    pub b: Option<Matrix>,
+    /// Output matrix `C`, where one exists.
+    #[serde(rename = "C", default)]
+    pub c: Option<Matrix>,
+    /// Feedthrough `D`, where one exists.
+    #[serde(rename = "D", default)]
+    pub d: Option<Matrix>,
+    /// The solution (certificate) `P`.
+    #[serde(rename = "P", default)]
+    pub p: Option<Matrix>,
+    /// The value the check produced (e.g. a gain bound γ, or a margin).
+    #[serde(default)]
+    pub value: Option<f64>,
+    /// Verdict of the check.
+    #[serde(deserialize_with = "de_verdict")]
+    pub verdict: Verdict,
+    /// Smallest eigenvalue of the re-checked certificate (independent of the solver).
+    #[serde(default)]
+    pub min_eig: Option<f64>,
+    /// Tolerance the re-check used.
+    #[serde(default)]
+    pub tolerance: Option<f64>,
+    /// Explanation (solver status, why INCONCLUSIVE, what `value` means).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
+    /// The gain that decides the check, as for [`Condition::gain`] (not serialised either).
+    #[serde(skip)]
+    pub gain: Option<String>,
+}
+
+impl Relation {
+    /// Whether `lhs <relation> rhs` holds (false if either side is NaN).
+    pub fn holds(self, lhs: f64, rhs: f64) -> bool {
+        match self {
+            Relation::Lt => lhs < rhs,
+            Relation::Le => lhs <= rhs,
+            Relation::Gt => lhs > rhs,
+            Relation::Ge => lhs >= rhs,
+        }
+    }
+}
+
+impl Condition {
+    /// The condition with `gain` as its deciding gain (see [`Condition::gain`]).
+    pub fn decided_by(mut self, gain: &str) -> Condition {
+        self.gain = Some(gain.into());
+        self
+    }
+
+    /// Whether a stored PASS is backed by the numbers: the relation holds on
+    /// `lhs`/`rhs` and the margin is not negative (or NaN).
+    pub fn pass_is_consistent(&self) -> bool {
+        self.relation.holds(self.lhs, self.rhs) && self.margin >= 0.0
+    }
+
+    /// The verdict used for this condition: the stored one, except that a
+    /// PASS contradicted by its own numbers counts as INCONCLUSIVE.
+    pub fn effective_verdict(&self) -> Verdict {
+        if self.verdict.is_pass() && !self.pass_is_consistent() {
+            Verdict::Inconclusive
+        } else {
+            self.verdict
+        }
+    }
+}
+
+impl LmiEntry {
+    /// The check with `gain` as its deciding gain (see [`Condition::gain`]).
+    pub fn decided_by(mut self, gain: &str) -> LmiEntry {
+        self.gain = Some(gain.into());
+        self
+    }
+}
+
+/// The overall verdict rule: FAIL if any condition or LMI is FAIL; PASS only if
+/// there is at least one and all are PASS; INCONCLUSIVE otherwise (including
+/// when there is nothing to check). Conditions count with their
+/// [`Condition::effective_verdict`].
+pub fn overall_verdict(conditions: &[Condition], lmis: &[LmiEntry]) -> Verdict {
+    let all: Vec<Verdict> = conditions
+        .iter()
+        .map(Condition::effective_verdict)
+        .chain(lmis.iter().map(|l| l.verdict))
+        .collect();
+    if all.contains(&Verdict::Fail) {
+        Verdict::Fail
+    } else if !all.is_empty() && all.iter().all(|v| v.is_pass()) {
+        Verdict::Pass
+    } else {
+        Verdict::Inconclusive
+    }
+}
+
+fn de_verdict<'de, D: Deserializer<'de>>(d: D) -> Result<Verdict, D::Error> {
+    let s = String::deserialize(d)?;
+    match s.as_str() {
+        "PASS" => Ok(Verdict::Pass),
+        "FAIL" => Ok(Verdict::Fail),
+        "INCONCLUSIVE" => Ok(Verdict::Inconclusive),
+        other => Err(serde::de::Error::custom(format!(
+            "unknown verdict `{other}` (expected PASS, FAIL or INCONCLUSIVE)"
+        ))),
+    }
+}

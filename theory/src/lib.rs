@@ -1,0 +1,242 @@
+//! armgen-theory: the controller theories and what their checks produce.
+//!
+//! For each catalogue controller, its theorem (statement, assumptions, source), the conditions
+//! the theorem puts on the gains, evaluated with certified model bounds and LMIs
+//! (`armgen-certify`), and the simulation scenario its report runs. No rendering: the check data
+//! ([`checks`]) are plain serde structs that `armgen-reports` renders and `armgen::controller!`
+//! ([`macro_api`]) turns into compile errors.
+//!
+//! One module per controller; [`theory`] finds one by slug. The shared machinery (the model
+//! bounds of an arm, computed once and reused by every controller; the sound three-valued
+//! comparison of interval-valued sides) is here and in [`common`].
+//!
+//! * [`checks`]: theorem, conditions, bound and LMI entries; [`format`]: the number formatting
+//!   their notes and the reports share.
+//! * [`trajectory`], [`scenario`]: desired trajectories and what a report simulates (the crate
+//!   `armgen-sim` runs it with the generated code: this crate does not depend on the runtime, so
+//!   that the `armgen::controller!` proc-macro can use it).
+//! * [`macro_api`]: the library side of `armgen::controller!` (compile-time checked controllers).
+
+pub mod checks;
+pub mod format;
+pub mod macro_api;
+pub mod scenario;
+pub mod trajectory;
+
+pub mod adaptive_ct;
+pub mod adaptive_robust;
+pub mod approximate_ct;
+pub mod becker_grimm;
+pub mod campion_bastin;
+pub mod common;
+pub mod computed_torque;
+pub mod craig_small_gain;
+pub mod dawson_saturation;
+pub mod dcal;
+pub mod imaginary_robot;
+pub mod lyapunov_spr;
+pub mod passive_spr;
+pub mod pd_gravity;
+pub mod rcl;
+pub mod rled_corrective;
+pub mod rlfj_corrective;
+pub mod sliding_mode;
+pub mod slotine_li;
+pub mod spong_saturation;
+pub mod spong_vidyasagar;
+pub mod two_dof;
+
+use crate::checks::{BoundEntry, Condition, LmiEntry, Theorem};
+use crate::scenario::Scenario;
+use armgen_certify::bounds::model_error::ModelErrorBounds;
+use armgen_certify::bounds::{arm_bounds, ModelBounds, ModelBoundsOptions, ThetaRange};
+use armgen_gen::controllers::{ControllerSpec, GainInput, Gains};
+use armgen_gen::dynamics::Dynamics;
+use armgen_gen::model::Arm;
+use std::collections::BTreeMap;
+use std::sync::{Mutex, OnceLock};
+
+/// What a theory's check may use: the arm, its symbolic dynamics, and its model bounds (computed
+/// on first use, once per θ range, shared by all controllers of a report run).
+pub struct Context<'a> {
+    /// The arm.
+    pub arm: &'a Arm,
+    /// Its symbolic dynamics (the same expressions the generated code evaluates).
+    pub dynamics: &'a Dynamics,
+    nominal: OnceLock<Result<ModelBounds, String>>,
+    uncertain: OnceLock<Result<ModelBounds, String>>,
+    /// Model-error bounds by (θ̂, ε_θ) bit patterns: eight theories use the same ones.
+    model_errors: Mutex<ModelErrorCache>,
+}
+
+type ModelErrorCache = BTreeMap<(Vec<u64>, u64), Result<ModelErrorBounds, String>>;
+
+impl<'a> Context<'a> {
+    /// A context for `arm` with dynamics `dynamics`.
+    pub fn new(arm: &'a Arm, dynamics: &'a Dynamics) -> Context<'a> {
+        Context {
+            arm,
+            dynamics,
+            nominal: OnceLock::new(),
+            uncertain: OnceLock::new(),
+            model_errors: Mutex::new(BTreeMap::new()),
+        }
+    }
+
+    /// The model-error bounds of the model θ̂ = `theta_hat` against the plants of the box
+    /// Θ = {|θᵢ − θ̂ᵢ| ≤ ε_θ|θ̂ᵢ|} (see [`approximate_ct::error_terms`]), computed by `compute`
+    /// on first use and shared by every theory of the run that asks for the same θ̂ and ε_θ.
+    pub fn model_error_bounds(
+        &self,
+        theta_hat: &[f64],
+        eps: f64,
+        compute: impl FnOnce() -> Result<ModelErrorBounds, String>,
+    ) -> Result<ModelErrorBounds, String> {
+        let key = (
+            theta_hat.iter().map(|x| x.to_bits()).collect(),
+            eps.to_bits(),
+        );
+        let mut cache = self
+            .model_errors
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        cache.entry(key).or_insert_with(compute).clone()
+    }
+
+    /// The certified model bounds over the arm's region, θ nominal or over its whole range.
+    pub fn bounds(&self, theta: ThetaRange) -> Result<&ModelBounds, &str> {
+        let cell = match theta {
+            ThetaRange::Nominal => &self.nominal,
+            ThetaRange::Uncertain => &self.uncertain,
+        };
+        cell.get_or_init(|| {
+            let opts = ModelBoundsOptions {
+                theta,
+                ..ModelBoundsOptions::default()
+            };
+            arm_bounds(self.dynamics, self.arm, &opts).map_err(|e| e.to_string())
+        })
+        .as_ref()
+        .map_err(String::as_str)
+    }
+
+    /// Degrees of freedom.
+    pub fn n(&self) -> usize {
+        self.arm.dof()
+    }
+}
+
+/// Everything a theory's check produces for the report.
+#[derive(Clone, Debug, Default)]
+pub struct Checks {
+    /// Scalar conditions.
+    pub conditions: Vec<Condition>,
+    /// LMI / Lyapunov / SPR / gain checks.
+    pub lmis: Vec<LmiEntry>,
+    /// Bounds used, by name.
+    pub bounds: BTreeMap<String, BoundEntry>,
+    /// Certificates and conclusions, Markdown.
+    pub certificates: String,
+}
+
+/// A controller's theory.
+pub trait Theory: Sync {
+    /// Its catalogue entry.
+    fn spec(&self) -> &'static ControllerSpec;
+    /// The theorem the report checks.
+    fn theorem(&self) -> Theorem;
+    /// The theorem's assumptions, Markdown, one item each.
+    fn assumptions(&self) -> Vec<String>;
+    /// Gains for `arm` whose report is expected to PASS (the demo's and the docs' example).
+    fn default_gains(&self, arm: &Arm) -> GainInput;
+    /// Example gains for the arm of `ctx`; by default [`Theory::default_gains`]. Theories with
+    /// torque-level gains override it to scale them by the arm's joint inertias (see
+    /// [`common::inertia_scale`]), so that a wrist with 10⁻⁴ kg·m² is not given the gains of a
+    /// shoulder.
+    fn default_gains_for(&self, ctx: &Context<'_>) -> GainInput {
+        self.default_gains(ctx.arm)
+    }
+    /// The simulation the report runs for `arm`.
+    fn scenario(&self, arm: &Arm) -> Scenario;
+    /// Evaluates every condition of the theorem for these (shape-checked) gains.
+    fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks;
+}
+
+/// Every theory, in catalogue order.
+pub fn all() -> Vec<&'static dyn Theory> {
+    vec![
+        &computed_torque::ComputedTorque,
+        &pd_gravity::PdGravity,
+        &slotine_li::SlotineLi,
+        &spong_saturation::SpongSaturation,
+        &dawson_saturation::DawsonSaturation,
+        &sliding_mode::SlidingMode,
+        &dcal::Dcal,
+        &rcl::Rcl,
+        &passive_spr::PassiveSpr,
+        &approximate_ct::ApproximateCt,
+        &lyapunov_spr::LyapunovSpr,
+        &craig_small_gain::CraigSmallGain,
+        &imaginary_robot::ImaginaryRobot,
+        &two_dof::TwoDof,
+        &spong_vidyasagar::SpongVidyasagar,
+        &becker_grimm::BeckerGrimm,
+        &adaptive_ct::AdaptiveCt,
+        &adaptive_robust::AdaptiveRobust,
+        &rled_corrective::RledCorrective,
+        &rlfj_corrective::RlfjCorrective,
+        &campion_bastin::CampionBastin,
+    ]
+}
+
+/// The theory of the controller `slug`.
+pub fn theory(slug: &str) -> Option<&'static dyn Theory> {
+    all().into_iter().find(|t| t.spec().slug == slug)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_catalogue_entry_has_a_theory_and_back() {
+        for spec in armgen_gen::controllers::CATALOGUE {
+            assert!(theory(spec.slug).is_some(), "no theory for `{}`", spec.slug);
+        }
+        assert_eq!(all().len(), armgen_gen::controllers::CATALOGUE.len());
+    }
+
+    /// Every deciding gain a theory names (`decided_by("…")`, `gain: Some("…")`) is a gain of its
+    /// controller: a misspelt one would silently send `controller!`'s error to the controller's
+    /// name. Read from the sources, so that no theory has to fail to be checked.
+    #[test]
+    fn deciding_gains_are_gains_of_their_controller() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+        let mut named = 0;
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            let text = std::fs::read_to_string(&path).unwrap();
+            let Some(slug) = text
+                .split("controllers::find(\"")
+                .nth(1)
+                .and_then(|s| s.split('"').next())
+            else {
+                continue;
+            };
+            let spec = armgen_gen::controllers::find(slug).unwrap();
+            // `model_conditions` of spong-vidyasagar also serves becker-grimm (same gains).
+            for pat in ["decided_by(\"", "gain: Some(\""] {
+                for piece in text.split(pat).skip(1) {
+                    let gain = piece.split('"').next().unwrap();
+                    assert!(
+                        spec.gain(gain).is_some(),
+                        "{}: `{gain}` is not a gain of `{slug}`",
+                        path.display()
+                    );
+                    named += 1;
+                }
+            }
+        }
+        assert!(named >= 100, "{named} deciding gains found");
+    }
+}

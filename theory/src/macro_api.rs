@@ -1,0 +1,506 @@
+//! The library side of `armgen::controller!`: parse the invocation, check the gains' names,
+//! shapes and signs against the catalogue, run the controller's theory (the same checks, certified
+//! bounds and LMIs as the reports) and expand to a plain constructor, or to `compile_error!`s at
+//! the tokens that decide the failure.
+//!
+//! ```text
+//! armgen::controller!(crate::two_link @ "arm.toml", slotine_li { kv: 20.0, lambda: [5.0, 5.0], gamma: 10.0 })
+//! armgen::controller!(crate::two_link @ "arm.toml", dcal { .. }, unverified)
+//! ```
+//!
+//! `crate::two_link` is the arm's module (from `armgen::arm!` or `armgen generate`), the string
+//! its description (relative to the crate's `Cargo.toml`), then the controller's module name and
+//! its gains: numbers, `[..]` lists (diagonals, per-parameter lists) or `[[..], ..]` matrices.
+//! The expansion is `ARM::controllers::MODULE::TYPE::new(Gains { .. }, θ_nominal)` with the gains
+//! as literals: no run-time cost. `unverified` keeps the shape and sign checks and skips the
+//! stability ones, visibly.
+
+use crate::checks::{Condition, LmiEntry};
+use crate::Context;
+use armgen_certify::verdict::Verdict;
+use armgen_gen::controllers::{
+    self, ControllerSpec, GainError, GainInput, GainValue, Gains, Shape,
+};
+use armgen_gen::describe::{self, UrdfOptions};
+use armgen_gen::macro_api::MacroError;
+use armgen_gen::model::Arm;
+use proc_macro2::{Span, TokenStream};
+use quote::{format_ident, quote};
+use std::collections::BTreeMap;
+use std::path::Path;
+use syn::parse::{Parse, ParseStream};
+use syn::{braced, bracketed, Ident, LitStr, Token};
+
+/// A gain as written in the macro, with the spans of its name and value.
+pub struct GainArg {
+    /// The gain's name.
+    pub name: Ident,
+    /// Its value.
+    pub value: GainValue,
+    /// Span of the value's first token.
+    pub span: Span,
+}
+
+/// The parsed invocation.
+pub struct ControllerInput {
+    /// The arm's module path.
+    pub arm: syn::Path,
+    /// The description's path literal.
+    pub description: LitStr,
+    /// The controller's module name (`slotine_li`).
+    pub controller: Ident,
+    /// The gains in the order written.
+    pub gains: Vec<GainArg>,
+    /// `unverified` was given.
+    pub unverified: Option<Ident>,
+}
+
+fn number(input: ParseStream) -> syn::Result<(f64, Span)> {
+    let neg = input.peek(Token![-]);
+    let span = input.span();
+    if neg {
+        input.parse::<Token![-]>()?;
+    }
+    let look = input.lookahead1();
+    let v = if look.peek(syn::LitFloat) {
+        input.parse::<syn::LitFloat>()?.base10_parse::<f64>()?
+    } else if look.peek(syn::LitInt) {
+        input.parse::<syn::LitInt>()?.base10_parse::<f64>()?
+    } else {
+        return Err(syn::Error::new(
+            input.span(),
+            "expected a number, a list `[a, b, ..]` or a matrix `[[..], [..]]`",
+        ));
+    };
+    Ok((if neg { -v } else { v }, span))
+}
+
+fn list<T>(
+    input: ParseStream,
+    item: impl Fn(ParseStream) -> syn::Result<T>,
+) -> syn::Result<Vec<T>> {
+    let content;
+    bracketed!(content in input);
+    let mut out = Vec::new();
+    while !content.is_empty() {
+        out.push(item(&content)?);
+        if content.is_empty() {
+            break;
+        }
+        content.parse::<Token![,]>()?;
+    }
+    Ok(out)
+}
+
+fn value(input: ParseStream) -> syn::Result<(GainValue, Span)> {
+    let span = input.span();
+    if input.peek(syn::token::Bracket) {
+        let fork = input.fork();
+        let inner;
+        bracketed!(inner in fork);
+        if inner.peek(syn::token::Bracket) {
+            let rows = list(input, |i| list(i, |j| number(j).map(|n| n.0)))?;
+            return Ok((GainValue::Matrix(rows), span));
+        }
+        let v = list(input, |i| number(i).map(|n| n.0))?;
+        return Ok((GainValue::Vector(v), span));
+    }
+    let (v, span) = number(input)?;
+    Ok((GainValue::Scalar(v), span))
+}
+
+impl Parse for ControllerInput {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        let arm: syn::Path = input.parse().map_err(|e| {
+            syn::Error::new(
+                e.span(),
+                "expected the arm's module path, e.g. `crate::two_link @ \"arm.toml\", ..`",
+            )
+        })?;
+        input.parse::<Token![@]>().map_err(|e| {
+            syn::Error::new(
+                e.span(),
+                "expected `@ \"path/to/arm.toml\"` after the arm's module path",
+            )
+        })?;
+        let description: LitStr = input.parse().map_err(|e| {
+            syn::Error::new(
+                e.span(),
+                "expected the description's path as a string literal",
+            )
+        })?;
+        input.parse::<Token![,]>()?;
+        let controller: Ident = input.parse().map_err(|e| {
+            syn::Error::new(
+                e.span(),
+                "expected the controller's name, e.g. `slotine_li { .. }`",
+            )
+        })?;
+        let content;
+        braced!(content in input);
+        let mut gains = Vec::new();
+        while !content.is_empty() {
+            let name: Ident = content.parse()?;
+            content.parse::<Token![:]>()?;
+            let (value, span) = value(&content)?;
+            gains.push(GainArg { name, value, span });
+            if content.is_empty() {
+                break;
+            }
+            content.parse::<Token![,]>()?;
+        }
+        let mut unverified = None;
+        if input.peek(Token![,]) {
+            input.parse::<Token![,]>()?;
+            if !input.is_empty() {
+                let flag: Ident = input.parse()?;
+                if flag != "unverified" {
+                    return Err(syn::Error::new(
+                        flag.span(),
+                        "unknown option (the only option is `unverified`)",
+                    ));
+                }
+                unverified = Some(flag);
+                if input.peek(Token![,]) {
+                    input.parse::<Token![,]>()?;
+                }
+            }
+        }
+        if !input.is_empty() {
+            return Err(syn::Error::new(
+                input.span(),
+                "unexpected tokens after the controller's gains",
+            ));
+        }
+        Ok(ControllerInput {
+            arm,
+            description,
+            controller,
+            gains,
+            unverified,
+        })
+    }
+}
+
+/// One compile error: where and what.
+pub struct Problem {
+    /// Span to point at.
+    pub span: Span,
+    /// The message.
+    pub message: String,
+}
+
+/// The expansion of `armgen::controller!(input)`; `manifest_dir` is the invoking crate's
+/// `CARGO_MANIFEST_DIR`.
+pub fn expand_controller(input: TokenStream, manifest_dir: Option<&str>) -> TokenStream {
+    let input: ControllerInput = match syn::parse2(input) {
+        Ok(i) => i,
+        Err(e) => return e.to_compile_error(),
+    };
+    match check(&input, manifest_dir) {
+        Ok((spec, gains, n, absolute)) => constructor(&input, spec, &gains, n, &absolute),
+        Err(problems) => {
+            let errors = problems
+                .iter()
+                .map(|p| syn::Error::new(p.span, &p.message).to_compile_error());
+            // A value of the right type (when the controller is known), so that one mistake gives
+            // one error and not a cascade at every use of the controller; made by a generic call
+            // rather than an inline `panic!()`, so the user's code gets no unreachable-code warning.
+            let dummy = controllers::CATALOGUE
+                .iter()
+                .find(|c| input.controller == c.module())
+                .map(|c| {
+                    let arm = &input.arm;
+                    let module = format_ident!("{}", c.module());
+                    let ty = format_ident!("{}", c.type_name);
+                    quote! { { fn __armgen_dummy<T>() -> T { ::core::unreachable!() } __armgen_dummy::<#arm::controllers::#module::#ty>() } }
+                })
+                .unwrap_or_else(|| quote! { ::core::panic!() });
+            quote! { { #(#errors)* #dummy } }
+        }
+    }
+}
+
+type Checked = (&'static ControllerSpec, Gains, usize, String);
+
+/// Every check, collecting all problems of a stage before giving up.
+pub fn check(input: &ControllerInput, manifest_dir: Option<&str>) -> Result<Checked, Vec<Problem>> {
+    let at = |span: Span, message: String| vec![Problem { span, message }];
+    let Some(spec) = controllers::CATALOGUE
+        .iter()
+        .find(|c| input.controller == c.module())
+    else {
+        let names: Vec<String> = controllers::CATALOGUE
+            .iter()
+            .map(|c| format!("`{}`", c.module()))
+            .collect();
+        return Err(at(
+            input.controller.span(),
+            format!(
+                "unknown controller `{}` (help: one of {})",
+                input.controller,
+                names.join(", ")
+            ),
+        ));
+    };
+    let path = input.description.value();
+    let (arm, absolute) =
+        load(manifest_dir, &path).map_err(|e| at(input.description.span(), e.message))?;
+    let (n, p) = (arm.dof(), arm.params.len());
+    let mut seen = BTreeMap::new();
+    let mut problems = Vec::new();
+    let mut gin = GainInput::new();
+    for g in &input.gains {
+        let name = g.name.to_string();
+        if seen.insert(name.clone(), ()).is_some() {
+            problems.push(Problem {
+                span: g.name.span(),
+                message: format!("gain `{name}` is given twice"),
+            });
+        }
+        gin.insert(name, (g.value.clone(), None));
+    }
+    let gains = match Gains::resolve(spec, n, p, &gin) {
+        Ok(g) => g,
+        Err(errs) => {
+            problems.extend(errs.iter().map(|e| gain_problem(input, e)));
+            return Err(problems);
+        }
+    };
+    if !problems.is_empty() {
+        return Err(problems);
+    }
+    if input.unverified.is_none() {
+        let th = crate::theory(spec.slug).ok_or_else(|| {
+            at(
+                input.controller.span(),
+                format!("internal error: no theory for `{}`", spec.slug),
+            )
+        })?;
+        let dynamics = armgen_gen::dynamics::derive(&arm);
+        let ctx = Context::new(&arm, &dynamics);
+        let checks = th.check(&ctx, &gains);
+        let theorem = th.theorem();
+        let cite = format!("{} ({})", theorem.name, theorem.source);
+        for c in checks
+            .conditions
+            .iter()
+            .filter(|c| c.verdict != Verdict::Pass)
+        {
+            problems.push(Problem {
+                span: deciding_span(input, c.gain.as_deref()),
+                message: condition_message(spec, c, &cite),
+            });
+        }
+        for l in checks.lmis.iter().filter(|l| l.verdict != Verdict::Pass) {
+            problems.push(Problem {
+                span: deciding_span(input, l.gain.as_deref()),
+                message: lmi_message(spec, l, &cite),
+            });
+        }
+        if !problems.is_empty() {
+            return Err(problems);
+        }
+    }
+    Ok((spec, gains, n, absolute))
+}
+
+fn load(manifest_dir: Option<&str>, path: &str) -> Result<(Arm, String), MacroError> {
+    let dir = manifest_dir.ok_or_else(|| MacroError {
+        message: format!(
+            "cannot resolve `{path}`: CARGO_MANIFEST_DIR is not set (help: build with cargo)"
+        ),
+    })?;
+    let full = Path::new(dir).join(path);
+    if !full.is_file() {
+        return Err(MacroError {
+            message: format!(
+                "error in `{path}`: the file does not exist (help: the path is relative to the crate's directory, the one holding its Cargo.toml)"
+            ),
+        });
+    }
+    let (arm, _) = describe::load_with(&full, &UrdfOptions::default()).map_err(|mut d| {
+        if d.file == full.display().to_string() {
+            d.file = path.to_string();
+        }
+        MacroError::from(d)
+    })?;
+    let absolute = full.canonicalize().unwrap_or(full).display().to_string();
+    Ok((arm, absolute))
+}
+
+fn gain_problem(input: &ControllerInput, e: &GainError) -> Problem {
+    let span = e
+        .gain
+        .as_ref()
+        .and_then(|name| input.gains.iter().find(|g| g.name == name.as_str()))
+        .map(|g| {
+            if e.message.starts_with("unknown gain") {
+                g.name.span()
+            } else {
+                g.span
+            }
+        })
+        .unwrap_or_else(|| input.controller.span());
+    Problem {
+        span,
+        message: format!("{} (help: {})", e.message, e.help),
+    }
+}
+
+/// The span of the value of the gain that decides a failed check (the theory records it, see
+/// [`Condition::gain`]), else the controller's name: conditions on the model alone have no gain
+/// to point at, and guessing one from the condition's text would point at the wrong token.
+fn deciding_span(input: &ControllerInput, gain: Option<&str>) -> Span {
+    gain.and_then(|name| input.gains.iter().find(|a| a.name == name))
+        .map(|a| a.span)
+        .unwrap_or_else(|| input.controller.span())
+}
+
+fn condition_message(spec: &ControllerSpec, c: &Condition, cite: &str) -> String {
+    let num = crate::format::fmt_side;
+    let what = match c.verdict {
+        Verdict::Fail => "fails",
+        _ => "cannot be verified",
+    };
+    let mut m = format!(
+        "stability condition `{}` of `{}` {what}: {} {} {} (margin {}); theorem: {cite}, {}",
+        c.name,
+        spec.slug,
+        num(c.lhs),
+        c.relation.symbol(),
+        num(c.rhs),
+        num(c.margin),
+        c.source
+    );
+    if let Some(note) = &c.note {
+        m.push_str(&format!("; {note}"));
+    }
+    m.push_str(" (help: change the gain, or write `unverified` after the gains to skip the stability checks)");
+    m
+}
+
+fn lmi_message(spec: &ControllerSpec, l: &LmiEntry, cite: &str) -> String {
+    format!(
+        "stability check `{}` ({}) of `{}` is {}: {}; theorem: {cite} (help: change the gains, or write `unverified` to skip the stability checks)",
+        l.name,
+        l.kind.as_str(),
+        spec.slug,
+        l.verdict.as_str(),
+        l.note.as_deref().unwrap_or("no certificate")
+    )
+}
+
+/// `ARM::controllers::MODULE::TYPE::new(Gains { .. }, θ_nominal)`.
+fn constructor(
+    input: &ControllerInput,
+    spec: &ControllerSpec,
+    gains: &Gains,
+    n: usize,
+    absolute: &str,
+) -> TokenStream {
+    let arm = &input.arm;
+    let module = format_ident!("{}", spec.module());
+    let ty = format_ident!("{}", spec.type_name);
+    let fields = spec.gains.iter().map(|g| {
+        let name = format_ident!("{}", g.name);
+        let value = match g.shape {
+            Shape::Scalar => {
+                let v = gains.scalar(g.name);
+                quote! { #v }
+            }
+            Shape::Diagonal | Shape::ParamDiagonal => {
+                let d = gains.diagonal(g.name);
+                quote! { armgen::nalgebra::SVector::from_column_slice(&[#(#d),*]) }
+            }
+            Shape::Matrix => {
+                let m = gains.matrix(g.name, n);
+                let rows: Vec<f64> = (0..n)
+                    .flat_map(|i| (0..n).map(move |j| (i, j)))
+                    .map(|(i, j)| m[(i, j)])
+                    .collect();
+                quote! { armgen::nalgebra::SMatrix::from_row_slice(&[#(#rows),*]) }
+            }
+        };
+        quote! { #name: #value }
+    });
+    let marker = input.unverified.as_ref().map(|u| {
+        quote! { #[doc = "`unverified`: the stability conditions of this instance were not checked."] const _: () = { let #u = (); let _ = #u; }; }
+    });
+    quote! {
+        {
+            // Rebuild when the description changes; refuse a module of another size.
+            const _: &str = include_str!(#absolute);
+            const _: () = assert!(#arm::DOF == #n, "the arm module's DOF differs from the description given to `controller!`");
+            #marker
+            #arm::controllers::#module::#ty::new(
+                #arm::controllers::#module::Gains { #(#fields),* },
+                armgen::nalgebra::SVector::from_column_slice(&#arm::THETA_NOMINAL),
+            )
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../generated/src/two_link");
+
+    fn expand(text: &str) -> String {
+        expand_controller(text.parse().unwrap(), Some(DIR)).to_string()
+    }
+
+    #[test]
+    fn a_passing_instance_expands_to_a_constructor() {
+        let out = expand(
+            "crate::two_link @ \"arm.toml\", slotine_li { kv: 20.0, lambda: [5, 5], gamma: 10 }",
+        );
+        assert!(!out.contains("compile_error"), "{out}");
+        assert!(
+            out.contains("controllers :: slotine_li :: SlotineLi :: new"),
+            "{out}"
+        );
+        assert!(out.contains("from_column_slice (& [5f64 , 5f64])"), "{out}");
+    }
+
+    #[test]
+    fn shape_errors_point_at_the_value_and_all_are_reported() {
+        let out =
+            expand("crate::two_link @ \"arm.toml\", computed_torque { kp: [1, 2, 3], kvv: 2 }");
+        assert_eq!(out.matches("compile_error").count(), 3, "{out}");
+        assert!(out.contains("unknown gain `kvv`"), "{out}");
+        assert!(out.contains("did you mean `kv`"), "{out}");
+        assert!(
+            out.contains("a list of 3 numbers where 2 are needed"),
+            "{out}"
+        );
+        assert!(out.contains("missing gain `kv`"), "{out}");
+    }
+
+    #[test]
+    fn negative_gains_and_unknown_controllers_are_refused() {
+        let out = expand("crate::two_link @ \"arm.toml\", pd_gravity { kp: -1, kv: 2 }");
+        assert!(out.contains("is not positive"), "{out}");
+        let out = expand("crate::two_link @ \"arm.toml\", pid { kp: 1 }");
+        assert!(out.contains("unknown controller `pid`"), "{out}");
+    }
+
+    #[test]
+    fn unverified_is_visible_in_the_expansion() {
+        let out =
+            expand("crate::two_link @ \"arm.toml\", computed_torque { kp: 1, kv: 1 }, unverified");
+        assert!(out.contains("were not checked"), "{out}");
+        let out = expand("crate::two_link @ \"arm.toml\", computed_torque { kp: 1, kv: 1 }, fast");
+        assert!(out.contains("unknown option"), "{out}");
+    }
+
+    #[test]
+    fn a_bad_description_points_at_the_path() {
+        let out = expand("crate::two_link @ \"missing.toml\", computed_torque { kp: 1, kv: 1 }");
+        assert!(
+            out.contains("error in `missing.toml`: the file does not exist"),
+            "{out}"
+        );
+    }
+}
