@@ -62,7 +62,7 @@ fn two_link_passes_alpha_is_certified_and_the_bound_holds() {
             &p.arm.params,
             armgen_certify::bounds::ThetaRange::Nominal,
         );
-        r.theta = armgen_theory::approximate_ct::theta_box(&p.arm, &sc.theta_hat, 0.05);
+        r.theta = armgen_theory::model_error::theta_box(&p.arm, &sc.theta_hat, 0.05);
         r
     };
     let al = imaginary_robot::certify_alpha(&p.dynamics, &region, &mbar).unwrap();

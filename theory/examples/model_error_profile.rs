@@ -1,7 +1,7 @@
 //! Times the model-error bounds of an arm (default: the bundled PUMA 560) at ε_θ = 0.05.
 //! `cargo run --release -p armgen-theory --example model_error_profile [arm.toml]`
 use armgen_certify::bounds::{model_error_bounds, region_box, ModelExprs, Options, ThetaRange};
-use armgen_theory::approximate_ct::theta_box;
+use armgen_theory::model_error::theta_box;
 
 fn main() {
     let path = std::env::args().nth(1).unwrap_or_else(|| {

@@ -87,12 +87,7 @@ pub fn deltas(ctx: &Context<'_>, gains: &Gains, sc: &Scenario) -> Result<Deltas,
     let d0 = up(up(mu2 * qdd) + up(zc * qd * qd) + g + f + fcb + up(fvb * qd) + db);
     let d1 = up(up(mu2 * lambda) + up(zc * qd * (1.0 + lambda)) + fvb);
     let d2 = up(zc * lambda);
-    let full_turn = ctx
-        .arm
-        .region
-        .q
-        .iter()
-        .all(|[lo, hi]| hi - lo >= 2.0 * std::f64::consts::PI - 1e-9);
+    let full_turn = common::every_box_full_turn(ctx.arm);
     Ok(Deltas {
         delta: [d0, d1, d2],
         qd,

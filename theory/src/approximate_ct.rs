@@ -11,13 +11,11 @@
 //! ρ₋ < ‖Wx‖ < ρ₊ and the ultimate bound ‖e‖ ≤ ρ₋√(λ_max(P) λ_max((P⁻¹)_ee)).
 
 use super::common::{self, num};
+use super::model_error::{self, error_terms, theta_box, Terms};
 use super::{Checks, Context, Theory};
 use crate::checks::{Condition, LmiEntry, LmiKind, Relation, Theorem};
 use crate::scenario::Scenario;
 use crate::trajectory::Trajectory;
-use armgen_certify::bounds::{
-    model_error_bounds, region_box, Interval, ModelErrorBounds, ModelExprs, Options, ThetaRange,
-};
 use armgen_certify::lmi::l2gain::{certify_l2_gain, hinf_sweep};
 use armgen_certify::lmi::statespace::StateSpace;
 use armgen_certify::verdict::Verdict;
@@ -81,18 +79,6 @@ impl Analysis {
         let r = self.d[0] + self.d[1] * x + self.d[2] * x * x;
         -self.delta * self.delta * x * x + self.c * self.c * r * r
     }
-}
-
-/// The set Θ of admissible plants: θ̂ᵢ ± ε|θ̂ᵢ| within the description's range.
-pub fn theta_box(arm: &Arm, theta_hat: &[f64], eps: f64) -> Vec<Interval> {
-    arm.params
-        .iter()
-        .zip(theta_hat)
-        .map(|(p, &t)| {
-            let r = eps * t.abs();
-            Interval::new((t - r).max(p.min.min(t)), (t + r).min(p.max.max(t)))
-        })
-        .collect()
 }
 
 /// ‖[K_p K_v]‖₂ is not needed: the BRL works with K itself. K = [K_p, K_v] (n×2n).
@@ -219,13 +205,6 @@ fn omega_text(w: Option<f64>) -> String {
 /// Certified analyses tried per weight w (each one bounded-real LMI).
 const MAX_CANDIDATES: usize = 6;
 
-/// Per-joint sup norms of the desired trajectory as vector 2-norms: (V_M, Q_M).
-fn trajectory_norms(traj: &Trajectory) -> (f64, f64) {
-    let (_, v, a) = traj.sup_norms();
-    let norm = |x: &[f64]| x.iter().map(|y| y * y).sum::<f64>().sqrt();
-    (norm(&v), norm(&a))
-}
-
 /// λ_max of the diagonal blocks of P⁻¹ (e-block, ė-block), rounded up.
 fn inverse_blocks(p: &DMatrix<f64>) -> Option<[f64; 2]> {
     let n = p.nrows() / 2;
@@ -333,50 +312,32 @@ impl Theory for ApproximateCt {
         let (mb, t) = match error_terms(ctx, &sc, eps) {
             Ok(x) => x,
             Err(e) => {
-                let mut c = common::exact("β̂ < 1", SOURCE, f64::NAN, Relation::Lt, 1.0)
-                    .decided_by("theta_error");
-                c.note = Some(format!("the model-error bounds could not be computed: {e}"));
-                out.conditions.push(c);
+                out.conditions
+                    .push(model_error::bounds_unavailable(SOURCE, &e));
                 return out;
             }
         };
-        let entries = [
+        model_error::report(
+            &mut out,
+            &mb,
+            SOURCE,
+            "the model's inertia error is invertible: β finite",
+        );
+        // This theory's report words two rows more fully than the shared ones.
+        for (k, b, d) in [
             (
                 "beta_hat",
                 &mb.beta_hat,
                 "sup ‖M̂⁻¹ΔM‖₂ over the region and Θ (relative inertia error), 1",
-            ),
-            ("beta", &mb.beta, "sup ‖M⁻¹ΔM‖₂ ≤ β̂/(1 − β̂), 1"),
-            (
-                "mu1_theta",
-                &mb.mu1,
-                "inf λ_min(M) over the region and Θ, kg·m²",
-            ),
-            (
-                "nu_g",
-                &mb.nu_g,
-                "sup ‖M̂⁻¹ΔG‖₂ over the region and Θ, rad/s²",
             ),
             (
                 "nu_c",
                 &mb.nu_c,
                 "ν_C with ‖M̂⁻¹ΔC(q,q̇)q̇‖ ≤ ν_C‖q̇‖², over the region and Θ, 1/rad",
             ),
-            (
-                "df_max",
-                &mb.df_max,
-                "sup ‖ΔF‖₂ over the speed box and Θ, N·m",
-            ),
-        ];
-        for (k, b, d) in entries {
+        ] {
             out.bounds.insert(k.into(), common::bound_entry(b, d));
         }
-        common::inertia_error_conditions(
-            &mut out.conditions,
-            &mb,
-            SOURCE,
-            "the model's inertia error is invertible: β finite",
-        );
         let Terms {
             bh,
             beta,
@@ -467,13 +428,8 @@ impl Theory for ApproximateCt {
         )
         .decided_by("kv"));
         let e_sup = (vc * a.pinv_blocks[0]).sqrt();
-        let q_room = super::spong_saturation::trajectory_room(ctx.arm, &sc.trajectory);
-        let full_turn = ctx
-            .arm
-            .region
-            .q
-            .iter()
-            .all(|[lo, hi]| hi - lo >= 2.0 * std::f64::consts::PI);
+        let q_room = common::trajectory_room(ctx.arm, &sc.trajectory);
+        let full_turn = common::every_box_full_turn(ctx.arm);
         if !full_turn {
             out.conditions.push(
                 common::exact(
@@ -568,81 +524,6 @@ fn obstruction_condition(kp: &[f64], kv: &[f64], beta: f64, d: [f64; 3]) -> Cond
     }
     // γ_ė, the ė-part of the loop's response, peaks at 1/k_v (at ω = √k_p): k_v is what a user raises.
     c.decided_by("kv")
-}
-
-/// The model-error terms of the theorem (upper ends of the certified bounds).
-#[derive(Clone, Copy, Debug)]
-pub struct Terms {
-    /// β̂.
-    pub bh: f64,
-    /// β.
-    pub beta: f64,
-    /// d0, d1, d2.
-    pub d: [f64; 3],
-    /// V_M, rad/s.
-    pub vm: f64,
-    /// Q_M, rad/s².
-    pub qm: f64,
-    /// ν_G.
-    pub nu_g: f64,
-    /// ν_C.
-    pub nu_c: f64,
-    /// 1/μ1 over Θ.
-    pub minv: f64,
-}
-
-/// The certified model-error bounds over the region and Θ(ε_θ) around the scenario's θ̂, and the
-/// terms d0, d1, d2 built from them.
-pub fn error_terms(
-    ctx: &Context<'_>,
-    sc: &Scenario,
-    eps: f64,
-) -> Result<(ModelErrorBounds, Terms), String> {
-    let mb = ctx.model_error_bounds(&sc.theta_hat, eps, || {
-        let mut region = region_box(&ctx.arm.region, &ctx.arm.params, ThetaRange::Nominal);
-        region.theta = theta_box(ctx.arm, &sc.theta_hat, eps);
-        model_error_bounds(
-            &ModelExprs::from(ctx.dynamics),
-            &region,
-            &sc.theta_hat,
-            &Options::default(),
-        )
-        .map_err(|e| e.to_string())
-    })?;
-    let bh = mb.beta_hat.certified[1];
-    let beta = mb.beta.certified[1];
-    let (vm, qm) = trajectory_norms(&sc.trajectory);
-    let nu_g = mb.nu_g.certified[1];
-    let nu_c = mb.nu_c.certified[1];
-    let minv = if mb.mu1.certified[0] > 0.0 {
-        1.0 / mb.mu1.certified[0]
-    } else {
-        f64::INFINITY
-    };
-    let df = if mb.df_max.certified[1] == 0.0 {
-        0.0
-    } else {
-        mb.df_max.certified[1] * minv
-    };
-    let up = 1.0 + 1e-12;
-    let d = [
-        (beta * qm + (nu_g + nu_c * vm * vm) / (1.0 - bh) + df) * up,
-        (2.0 * nu_c * vm / (1.0 - bh)) * up,
-        (nu_c / (1.0 - bh)) * up,
-    ];
-    Ok((
-        mb,
-        Terms {
-            bh,
-            beta,
-            d,
-            vm,
-            qm,
-            nu_g,
-            nu_c,
-            minv,
-        },
-    ))
 }
 
 /// The analysis of the report for these gains (recomputes the bounds): for tests and tools.

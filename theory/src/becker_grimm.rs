@@ -5,7 +5,7 @@
 //!
 //! The book's statement was not recovered (reference §2.3, NOT FOUND); Becker & Grimm (1988)
 //! showed how the L2 and L∞ settings differ. The theorem here is derived by armgen:
-//! pointwise ‖η‖ ≤ β‖v‖ + d0 + d1‖ė‖ + d2‖ė‖² (vector 2-norms, [`super::approximate_ct::error_terms`]).
+//! pointwise ‖η‖ ≤ β‖v‖ + d0 + d1‖ė‖ + d2‖ė‖² (vector 2-norms, [`crate::model_error::error_terms`]).
 //! The quadratic term has no L2 gain; on the set ‖ė(t)‖ ≤ E it is below d2E‖ė‖, and E is taken
 //! from the L∞ theorem of spong-vidyasagar (E = √n γ_ė^∞ h*, valid for all t when its conditions
 //! hold). With the H∞ norms ρ_v, ρ_ė, ρ_e and b2 = βρ_v + (d1 + d2E)ρ_ė < 1, the truncations to
@@ -14,12 +14,9 @@
 //! time; an added finite-energy input w (at η) adds ρ_e‖w‖₂/(1 − b2) to ‖e‖_{2,T}, the L2 gain of
 //! the loop. See `docs/controllers/becker-grimm.md`.
 
-use super::approximate_ct::error_terms;
 use super::common::{self, num};
-use super::spong_vidyasagar::{
-    self as sv, compensators, full_turn, loop_gains, model_conditions, small_gain, speed_room,
-    LoopOutput,
-};
+use super::compensator::{self, compensators, loop_gains, small_gain, speed_room, LoopOutput};
+use super::model_error::{self, error_terms};
 use super::{Checks, Context, Theory};
 use crate::checks::{LmiEntry, LmiKind, Relation, Theorem};
 use crate::scenario::Scenario;
@@ -47,7 +44,7 @@ pub struct L2Gains {
 }
 
 /// Certified H∞ norms of the closed loop by the bounded-real lemma (cascade realisation of
-/// [`sv::Compensator::loop_system`]); `None` unless every certificate re-checks (PASS).
+/// [`compensator::Compensator::loop_system`]); `None` unless every certificate re-checks (PASS).
 pub fn l2_gains(a: &[f64], c: &[f64]) -> Option<(L2Gains, Vec<LmiEntry>)> {
     let mut g = L2Gains {
         v: 0.0,
@@ -189,7 +186,7 @@ impl Theory for BeckerGrimm {
     }
 
     fn scenario(&self, arm: &Arm) -> Scenario {
-        sv::scenario_for(arm, "v = C(s)e (the compensator of spong-vidyasagar)")
+        compensator::scenario_for(arm, "v = C(s)e (the compensator of spong-vidyasagar)")
     }
 
     fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks {
@@ -208,14 +205,12 @@ impl Theory for BeckerGrimm {
         let (mb, t) = match error_terms(ctx, &sc, eps) {
             Ok(x) => x,
             Err(e) => {
-                let mut c = common::exact("β̂ < 1", SOURCE, f64::NAN, Relation::Lt, 1.0)
-                    .decided_by("theta_error");
-                c.note = Some(format!("the model-error bounds could not be computed: {e}"));
-                out.conditions.push(c);
+                out.conditions
+                    .push(model_error::bounds_unavailable(SOURCE, &e));
                 return out;
             }
         };
-        if !model_conditions(&mut out, &mb, SOURCE) {
+        if !model_error::report(&mut out, &mb, SOURCE, "β finite") {
             return out;
         }
         let Some((g2, entries)) = l2_gains(&a, &c) else {
@@ -288,14 +283,14 @@ impl Theory for BeckerGrimm {
                         )
                         .decided_by("a"),
                     );
-                    if !full_turn(ctx.arm) {
+                    if !common::every_box_full_turn(ctx.arm) {
                         out.conditions.push(
                             common::exact(
                                 "√n γ_e h* ≤ room of q_d in the joint box",
                                 SOURCE,
                                 (n as f64).sqrt() * g.e[1] * h,
                                 Relation::Le,
-                                super::spong_saturation::trajectory_room(ctx.arm, &sc.trajectory),
+                                common::trajectory_room(ctx.arm, &sc.trajectory),
                             )
                             .decided_by("a"),
                         );
@@ -399,7 +394,7 @@ mod tests {
     #[test]
     fn certified_hinf_norms_match_an_independent_frequency_sweep() {
         for (a, c) in [(40.0, 20.0), (10.0, 30.0)] {
-            let k = sv::Compensator::new(a, c);
+            let k = compensator::Compensator::new(a, c);
             let (g, entries) = l2_gains(&[a], &[c]).unwrap();
             assert_eq!(entries.len(), 3);
             let sweep = |f: &dyn Fn(Complex<f64>) -> Complex<f64>| {

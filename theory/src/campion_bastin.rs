@@ -10,7 +10,6 @@
 //! simulation of the flexible model (6)-(7) actually loses tracking (armgen-sim, `flexible`).
 
 use super::common::{self, num};
-use super::spong_saturation::joint_room;
 use super::{Checks, Context, Theory};
 use crate::checks::{BoundEntry, Condition, LmiEntry, Relation, Theorem};
 use crate::scenario::Scenario;
@@ -20,7 +19,7 @@ use armgen_certify::bounds::{
 };
 use armgen_certify::verdict::Verdict;
 use armgen_gen::controllers::{self, ControllerSpec, GainInput, GainValue, Gains};
-use armgen_gen::model::{Arm, JointKind};
+use armgen_gen::model::Arm;
 use armgen_gen::sym::{Node, Var};
 use nalgebra::DMatrix;
 use std::collections::BTreeMap;
@@ -411,20 +410,13 @@ pub fn x_bar_for(arm: &Arm, sc: &Scenario, gains: [&[f64]; 4], sigma: &[f64]) ->
     invariant(arm, sc, &r, r_min, sigma).x_bar
 }
 
-/// Whether joint `i` is revolute with a box of a full turn (then every q is covered, by
-/// periodicity, and its box does not bound D(c)).
-pub fn full_turn(arm: &Arm, i: usize) -> bool {
-    let [lo, hi] = arm.region.q[i];
-    arm.bodies[i].kind == JointKind::Revolute && hi - lo >= 2.0 * std::f64::consts::PI - 1e-9
-}
-
 /// The largest X̄ the D(c) region conditions admit: the room of q_d in each joint box that is not
 /// a full turn, and q̇_max,i − sup |q̇_d,i| in the speed box.
 pub fn region_room(arm: &Arm, traj: &Trajectory) -> f64 {
     let (_, vd, _) = traj.sup_norms();
     let q = (0..arm.dof())
-        .filter(|&i| !full_turn(arm, i))
-        .map(|i| joint_room(arm, traj, i));
+        .filter(|&i| !common::revolute_full_turn(arm, i))
+        .map(|i| common::joint_room(arm, traj, i));
     let v = vd
         .iter()
         .zip(&arm.region.qd)
@@ -575,7 +567,7 @@ pub fn analysis(ctx: &Context<'_>, gains: &Gains, sc: &Scenario) -> Result<Analy
     // X̄ = √(c/λ_min(R)) with c = c0 + ρ, ρ = max p̃ᵀΣ⁻¹p̃: the adaptation gain Σ sets the
     // parameter-error part of c, so the D(c) conditions name `sigma`.
     for i in 0..n {
-        if !full_turn(ctx.arm, i) {
+        if !common::revolute_full_turn(ctx.arm, i) {
             // q_d,i(t) ± X̄ must stay in [lo, hi]: X̄ ≤ the room the range of q_d,i leaves to
             // either edge of the box.
             conditions.push(
@@ -588,7 +580,7 @@ pub fn analysis(ctx: &Context<'_>, gains: &Gains, sc: &Scenario) -> Result<Analy
                     SOURCE_SEC5,
                     x_bar,
                     Relation::Le,
-                    joint_room(ctx.arm, &sc.trajectory, i),
+                    common::joint_room(ctx.arm, &sc.trajectory, i),
                 )
                 .decided_by("sigma"),
             );

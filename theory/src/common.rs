@@ -3,11 +3,13 @@
 
 use super::Context;
 use crate::checks::{BoundEntry, Condition, LmiEntry, LmiKind, Relation};
+use crate::scenario::Scenario;
+use crate::trajectory::Trajectory;
 use armgen_certify::bounds::{Bound, ThetaRange};
 use armgen_certify::lmi::lyapunov::certify_lyapunov;
 use armgen_certify::verdict::Verdict;
 use armgen_gen::controllers::{Gains, Shape};
-use armgen_gen::model::Arm;
+use armgen_gen::model::{Arm, JointKind};
 use nalgebra::DMatrix;
 use std::collections::BTreeMap;
 
@@ -47,38 +49,6 @@ pub fn exact(name: &str, source: &str, lhs: f64, rel: Relation, rhs: f64) -> Con
             }
         }),
     }
-}
-
-/// Pushes the two conditions every nominal-model theory starts from: μ1 > 0 (M(q) uniformly
-/// positive definite over Θ) and β̂ = sup ‖M̂⁻¹ΔM‖ < 1, the latter labelled with `why` (what
-/// finiteness of β means for this theorem). Both are decided by `theta_error`: Θ is the box of
-/// relative size ε_θ around θ̂, and a smaller ε_θ is the fix.
-pub fn inertia_error_conditions(
-    conditions: &mut Vec<Condition>,
-    mb: &armgen_certify::bounds::ModelErrorBounds,
-    source: &str,
-    why: &str,
-) {
-    conditions.push(
-        enclosed(
-            "μ1 > 0 over Θ (M(q) uniformly positive definite)",
-            source,
-            mb.mu1.certified,
-            Relation::Gt,
-            [0.0, 0.0],
-        )
-        .decided_by("theta_error"),
-    );
-    conditions.push(
-        enclosed(
-            &format!("β̂ = sup ‖M̂⁻¹ΔM‖ < 1 ({why})"),
-            source,
-            mb.beta_hat.certified,
-            Relation::Lt,
-            [1.0, 1.0],
-        )
-        .decided_by("theta_error"),
-    );
 }
 
 /// `lhs <rel> rhs` where each side is only known to lie in an interval `[lo, hi]` (from certified
@@ -368,4 +338,84 @@ pub fn parameter_scale(arm: &Arm) -> Vec<f64> {
 /// `base · scale_i` per joint, as a gain value.
 pub fn scaled(base: f64, scale: &[f64]) -> armgen_gen::controllers::GainValue {
     armgen_gen::controllers::GainValue::Vector(scale.iter().map(|s| base * s).collect())
+}
+
+/// x(0) = [e(0); ė(0)] of a scenario.
+pub fn initial_error(sc: &Scenario) -> Vec<f64> {
+    let n = sc.q0.len();
+    (0..2 * n)
+        .map(|k| {
+            let i = k % n;
+            let [qd, qdd, ..] = sc.trajectory.joint(i, 0.0);
+            if k < n {
+                qd - sc.q0[i]
+            } else {
+                qdd - sc.qd0[i]
+            }
+        })
+        .collect()
+}
+
+/// ‖x(0)‖ = ‖[e(0); ė(0)]‖ of a scenario (summed joint by joint, e and ė together).
+pub fn initial_error_norm(sc: &Scenario) -> f64 {
+    let n = sc.q0.len();
+    (0..n)
+        .map(|i| {
+            let [qd, qdd, ..] = sc.trajectory.joint(i, 0.0);
+            (qd - sc.q0[i]).powi(2) + (qdd - sc.qd0[i]).powi(2)
+        })
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// Whether joint `i` is revolute with a box of a full turn (then every q is covered, by
+/// periodicity, and its box does not bound D(c)).
+pub fn revolute_full_turn(arm: &Arm, i: usize) -> bool {
+    let [lo, hi] = arm.region.q[i];
+    arm.bodies[i].kind == JointKind::Revolute && hi - lo >= 2.0 * std::f64::consts::PI - 1e-9
+}
+
+/// Whether the box of every joint spans a full turn (up to 1e-9 rad of rounding): then a
+/// condition that keeps q inside the box holds trivially and no position check is needed. Joint
+/// kinds are not looked at (compare [`revolute_full_turn`], which asks about one revolute joint).
+pub fn every_box_full_turn(arm: &Arm) -> bool {
+    arm.region
+        .q
+        .iter()
+        .all(|[lo, hi]| hi - lo >= 2.0 * std::f64::consts::PI - 1e-9)
+}
+
+/// The room the desired trajectory leaves inside the q box at joint `i`: the smaller distance
+/// from the range of q_d,i to an edge of the joint's box.
+pub fn joint_room(arm: &Arm, traj: &Trajectory, i: usize) -> f64 {
+    let [lo, hi] = arm.region.q[i];
+    let (a, o) = match traj {
+        Trajectory::Sinusoid {
+            amplitude, offset, ..
+        } => (amplitude[i], offset[i]),
+        Trajectory::SetPoint { q } => (0.0, q[i]),
+    };
+    ((o - a) - lo).min(hi - (o + a))
+}
+
+/// The room the desired trajectory leaves inside the q box: min over joints and sides of the
+/// distance from the range of q_d to the box edge.
+pub fn trajectory_room(arm: &Arm, traj: &Trajectory) -> f64 {
+    (0..arm.dof())
+        .map(|i| joint_room(arm, traj, i))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The smallest admissible ρ of a robust saturation: sup over the θ box of ‖θ − θ̂‖ (rounded up).
+pub fn rho_required(arm: &Arm, theta_hat: &[f64]) -> f64 {
+    let s: f64 = arm
+        .params
+        .iter()
+        .zip(theta_hat)
+        .map(|(p, &t)| {
+            let d = (p.max - t).abs().max((t - p.min).abs());
+            d * d
+        })
+        .sum();
+    s.sqrt() * (1.0 + 1e-12)
 }

@@ -7,112 +7,28 @@
 //! The book's inequality (5.2.28) and its "k_v > 720" were not recovered (reference §2.2, NOT
 //! FOUND). The condition here is derived by armgen after Craig (1988) and the small-gain theorem
 //! (Desoer & Vidyasagar): with x(0) = 0 and the certified model-error bounds of
-//! [`super::approximate_ct::error_terms`],
+//! [`crate::model_error::error_terms`],
 //! ‖η‖∞ ≤ √n β‖Kx‖∞ + d0 + d1√n‖ė‖∞ + d2 n‖ė‖∞², ‖Kx‖∞ ≤ γ_K‖η‖∞, ‖ė‖∞ ≤ γ_ė‖η‖∞,
 //! so h = ‖η‖∞ (on every [0, T]) satisfies h ≤ c + b h + a h², whose smaller root bounds h when
 //! b < 1 (this contains the small-gain condition √n β γ_K < 1) and (1 − b)² > 4ac. See
 //! `docs/controllers/craig-small-gain.md`.
 
-use super::approximate_ct::{error_terms, theta_box};
 use super::common::{self, num};
+use super::model_error::{self, error_terms, theta_box};
+use super::small_gain::{fixed_point, loop_gains};
 use super::{Checks, Context, Theory};
-use crate::checks::{LmiEntry, LmiKind, Relation, Theorem};
+use crate::checks::{Relation, Theorem};
 use crate::scenario::Scenario;
 use crate::trajectory::Trajectory;
-use armgen_certify::lmi::linf::linf_gain;
-use armgen_certify::lmi::statespace::StateSpace;
 use armgen_certify::verdict::Verdict;
 use armgen_gen::controllers::{self, ControllerSpec, GainInput, GainValue, Gains};
 use armgen_gen::model::Arm;
-use nalgebra::DMatrix;
 
 /// The Craig small-gain theory.
 pub struct CraigSmallGain;
 
 const SOURCE: &str =
     "derived by armgen after Craig (1988) and the small-gain theorem; Lewis et al. (2004) Theorem 5.2-2 (NOT FOUND)";
-
-/// The certified L∞ gains of the error loop from η to K x, ė and e.
-#[derive(Clone, Copy, Debug)]
-pub struct LoopGains {
-    /// η → K x = K_p e + K_v ė.
-    pub k: [f64; 2],
-    /// η → ė.
-    pub ed: [f64; 2],
-    /// η → e.
-    pub e: [f64; 2],
-}
-
-/// The error loop ẋ = Ax + Bη, x = [e; ė], with output matrix `c`.
-fn error_loop(kp: &[f64], kv: &[f64], c: DMatrix<f64>) -> Option<StateSpace> {
-    let n = kp.len();
-    let a = common::pd_error_system(kp, kv);
-    let mut b = DMatrix::zeros(2 * n, n);
-    for i in 0..n {
-        b[(n + i, i)] = 1.0;
-    }
-    let p = c.nrows();
-    StateSpace::new(a, b, c, DMatrix::zeros(p, n)).ok()
-}
-
-/// Certified [lower, upper] L∞ gains η → Kx, ė, e (and the report entries).
-pub fn loop_gains(kp: &[f64], kv: &[f64]) -> Option<(LoopGains, Vec<LmiEntry>)> {
-    let n = kp.len();
-    let mut k = DMatrix::zeros(n, 2 * n);
-    let mut ed = DMatrix::zeros(n, 2 * n);
-    let mut e = DMatrix::zeros(n, 2 * n);
-    for i in 0..n {
-        k[(i, i)] = kp[i];
-        k[(i, n + i)] = kv[i];
-        ed[(i, n + i)] = 1.0;
-        e[(i, i)] = 1.0;
-    }
-    let mut entries = Vec::new();
-    let mut gain = |name: &str, c: DMatrix<f64>| -> Option<[f64; 2]> {
-        let sys = error_loop(kp, kv, c)?;
-        let r = linf_gain(&sys).ok()?;
-        entries.push(LmiEntry {
-            gain: None,
-            name: format!("L∞ gain of the error loop, η → {name}"),
-            kind: LmiKind::LinfGain,
-            a: Some(armgen_certify::lmi::linalg::rows(&sys.a)),
-            b: Some(armgen_certify::lmi::linalg::rows(&sys.b)),
-            c: Some(armgen_certify::lmi::linalg::rows(&sys.c)),
-            d: None,
-            p: None,
-            value: Some(r.upper),
-            verdict: Verdict::Pass,
-            min_eig: None,
-            tolerance: None,
-            note: Some(format!(
-                "certified [{}, {}]; {}",
-                num(r.lower),
-                num(r.upper),
-                r.method
-            )),
-        });
-        Some([r.lower, r.upper])
-    };
-    let g = LoopGains {
-        k: gain("K x", k)?,
-        ed: gain("ė", ed)?,
-        e: gain("e", e)?,
-    };
-    Some((g, entries))
-}
-
-/// The smaller root of a h² + (b − 1) h + c = 0, if b < 1 and the discriminant is positive.
-pub fn fixed_point(a: f64, b: f64, c: f64) -> Option<f64> {
-    if b >= 1.0 {
-        return None;
-    }
-    let disc = (1.0 - b) * (1.0 - b) - 4.0 * a * c;
-    if disc <= 0.0 {
-        return None;
-    }
-    // 2c/((1 − b) + √disc): the stable form of the smaller root.
-    Some(2.0 * c / ((1.0 - b) + disc.sqrt()))
-}
 
 /// The smallest k_v (to 0.5 %, within damping ratios 0.2 to 20) at which √n β γ_K < 1 for the first joint's k_p, by bisection on
 /// the certified upper L∞ gain: the "k_v > …" requirement of the Example 5.2-2 kind.
@@ -238,40 +154,12 @@ impl Theory for CraigSmallGain {
         let (mb, t) = match error_terms(ctx, &sc, eps) {
             Ok(x) => x,
             Err(e) => {
-                let mut c = common::exact("β̂ < 1", SOURCE, f64::NAN, Relation::Lt, 1.0)
-                    .decided_by("theta_error");
-                c.note = Some(format!("the model-error bounds could not be computed: {e}"));
-                out.conditions.push(c);
+                out.conditions
+                    .push(model_error::bounds_unavailable(SOURCE, &e));
                 return out;
             }
         };
-        for (k, b, d) in [
-            (
-                "beta_hat",
-                &mb.beta_hat,
-                "sup ‖M̂⁻¹ΔM‖₂ over the region and Θ, 1",
-            ),
-            ("beta", &mb.beta, "sup ‖M⁻¹ΔM‖₂ ≤ β̂/(1 − β̂), 1"),
-            (
-                "mu1_theta",
-                &mb.mu1,
-                "inf λ_min(M) over the region and Θ, kg·m²",
-            ),
-            (
-                "nu_g",
-                &mb.nu_g,
-                "sup ‖M̂⁻¹ΔG‖₂ over the region and Θ, rad/s²",
-            ),
-            ("nu_c", &mb.nu_c, "ν_C with ‖M̂⁻¹ΔC(q,q̇)q̇‖ ≤ ν_C‖q̇‖², 1/rad"),
-            (
-                "df_max",
-                &mb.df_max,
-                "sup ‖ΔF‖₂ over the speed box and Θ, N·m",
-            ),
-        ] {
-            out.bounds.insert(k.into(), common::bound_entry(b, d));
-        }
-        common::inertia_error_conditions(&mut out.conditions, &mb, SOURCE, "β finite");
+        model_error::report(&mut out, &mb, SOURCE, "β finite");
         if t.bh.partial_cmp(&1.0) != Some(std::cmp::Ordering::Less) {
             return out;
         }

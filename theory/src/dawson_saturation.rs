@@ -10,8 +10,8 @@
 //! 2wᵀ(η − v_R) ≤ ρε/2 and V̇ ≤ −λ_min(Q)‖x‖² + (ε/2)(γ₀ + γ₁‖x‖ + γ₂‖x‖²): if εγ₂/2 < λ_min(Q),
 //! x is uniformly ultimately bounded, globally over the region where the bounds hold.
 
-use super::approximate_ct::{error_terms, theta_box, Terms};
 use super::common::{self, num};
+use super::model_error::{self, error_terms, theta_box, Terms};
 use super::{Checks, Context, Theory};
 use crate::checks::{Relation, Theorem};
 use crate::scenario::Scenario;
@@ -141,11 +141,6 @@ pub fn analyse(kp: &[f64], kv: &[f64], gamma: [f64; 3], eps: f64) -> Option<Anal
         e_ultimate: (v_ultimate * pinv_blocks[0]).sqrt(),
         p,
     })
-}
-
-/// x(0) = [e(0); ė(0)] of a scenario.
-pub fn x0_of(sc: &Scenario) -> Vec<f64> {
-    super::lyapunov_spr::x0_of(sc)
 }
 
 /// ‖τ_d‖₂ bound of a scenario's disturbance (amplitudes, rounded up).
@@ -307,41 +302,13 @@ impl Theory for DawsonSaturation {
         let (mb, t) = match error_terms(ctx, &sc, eps_theta) {
             Ok(x) => x,
             Err(e) => {
-                let mut c = common::exact("β̂ < 1", SOURCE, f64::NAN, Relation::Lt, 1.0)
-                    .decided_by("theta_error");
-                c.note = Some(format!("the model-error bounds could not be computed: {e}"));
-                out.conditions.push(c);
+                out.conditions
+                    .push(model_error::bounds_unavailable(SOURCE, &e));
                 return out;
             }
         };
-        for (k, b, d) in [
-            (
-                "beta_hat",
-                &mb.beta_hat,
-                "sup ‖M̂⁻¹ΔM‖₂ over the region and Θ, 1",
-            ),
-            ("beta", &mb.beta, "sup ‖M⁻¹ΔM‖₂ ≤ β̂/(1 − β̂), 1"),
-            (
-                "mu1_theta",
-                &mb.mu1,
-                "inf λ_min(M) over the region and Θ, kg·m²",
-            ),
-            (
-                "nu_g",
-                &mb.nu_g,
-                "sup ‖M̂⁻¹ΔG‖₂ over the region and Θ, rad/s²",
-            ),
-            ("nu_c", &mb.nu_c, "ν_C with ‖M̂⁻¹ΔC(q,q̇)q̇‖ ≤ ν_C‖q̇‖², 1/rad"),
-            (
-                "df_max",
-                &mb.df_max,
-                "sup ‖ΔF‖₂ over the speed box and Θ, N·m",
-            ),
-        ] {
-            out.bounds.insert(k.into(), common::bound_entry(b, d));
-        }
-        common::inertia_error_conditions(
-            &mut out.conditions,
+        model_error::report(
+            &mut out,
             &mb,
             SOURCE,
             "the model's inertia error is invertible: β finite",
@@ -414,7 +381,7 @@ impl Theory for DawsonSaturation {
         );
         // The invariant set's size below scales with the boundary layer ε (V_ultimate ∝ ε), the
         // gain a user shrinks; γ and K enter too.
-        let x0 = x0_of(&sc);
+        let x0 = common::initial_error(&sc);
         let v0 = an.v(&x0);
         let vc = v0.max(an.v_ultimate);
         let ed_sup = (vc * an.pinv_blocks[1]).sqrt();
@@ -435,12 +402,7 @@ impl Theory for DawsonSaturation {
             speed_room,
         ).decided_by("eps"));
         let e_sup = an.e_sup(v0);
-        let full_turn = ctx
-            .arm
-            .region
-            .q
-            .iter()
-            .all(|[lo, hi]| hi - lo >= 2.0 * std::f64::consts::PI);
+        let full_turn = common::every_box_full_turn(ctx.arm);
         if !full_turn {
             out.conditions.push(
                 common::exact(
@@ -448,7 +410,7 @@ impl Theory for DawsonSaturation {
                     SOURCE,
                     e_sup,
                     Relation::Le,
-                    super::spong_saturation::trajectory_room(ctx.arm, &sc.trajectory),
+                    common::trajectory_room(ctx.arm, &sc.trajectory),
                 )
                 .decided_by("eps"),
             );

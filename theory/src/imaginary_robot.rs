@@ -18,15 +18,15 @@
 //! generalised eigenvalues μ of (M, M̄), certified by the eigenvalue branch and bound of L⁻¹ML⁻ᵀ
 //! (M̄ = LLᵀ; affine in θ, well conditioned). A constant weight commutes with n identical
 //! channels of the error loop, so their scalar L∞ gains hold in the M̄-norm. With the certified ΔN
-//! terms of [`super::approximate_ct::error_terms`], the fixed point h* of h ≤ c + bh + ah² bounds
+//! terms of [`crate::model_error::error_terms`], the fixed point h* of h ≤ c + bh + ah² bounds
 //! sup ‖η‖_M̄ and sup ‖e‖₂ ≤ κγ_e h*/√λ_min(M̄) ([`loop_coefficients`]).
 //!
 //! M̄ is armgen's design by an SDP ([`choose_mbar`]), certified afterwards like any user M̄. See
 //! `docs/controllers/imaginary-robot.md`.
 
-use super::approximate_ct::{error_terms, theta_box, Terms};
 use super::common::{self, num};
-use super::craig_small_gain::{fixed_point, loop_gains, LoopGains};
+use super::model_error::{self, error_terms, theta_box, Terms};
+use super::small_gain::{fixed_point, loop_gains, LoopGains};
 use super::{Checks, Context, Theory};
 use crate::checks::{LmiEntry, Relation, Theorem};
 use crate::scenario::Scenario;
@@ -750,14 +750,26 @@ impl Theory for ImaginaryRobot {
         let nb = match numbers(ctx, &sc, gains) {
             Ok(x) => x,
             Err(e) => {
-                let mut c = common::exact("α γ_K < 1", SOURCE, f64::NAN, Relation::Lt, 1.0)
-                    .decided_by("mbar");
-                c.note = Some(format!("the model-error bounds could not be computed: {e}"));
-                out.conditions.push(c);
+                out.conditions.push(model_error::unavailable(
+                    "α γ_K < 1",
+                    SOURCE,
+                    "mbar",
+                    "the model-error bounds",
+                    &e,
+                ));
                 return out;
             }
         };
         let mb = &nb.mb;
+        model_error::report(
+            &mut out,
+            mb,
+            SOURCE,
+            "the ΔN terms relative to M are finite",
+        );
+        // β (the error relative to the plant's inertia) plays no part here: α does, and β̂ only
+        // normalises the ΔN terms.
+        out.bounds.remove("beta");
         for (k, b, d) in [
             (
                 "alpha",
@@ -769,31 +781,9 @@ impl Theory for ImaginaryRobot {
                 &mb.beta_hat,
                 "sup ‖M̂⁻¹ΔM‖₂ over the region and Θ (normalises the ΔN terms), 1",
             ),
-            (
-                "mu1_theta",
-                &mb.mu1,
-                "inf λ_min(M) over the region and Θ, kg·m²",
-            ),
-            (
-                "nu_g",
-                &mb.nu_g,
-                "sup ‖M̂⁻¹ΔG‖₂ over the region and Θ, rad/s²",
-            ),
-            ("nu_c", &mb.nu_c, "ν_C with ‖M̂⁻¹ΔC(q,q̇)q̇‖ ≤ ν_C‖q̇‖², 1/rad"),
-            (
-                "df_max",
-                &mb.df_max,
-                "sup ‖ΔF‖₂ over the speed box and Θ, N·m",
-            ),
         ] {
             out.bounds.insert(k.into(), common::bound_entry(b, d));
         }
-        common::inertia_error_conditions(
-            &mut out.conditions,
-            mb,
-            SOURCE,
-            "the ΔN terms relative to M are finite",
-        );
         let alpha = nb.alpha.certified;
         let Some((g, entries)) = nb.gains.clone() else {
             let mut c =

@@ -6,9 +6,13 @@
 //! ([`checks`]) are plain serde structs that `armgen-reports` renders and `armgen::controller!`
 //! ([`macro_api`]) turns into compile errors.
 //!
-//! One module per controller; [`theory`] finds one by slug. The shared machinery (the model
-//! bounds of an arm, computed once and reused by every controller; the sound three-valued
-//! comparison of interval-valued sides) is here and in [`common`].
+//! One module per controller; [`theory`] finds one by slug. A controller's module uses the shared
+//! modules, never another controller's: the model bounds of an arm (computed once and reused by
+//! every controller) are here; [`common`] has the sound three-valued comparison of
+//! interval-valued sides, the gain checks and the room a trajectory leaves in the joint box;
+//! [`model_error`] the model-error prologue of the designs with a model θ̂ ≠ θ; [`small_gain`]
+//! the certified L∞ gains of the PD error loop; [`compensator`] the Spong–Vidyasagar
+//! compensators; [`zeta`] the DCAL/RCL constants ζ1..ζ4.
 //!
 //! * [`checks`]: theorem, conditions, bound and LMI entries; [`format`]: the number formatting
 //!   their notes and the reports share.
@@ -29,12 +33,14 @@ pub mod approximate_ct;
 pub mod becker_grimm;
 pub mod campion_bastin;
 pub mod common;
+pub mod compensator;
 pub mod computed_torque;
 pub mod craig_small_gain;
 pub mod dawson_saturation;
 pub mod dcal;
 pub mod imaginary_robot;
 pub mod lyapunov_spr;
+pub mod model_error;
 pub mod passive_spr;
 pub mod pd_gravity;
 pub mod rcl;
@@ -42,9 +48,11 @@ pub mod rled_corrective;
 pub mod rlfj_corrective;
 pub mod sliding_mode;
 pub mod slotine_li;
+pub mod small_gain;
 pub mod spong_saturation;
 pub mod spong_vidyasagar;
 pub mod two_dof;
+pub mod zeta;
 
 use crate::checks::{BoundEntry, Condition, LmiEntry, Theorem};
 use crate::scenario::Scenario;
@@ -84,7 +92,7 @@ impl<'a> Context<'a> {
     }
 
     /// The model-error bounds of the model θ̂ = `theta_hat` against the plants of the box
-    /// Θ = {|θᵢ − θ̂ᵢ| ≤ ε_θ|θ̂ᵢ|} (see [`approximate_ct::error_terms`]), computed by `compute`
+    /// Θ = {|θᵢ − θ̂ᵢ| ≤ ε_θ|θ̂ᵢ|} (see [`model_error::error_terms`]), computed by `compute`
     /// on first use and shared by every theory of the run that asks for the same θ̂ and ε_θ.
     pub fn model_error_bounds(
         &self,
@@ -224,7 +232,6 @@ mod tests {
                 continue;
             };
             let spec = armgen_gen::controllers::find(slug).unwrap();
-            // `model_conditions` of spong-vidyasagar also serves becker-grimm (same gains).
             for pat in ["decided_by(\"", "gain: Some(\""] {
                 for piece in text.split(pat).skip(1) {
                     let gain = piece.split('"').next().unwrap();

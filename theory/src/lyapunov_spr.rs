@@ -5,7 +5,7 @@
 //!
 //! The theorem checked here is armgen's derivation (see `docs/controllers/lyapunov-spr.md`):
 //! x = [e; ė], ẋ = Ax + Bη, η = M⁻¹(ΔM a_cmd + ΔN), ‖η‖ ≤ δ + μ1‖x‖ + μ2‖x‖² from the certified
-//! model-error bounds ([`super::approximate_ct::error_terms`]; δ = d0, μ1 = β‖K‖ + d1, μ2 = d2).
+//! model-error bounds ([`crate::model_error::error_terms`]; δ = d0, μ1 = β‖K‖ + d1, μ2 = d2).
 //! A KYP solution P ≻ 0, PB = Cᵀ (C = [2I, I], so BᵀPx = r), Q = −(AᵀP + PA) ≻ 0 gives for
 //! V = xᵀPx: V̇ ≤ −λ_min(Q)‖x‖² + 2‖PB‖‖x‖(δ + μ1‖x‖ + μ2‖x‖²), negative on an annulus
 //! r₋ < ‖x‖ < r₊ iff (λ_min(Q) − 2μ1‖PB‖)² > 16μ2δ‖PB‖²: local uniform ultimate boundedness with
@@ -16,8 +16,8 @@
 //! form Q₁ = diag(16a, 4a − 4). p is chosen on a grid to minimise the ultimate bound of ‖e‖, and the
 //! chosen P is re-checked on the full 2n × 2n matrices before any PASS.
 
-use super::approximate_ct::{error_terms, theta_box, Terms};
 use super::common::{self, num};
+use super::model_error::{self, error_terms, theta_box, Terms};
 use super::{Checks, Context, Theory};
 use crate::checks::{LmiEntry, LmiKind, Relation, Theorem};
 use crate::scenario::Scenario;
@@ -220,22 +220,6 @@ pub fn analyse(a: f64, n: usize, beta: f64, d: [f64; 3], x0: &[f64]) -> Option<A
         .or(closed)
 }
 
-/// x(0) = [e(0); ė(0)] of a scenario.
-pub fn x0_of(sc: &Scenario) -> Vec<f64> {
-    let n = sc.q0.len();
-    (0..2 * n)
-        .map(|k| {
-            let i = k % n;
-            let [qd, qdd, ..] = sc.trajectory.joint(i, 0.0);
-            if k < n {
-                qd - sc.q0[i]
-            } else {
-                qdd - sc.qd0[i]
-            }
-        })
-        .collect()
-}
-
 /// The smallest a (to 0.1 %) for which the annulus and region-of-attraction conditions hold, by
 /// bisection on [1, 10⁶] (both conditions improve with a for fixed model-error terms); `None` if
 /// even 10⁶ does not suffice.
@@ -265,7 +249,13 @@ pub fn analysis(ctx: &Context<'_>, gains: &Gains) -> Option<Analysis> {
     if t.bh.partial_cmp(&1.0) != Some(std::cmp::Ordering::Less) {
         return None;
     }
-    analyse(gains.scalar("a"), ctx.n(), t.beta, t.d, &x0_of(&sc))
+    analyse(
+        gains.scalar("a"),
+        ctx.n(),
+        t.beta,
+        t.d,
+        &common::initial_error(&sc),
+    )
 }
 
 /// The SPR certificate of (s + 2)/(s² + 2as + 4a) per joint (KYP lemma) as a report entry.
@@ -419,41 +409,13 @@ impl Theory for LyapunovSpr {
         let (mb, t) = match error_terms(ctx, &sc, eps) {
             Ok(x) => x,
             Err(e) => {
-                let mut c = common::exact("β̂ < 1", SOURCE, f64::NAN, Relation::Lt, 1.0)
-                    .decided_by("theta_error");
-                c.note = Some(format!("the model-error bounds could not be computed: {e}"));
-                out.conditions.push(c);
+                out.conditions
+                    .push(model_error::bounds_unavailable(SOURCE, &e));
                 return out;
             }
         };
-        for (k, b, d) in [
-            (
-                "beta_hat",
-                &mb.beta_hat,
-                "sup ‖M̂⁻¹ΔM‖₂ over the region and Θ, 1",
-            ),
-            ("beta", &mb.beta, "sup ‖M⁻¹ΔM‖₂ ≤ β̂/(1 − β̂), 1"),
-            (
-                "mu1_theta",
-                &mb.mu1,
-                "inf λ_min(M) over the region and Θ, kg·m²",
-            ),
-            (
-                "nu_g",
-                &mb.nu_g,
-                "sup ‖M̂⁻¹ΔG‖₂ over the region and Θ, rad/s²",
-            ),
-            ("nu_c", &mb.nu_c, "ν_C with ‖M̂⁻¹ΔC(q,q̇)q̇‖ ≤ ν_C‖q̇‖², 1/rad"),
-            (
-                "df_max",
-                &mb.df_max,
-                "sup ‖ΔF‖₂ over the speed box and Θ, N·m",
-            ),
-        ] {
-            out.bounds.insert(k.into(), common::bound_entry(b, d));
-        }
-        common::inertia_error_conditions(
-            &mut out.conditions,
+        model_error::report(
+            &mut out,
             &mb,
             SOURCE,
             "the model's inertia error is invertible: β finite",
@@ -470,7 +432,7 @@ impl Theory for LyapunovSpr {
             out.certificates = "β̂ ≥ 1 or an unbounded constant: no bound on η.".into();
             return out;
         }
-        let x0 = x0_of(&sc);
+        let x0 = common::initial_error(&sc);
         let Some(an) = analyse(a, n, beta, d, &x0) else {
             out.certificates = format!(
                 "a = {} ≤ 1: no P with PB = Cᵀ makes AᵀP + PA negative definite (the SPR condition \
@@ -578,12 +540,7 @@ impl Theory for LyapunovSpr {
             speed_room,
         ).decided_by("a"));
         let e_sup = (vc * an.pinv_blocks[0]).sqrt();
-        let full_turn = ctx
-            .arm
-            .region
-            .q
-            .iter()
-            .all(|[lo, hi]| hi - lo >= 2.0 * std::f64::consts::PI);
+        let full_turn = common::every_box_full_turn(ctx.arm);
         if !full_turn {
             out.conditions.push(
                 common::exact(
@@ -591,7 +548,7 @@ impl Theory for LyapunovSpr {
                     SOURCE,
                     e_sup,
                     Relation::Le,
-                    super::spong_saturation::trajectory_room(ctx.arm, &sc.trajectory),
+                    common::trajectory_room(ctx.arm, &sc.trajectory),
                 )
                 .decided_by("a"),
             );

@@ -4,11 +4,11 @@
 //!
 //! The learned signal replaces u_d = τ(q_d, q̇_d, q̈_d) (periodic); the saturation level must
 //! exceed the certified sup |u_d,i| (bounded with `bound_expr` over the desired box and every θ).
-//! χ obeys the bound (7.2.41) of DCAL, certified by [`super::dcal::zeta_bounds`]. The gain
+//! χ obeys the bound (7.2.41) of DCAL, certified by [`crate::zeta::zeta_bounds`]. The gain
 //! conditions are derived by armgen (the book's (7.2.48) was not found).
 
 use super::common::{self, num};
-use super::dcal::{self, desired_box, zeta_bounds};
+use super::zeta::{self, desired_box, zeta_bounds};
 use super::{Checks, Context, Theory};
 use crate::checks::{BoundEntry, Condition, Relation, Theorem};
 use crate::scenario::Scenario;
@@ -103,7 +103,7 @@ pub fn ud_bounds(
 #[derive(Clone, Debug)]
 pub struct Analysis {
     /// ζ constants.
-    pub zeta: dcal::ZetaBounds,
+    pub zeta: zeta::ZetaBounds,
     /// sup |u_d,i| enclosures.
     pub ud: Vec<Interval>,
     /// V(0) upper bound.

@@ -8,7 +8,6 @@
 //! see `docs/controllers/sliding-mode.md`).
 
 use super::common::{self, num};
-use super::spong_saturation::{rho_required, trajectory_room};
 use super::{Checks, Context, Theory};
 use crate::checks::{Relation, Theorem};
 use crate::scenario::Scenario;
@@ -122,7 +121,7 @@ impl Theory for SlidingMode {
     }
 
     fn default_gains(&self, arm: &Arm) -> GainInput {
-        let rho = rho_required(arm, &arm.theta_nominal()) * 1.05;
+        let rho = common::rho_required(arm, &arm.theta_nominal()) * 1.05;
         controllers::gains::input(&[
             ("kv", GainValue::Scalar(20.0)),
             ("lambda", GainValue::Scalar(5.0)),
@@ -196,7 +195,7 @@ impl Theory for SlidingMode {
                 "assumption 2",
                 rho,
                 Relation::Ge,
-                rho_required(ctx.arm, &sc.theta_hat),
+                common::rho_required(ctx.arm, &sc.theta_hat),
             )
             .decided_by("rho"),
         );
@@ -218,7 +217,7 @@ impl Theory for SlidingMode {
         let (mu, mub) =
             common::mass_matrix_bounds(ctx, ThetaRange::Uncertain, "assumption 4", &mut out.bounds);
         out.conditions.push(mu);
-        let room = trajectory_room(ctx.arm, &sc.trajectory);
+        let room = common::trajectory_room(ctx.arm, &sc.trajectory);
         let name = "sup_t ‖e(t)‖_∞ ≤ room of q_d in the q box (q stays where the bounds hold)";
         let r0 = (0..n)
             .map(|i| {

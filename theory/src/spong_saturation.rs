@@ -32,20 +32,6 @@ pub const PLANT_OFFSET: f64 = 0.75;
 /// Relative safety applied to floating-point eigenvalues (lower ends shrunk, upper ends grown).
 const EIG_SAFETY: f64 = 1e-9;
 
-/// The smallest admissible ρ: sup over the θ box of ‖θ − θ̂‖ (rounded up).
-pub fn rho_required(arm: &Arm, theta_hat: &[f64]) -> f64 {
-    let s: f64 = arm
-        .params
-        .iter()
-        .zip(theta_hat)
-        .map(|(p, &t)| {
-            let d = (p.max - t).abs().max((t - p.min).abs());
-            d * d
-        })
-        .sum();
-    s.sqrt() * (1.0 + 1e-12)
-}
-
 /// The closed-form P(M) of V = xᵀPx, x = [e; ė]: ½[[ΛMΛ + 2ΛK_v, ΛM], [MΛ, M]].
 pub fn closed_form_p(m: &DMatrix<f64>, kv: &[f64], lambda: &[f64]) -> DMatrix<f64> {
     let n = kv.len();
@@ -189,27 +175,6 @@ pub fn mass_matrix_at(ctx: &Context<'_>, q: &[f64], theta: &[f64]) -> DMatrix<f6
     DMatrix::from_row_slice(d.n, d.n, &m)
 }
 
-/// The room the desired trajectory leaves inside the q box at joint `i`: the smaller distance
-/// from the range of q_d,i to an edge of the joint's box.
-pub fn joint_room(arm: &Arm, traj: &Trajectory, i: usize) -> f64 {
-    let [lo, hi] = arm.region.q[i];
-    let (a, o) = match traj {
-        Trajectory::Sinusoid {
-            amplitude, offset, ..
-        } => (amplitude[i], offset[i]),
-        Trajectory::SetPoint { q } => (0.0, q[i]),
-    };
-    ((o - a) - lo).min(hi - (o + a))
-}
-
-/// The room the desired trajectory leaves inside the q box: min over joints and sides of the
-/// distance from the range of q_d to the box edge.
-pub fn trajectory_room(arm: &Arm, traj: &Trajectory) -> f64 {
-    (0..arm.dof())
-        .map(|i| joint_room(arm, traj, i))
-        .fold(f64::INFINITY, f64::min)
-}
-
 impl Theory for SpongSaturation {
     fn spec(&self) -> &'static ControllerSpec {
         controllers::find("spong-saturation").expect("catalogue entry")
@@ -259,7 +224,7 @@ impl Theory for SpongSaturation {
     }
 
     fn default_gains(&self, arm: &Arm) -> GainInput {
-        let rho = rho_required(arm, &arm.theta_nominal()) * 1.05;
+        let rho = common::rho_required(arm, &arm.theta_nominal()) * 1.05;
         controllers::gains::input(&[
             ("kv", GainValue::Scalar(20.0)),
             ("lambda", GainValue::Scalar(5.0)),
@@ -334,7 +299,7 @@ impl Theory for SpongSaturation {
         let lambda = gains.diagonal("lambda");
         let rho = gains.scalar("rho");
         let eps = gains.scalar("eps");
-        let rho_req = rho_required(ctx.arm, &sc.theta_hat);
+        let rho_req = common::rho_required(ctx.arm, &sc.theta_hat);
         out.conditions.push(
             common::exact(
                 "ρ ≥ sup_θ ‖θ − θ̂‖ (parameter-error bound)",
@@ -377,10 +342,10 @@ impl Theory for SpongSaturation {
             let hi = envelope(&kv, &lambda, rho, eps, m1[1], m2[0]).unwrap_or(lo);
             Some((lo, hi))
         });
-        let room = trajectory_room(ctx.arm, &sc.trajectory);
+        let room = common::trajectory_room(ctx.arm, &sc.trajectory);
         match env {
             Some((e, best)) => {
-                let x0 = x0_of(&sc);
+                let x0 = common::initial_error_norm(&sc);
                 // V(0) ≤ x0ᵀP(μ2)x0 ≤ p2‖x0‖²; sup V ≤ max(V(0), V_∞).
                 let v0 = e.p2 * x0 * x0;
                 let sup_x = (v0.max(e.v_inf) / e.lk).sqrt();
@@ -439,16 +404,4 @@ impl Theory for SpongSaturation {
         }
         out
     }
-}
-
-/// ‖x(0)‖ = ‖[e(0); ė(0)]‖ of a scenario.
-pub fn x0_of(sc: &Scenario) -> f64 {
-    let n = sc.q0.len();
-    (0..n)
-        .map(|i| {
-            let [qd, qdd, ..] = sc.trajectory.joint(i, 0.0);
-            (qd - sc.q0[i]).powi(2) + (qdd - sc.qd0[i]).powi(2)
-        })
-        .sum::<f64>()
-        .sqrt()
 }

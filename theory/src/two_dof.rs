@@ -8,15 +8,15 @@
 //! z = [∫e_f; e_f; ė_f], ż = Az + Bη, A Hurwitz iff k_v k_p > k_i per joint (Routh). The book's
 //! statement was not recovered (reference §2.5, NOT FOUND); the theorem here is derived by armgen
 //! like [`super::craig_small_gain`]: ‖η‖∞ ≤ √nβ‖v‖∞ + d0 + d1√n‖ė_f‖∞ + d2 n‖ė_f‖∞² with the
-//! certified bounds of [`super::approximate_ct::error_terms`] and
+//! certified bounds of [`crate::model_error::error_terms`] and
 //! d0 = βQ_f + (ν_G + ν_C V_f²)/(1 − β̂) + ΔF/μ1, where V_f, Q_f bound the prefilter's sup ‖q̇_f‖, ‖q̈_f‖ for the scenario's trajectory
 //! (certified L1 norms of K1 and sK1), and the certified L∞ gains γ_v, γ_ė, γ_e of the PID loop
 //! give the fixed point h* and sup‖e_f‖∞ ≤ γ_e h*. The robustness margin 1/(√nγ_v) is the largest
 //! relative inertia error β the small-gain part tolerates. See `docs/controllers/two-dof.md`.
 
-use super::approximate_ct::{error_terms, theta_box};
 use super::common::{self, num};
-use super::craig_small_gain::fixed_point;
+use super::model_error::{self, error_terms, theta_box};
+use super::small_gain::fixed_point;
 use super::{Checks, Context, Theory};
 use crate::checks::{LmiEntry, LmiKind, Relation, Theorem};
 use crate::scenario::Scenario;
@@ -430,41 +430,18 @@ impl Theory for TwoDof {
         let (nb, entries, mb) = match numbers(ctx, gains) {
             Ok(x) => x,
             Err(e) => {
-                let mut c = common::exact("β̂ < 1", SOURCE, f64::NAN, Relation::Lt, 1.0)
-                    .decided_by("theta_error");
-                c.note = Some(format!("the bounds could not be computed: {e}"));
-                out.conditions.push(c);
+                out.conditions.push(model_error::unavailable(
+                    "β̂ < 1",
+                    SOURCE,
+                    "theta_error",
+                    "the bounds",
+                    &e,
+                ));
                 return out;
             }
         };
         out.lmis.extend(entries);
-        for (k, b, d) in [
-            (
-                "beta_hat",
-                &mb.beta_hat,
-                "sup ‖M̂⁻¹ΔM‖₂ over the region and Θ, 1",
-            ),
-            ("beta", &mb.beta, "sup ‖M⁻¹ΔM‖₂ ≤ β̂/(1 − β̂), 1"),
-            (
-                "mu1_theta",
-                &mb.mu1,
-                "inf λ_min(M) over the region and Θ, kg·m²",
-            ),
-            (
-                "nu_g",
-                &mb.nu_g,
-                "sup ‖M̂⁻¹ΔG‖₂ over the region and Θ, rad/s²",
-            ),
-            ("nu_c", &mb.nu_c, "ν_C with ‖M̂⁻¹ΔC(q,q̇)q̇‖ ≤ ν_C‖q̇‖², 1/rad"),
-            (
-                "df_max",
-                &mb.df_max,
-                "sup ‖ΔF‖₂ over the speed box and Θ, N·m",
-            ),
-        ] {
-            out.bounds.insert(k.into(), common::bound_entry(b, d));
-        }
-        common::inertia_error_conditions(&mut out.conditions, &mb, SOURCE, "β finite");
+        model_error::report(&mut out, &mb, SOURCE, "β finite");
         if nb.beta[0] >= 1.0 {
             return out;
         }
