@@ -147,10 +147,12 @@ pub fn crate_files(
         path: module(Path::new("controllers/mod.rs")),
         contents: controllers_mod(arm, selected, command),
     });
-    let ext = source
+    // Only `.toml` and `.urdf` are read; the name is written into the crate's code, so it is
+    // one of those two whatever the source path holds.
+    let urdf = source
         .extension()
-        .and_then(|e| e.to_str())
-        .unwrap_or("toml");
+        .is_some_and(|e| e.eq_ignore_ascii_case("urdf"));
+    let ext = if urdf { "urdf" } else { "toml" };
     let desc = format!("arm.{ext}");
     files.push(OutFile {
         path: desc.clone().into(),
@@ -210,10 +212,9 @@ fn controllers_mod(arm: &Arm, specs: &[&ControllerSpec], command: &str) -> Strin
 }
 
 fn cargo_toml(name: &str, command: &str) -> String {
-    let path = |p: PathBuf| {
-        let p = p.display().to_string();
-        serde_json::to_string(&p).unwrap_or_else(|_| "\"..\"".into())
-    };
+    // A TOML basic string, every character TOML forbids raw escaped (the checkout's path can
+    // hold anything).
+    let path = |p: PathBuf| toml_string(&p.display().to_string());
     let runtime = path(runtime_path());
     let reports = path(checkout_path("reports"));
     let gen = path(checkout_path("gen"));
@@ -224,7 +225,9 @@ fn cargo_toml(name: &str, command: &str) -> String {
          name = \"{name}\"\n\
          version = \"0.1.0\"\n\
          edition = \"2021\"\n\
-         publish = false\n\n\
+         publish = false\n\
+         # No build script, whatever lies beside this manifest.\n\
+         build = false\n\n\
          [dependencies]\n\
          # The armgen runtime (traits, state types, nalgebra re-export), by path: it is not on\n\
          # crates.io. This is the runtime/ folder of the armgen checkout that generated the crate;\n\
@@ -244,6 +247,21 @@ fn cargo_toml(name: &str, command: &str) -> String {
          # A workspace of its own, so that the crate builds wherever it is generated.\n\
          [workspace]\n"
     )
+}
+
+/// `s` as a TOML basic string: `"`, `\\` and every control character escaped.
+fn toml_string(s: &str) -> String {
+    let mut out = String::from("\"");
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            c if c.is_control() => out.push_str(&format!("\\u{:04X}", c as u32)),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
 }
 
 fn f64_list(v: &[f64]) -> String {

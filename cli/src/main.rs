@@ -254,9 +254,13 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 ));
             }
             let started = std::time::Instant::now();
-            let cmd = armgen_gen::generate::command(
+            // The whole command, quoted: re-running it reproduces these files.
+            let cmd = armgen_gen::generate::generate_command(
                 &file.display().to_string(),
                 &out.display().to_string(),
+                controllers.as_deref(),
+                gains.as_deref(),
+                module,
             );
             let spin = progress::Progress::spinner(format!(
                 "deriving the dynamics of `{}` ({} DOF)",
@@ -269,8 +273,9 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 armgen_gen::generate::generate(&arm, &cmd).files
             };
             spin.finish();
-            let written = armgen_gen::write::write_all(&out, &files)
-                .map_err(|e| Failure::Other(format!("cannot write to `{}`: {e}", out.display())))?;
+            let written = lock_out(&out)?
+                .write_all(&files)
+                .map_err(|e| write_failure(&out, &e))?;
             eprintln!(
                 "generated `{}` ({} DOF) in {:.2} s: {} file(s) written, {} unchanged",
                 arm.name,
@@ -389,6 +394,32 @@ pub(crate) fn check_out_dir(out: &Path) -> Result<(), Failure> {
     Ok(())
 }
 
+/// Locks the output directory `out` for writing (creating it), waiting for another armgen
+/// writing there, and finishes what a killed one left. An unusable directory is refused with
+/// exit code 2: nothing was written.
+pub(crate) fn lock_out(out: &Path) -> Result<armgen_gen::write::DirLock, Failure> {
+    armgen_gen::write::lock(out).map_err(|e| {
+        let d = Diagnostic::file(
+            "<command line>",
+            format!(
+                "the output directory `{}` cannot be used: {e}",
+                out.display()
+            ),
+        )
+        .help("give `-o` a directory you can write to (nothing was written)");
+        Failure::Input(Box::new(d), None)
+    })
+}
+
+/// A write that failed part-way (exit code 1): the error names the file; the output files are
+/// as they were (see `armgen_gen::write`).
+pub(crate) fn write_failure(out: &Path, e: &std::io::Error) -> Failure {
+    Failure::Other(format!(
+        "cannot write to `{}`: {e}; the files there are unchanged",
+        out.display()
+    ))
+}
+
 /// The default run: the book's two-link arm.
 fn demo() -> Result<(), Failure> {
     let started = std::time::Instant::now();
@@ -434,7 +465,31 @@ fn json_error(message: &str, d: Option<&Diagnostic>) -> String {
     v.to_string()
 }
 
+/// SIGINT (Ctrl-C) and SIGTERM: stop at once, exit code 130. A write still preparing its
+/// temporaries stops and removes them; one already switching its files finishes first
+/// (milliseconds), so every output set is entirely old or entirely new. A cargo build of a
+/// generated crate gets the terminal's SIGINT itself.
+fn stop_on_interrupt() {
+    #[cfg(unix)]
+    {
+        use signal_hook::consts::{SIGINT, SIGTERM};
+        let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM]) else {
+            return;
+        };
+        std::thread::spawn(move || {
+            if signals.forever().next().is_some() {
+                let _no_more_writes = armgen_gen::write::interrupt();
+                eprintln!(
+                    "armgen: interrupted; stopped, temporary files removed (every output file is complete, old or new)"
+                );
+                std::process::exit(130);
+            }
+        });
+    }
+}
+
 fn main() -> ExitCode {
+    stop_on_interrupt();
     // `--json` must also apply to usage errors, which clap reports before `Cli` exists.
     let json = std::env::args_os()
         .skip(1)

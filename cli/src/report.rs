@@ -4,7 +4,6 @@
 use crate::Failure;
 use armgen_gen::controllers::{self, GainError, GainInput};
 use armgen_gen::diag::Diagnostic;
-use armgen_gen::write::write_all;
 use armgen_reports::render::{Report, ReportSummary};
 use armgen_reports::theory::Context;
 use armgen_reports::verdict::Verdict;
@@ -66,6 +65,10 @@ pub fn run(
         GainsArg::Default => None,
         GainsArg::Given(arg) => Some(read_gains(arg)?),
     };
+    if prep.bundled.is_none() {
+        // Refused (exit 2) before the long checks if the build folder is not the user's own.
+        crate::generated_sim::check_build_folder()?;
+    }
     let ctx = Context::new(&prep.arm, &prep.dynamics);
     // Unknown controllers and bad gains are refused before anything is printed.
     for slug in slugs {
@@ -148,10 +151,13 @@ pub fn run(
         reports.push(r);
     }
     pb.finish();
-    // The same files a generated crate's `verify` example writes for these reports.
+    // The same files a generated crate's `verify` example writes for these reports. The index
+    // lists the reports already there: read under the lock, so that two runs for different
+    // controllers cannot drop each other's entry.
+    let lock = crate::lock_out(out)?;
     let files = armgen_reports::report::output_files(out, &prep.arm.name, &reports);
-    write_all(out, &files)
-        .map_err(|e| Failure::Other(format!("cannot write to `{}`: {e}", out.display())))?;
+    lock.write_all(&files)
+        .map_err(|e| crate::write_failure(out, &e))?;
     println!(
         "reports written to {}/{}/ (index.md)",
         out.display(),

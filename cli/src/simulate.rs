@@ -135,6 +135,10 @@ pub fn run(
     }
     // Every step, so that the summary's maxima are over the whole run.
     sc.record_every = 1;
+    if prep.bundled.is_none() {
+        // Refused (exit 2) if the build folder is not the user's own.
+        crate::generated_sim::check_build_folder()?;
+    }
     let what = match prep.bundled {
         Some(_) => format!("simulating {controller}"),
         None => format!(

@@ -50,3 +50,38 @@ fn generate_is_byte_for_byte_deterministic() {
         );
     }
 }
+
+/// `armgen report` twice into two fresh folders gives byte-identical files (Markdown, JSON,
+/// SVG, index), for computed torque and for a controller whose conditions are LMIs solved by
+/// clarabel (spong-saturation).
+#[test]
+fn report_is_byte_for_byte_deterministic() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let sb = Sandbox::new("determinism-report");
+    std::fs::copy(
+        root.join("generated/src/two_link/arm.toml"),
+        sb.path().join("arm.toml"),
+    )
+    .unwrap();
+    for slug in ["computed-torque", "spong-saturation"] {
+        let mut runs = Vec::new();
+        for k in 0..2 {
+            let out = format!("{slug}-{k}");
+            let r = armgen(
+                sb.path(),
+                &["report", "arm.toml", "--controller", slug, "-o", &out],
+            );
+            assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+            runs.push(snapshot(&sb.path().join(&out)));
+        }
+        assert!(runs[0].len() >= 4, "{slug}: {:?}", runs[0].keys());
+        for (path, contents) in &runs[0] {
+            assert!(
+                runs[1].get(path) == Some(contents),
+                "{slug}: {} differs between two runs",
+                path.display()
+            );
+        }
+        assert_eq!(runs[0].len(), runs[1].len());
+    }
+}

@@ -102,7 +102,9 @@ pub fn report(
         certificates: checks.certificates,
         simulation,
         regenerate: format!(
-            "armgen report {source} --controller {} --gains '{}' -o reports/out",
+            // The gains are names and JSON numbers: single quotes suffice; the path is quoted.
+            "armgen report {} --controller {} --gains '{}' -o reports/out",
+            armgen_gen::generate::shell_quote(source),
             spec.slug,
             gain_arg(&gains)
         ),

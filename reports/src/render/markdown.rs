@@ -138,7 +138,7 @@ struct SimView {
 #[derive(Serialize)]
 struct View<'a> {
     arm: &'a str,
-    arm_source: &'a str,
+    arm_source: String,
     controller: &'a str,
     verdict: &'static str,
     verdict_counts: String,
@@ -312,7 +312,8 @@ fn view(report: &Report) -> View<'_> {
     });
     View {
         arm: &report.arm,
-        arm_source: &report.arm_source,
+        // Quoted: a path with a backtick, `|` or a line break cannot end the code span or cell.
+        arm_source: armgen_gen::generate::shell_quote(&report.arm_source),
         controller: &report.controller,
         verdict: verdict.as_str(),
         verdict_counts: counts(report),
