@@ -635,7 +635,9 @@ mod tests {
         std::fs::write(dir.join(".a.rs.7-0.armgen-tmp"), "stale").unwrap();
         // A directory named like a temporary is not removed: the write is refused, nothing made.
         assert!(write_all(&dir, &[f("a.rs", "new"), f("b.rs", "new")]).is_err());
-        assert_eq!(listing(&dir), [".b.rs.1-0.armgen-tmp"]);
+        // (The stale file may or may not be gone: that depends on the directory's order.)
+        assert!(!dir.join("a.rs").exists() && !dir.join("b.rs").exists());
+        assert!(!dir.join(JOURNAL).exists());
         std::fs::remove_dir(dir.join(".b.rs.1-0.armgen-tmp")).unwrap();
         std::fs::write(dir.join(".a.rs.7-0.armgen-tmp"), "stale").unwrap();
         assert_eq!(write_all(&dir, &[f("a.rs", "new")]).unwrap().len(), 1);
