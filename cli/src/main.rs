@@ -96,8 +96,8 @@ enum Command {
     /// parameter error, disturbance) and prints the final and maximum tracking error and the torque
     /// peak; `-o DIR` also writes the samples as CSV. The simulation runs compiled generated code:
     /// this binary contains it for the bundled arms; for any other arm it writes the crate
-    /// `armgen generate` would, builds it with cargo (release, under the temporary folder,
-    /// `armgen-report/`) and runs its `simulate` example.
+    /// `armgen generate` would, builds it with cargo (release, in the private folder
+    /// `armgen/report/` under `$XDG_CACHE_HOME` or `~/.cache`) and runs its `simulate` example.
     #[command(
         after_help = "Examples:\n  armgen simulate generated/src/two_link/arm.toml --controller dcal\n  armgen simulate generated/src/two_link/arm.toml --controller computed-torque --gains kp=100,kv=20 --duration 5 -o /tmp/sim"
     )]
