@@ -3,10 +3,10 @@
 //! must fail with exactly its `.stderr` (regenerate with
 //! `TRYBUILD=overwrite cargo test -p armgen-macros --test ui`, then read the diff).
 //!
-//! Compiler messages change between releases, so the compile-fail comparisons only run on the
-//! compiler recorded in `ui/RUSTC_VERSION` (the `rustc --version` line the `.stderr` files were
-//! made with); on any other compiler they are skipped with a message and the pass cases still run.
-//! After regenerating the `.stderr` files on a new compiler, update `RUSTC_VERSION`.
+//! Compiler messages change between releases, so the `.stderr` files belong to one compiler: the
+//! one `rust-toolchain.toml` at the workspace root pins. On any other compiler this test fails
+//! and says so (it does not skip: a skipped UI suite looks like a passing one). After moving the
+//! pin, regenerate the `.stderr` files and read the diff.
 //!
 //! Paths in `arm!` are relative to `CARGO_MANIFEST_DIR`, which for trybuild's cases is its scratch
 //! crate `<target>/tests/trybuild/armgen-macros/`, not this crate: the fixtures are copied there
@@ -36,6 +36,16 @@ fn trybuild_crate_dir() -> PathBuf {
         .join(env!("CARGO_PKG_NAME"))
 }
 
+/// The `channel` of the workspace's `rust-toolchain.toml`, e.g. `1.95.0`.
+fn pinned_channel() -> String {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../rust-toolchain.toml");
+    let text = std::fs::read_to_string(&path).expect("rust-toolchain.toml at the workspace root");
+    text.lines()
+        .find_map(|l| l.trim().strip_prefix("channel = "))
+        .map(|v| v.trim_matches('"').to_string())
+        .expect("rust-toolchain.toml names a channel")
+}
+
 fn copy_fixtures() {
     let from = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/ui/fixtures");
     let to = trybuild_crate_dir().join("fixtures");
@@ -51,24 +61,14 @@ fn ui() {
     copy_fixtures();
     let t = trybuild::TestCases::new();
     t.pass("tests/ui/pass/*.rs");
-    let pinned = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/ui/RUSTC_VERSION"),
-    )
-    .unwrap();
-    let pinned = pinned.trim();
-    match rustc_version() {
-        Some(v) if v == pinned => {
-            t.compile_fail("tests/ui/bad_description/*.rs");
-            t.compile_fail("tests/ui/controller_*/*.rs");
-        }
-        other => {
-            eprintln!(
-            "SKIPPED the compile-fail UI tests: their .stderr files were made with `{pinned}`, \
-             this compiler is `{}`; the pass cases still run. To re-pin, run \
-             `TRYBUILD=overwrite cargo test -p armgen-macros --test ui`, review the .stderr \
-             diffs and write the new `rustc --version` into macros/tests/ui/RUSTC_VERSION.",
-            other.as_deref().unwrap_or("unknown (`rustc --version` failed)")
-        )
-        }
-    }
+    let pinned = pinned_channel();
+    let found = rustc_version().unwrap_or_else(|| "unknown (`rustc --version` failed)".into());
+    assert!(
+        found.starts_with(&format!("rustc {pinned} ")),
+        "the UI expectations were made with rustc {pinned} (rust-toolchain.toml), this compiler \
+         is `{found}`: run the tests with the pinned toolchain, or move the pin and regenerate the \
+         .stderr files with `TRYBUILD=overwrite cargo test -p armgen-macros --test ui`"
+    );
+    t.compile_fail("tests/ui/bad_description/*.rs");
+    t.compile_fail("tests/ui/controller_*/*.rs");
 }
