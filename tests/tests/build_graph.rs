@@ -1,0 +1,120 @@
+//! The build graph compiles each heavy dependency once: every package outside the workspace
+//! resolves to one feature set for the proc-macro (host) side and the normal side, which
+//! `workspace-hack/` arranges. Where the two sides differ, cargo compiles that crate and everything
+//! above it (clarabel, faer, nalgebra, ...) twice; the message names the fix.
+
+use std::collections::BTreeMap;
+use std::process::Command;
+
+#[test]
+fn each_dependency_resolves_to_one_feature_set() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let out = Command::new(cargo)
+        .current_dir(root)
+        .args([
+            "tree",
+            "--workspace",
+            "--offline",
+            "--locked",
+            "--no-dedupe",
+        ])
+        .args(["--prefix", "none", "--format", "{p}|{f}"])
+        .output()
+        .expect("cargo tree runs");
+    assert!(
+        out.status.success(),
+        "cargo tree failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mut features: BTreeMap<String, std::collections::BTreeSet<String>> = BTreeMap::new();
+    for line in String::from_utf8_lossy(&out.stdout).lines() {
+        let Some((package, f)) = line.split_once('|') else {
+            continue;
+        };
+        // Workspace members (a path in the id) may differ on purpose: the runtime's `macros`
+        // feature is on for users and off inside the proc-macro's own graph.
+        if package.contains(" (/") || package.contains("(proc-macro) (/") {
+            continue;
+        }
+        let package = package.trim_end_matches(" (*)").to_string();
+        features.entry(package).or_default().insert(f.to_string());
+    }
+    assert!(
+        features.len() > 100,
+        "cargo tree listed only {} packages",
+        features.len()
+    );
+    let split: Vec<String> = features
+        .iter()
+        .filter(|(_, sets)| sets.len() > 1)
+        .map(|(p, sets)| format!("{p}: {sets:?}"))
+        .collect();
+    assert!(
+        split.is_empty(),
+        "these dependencies resolve to different features on the proc-macro and the normal side, \
+         so they and everything above them compile twice; add the union of their features to \
+         workspace-hack/Cargo.toml:\n{}",
+        split.join("\n")
+    );
+}
+
+/// The workspace crates the proc-macro links (the verifier behind `controller!`) are built with
+/// the build-override profile (`opt-level = 2`, so that checks inside the compiler are fast); the
+/// tests link them too, and without a `[profile.dev.package.<name>]` entry with the same settings
+/// each of them would compile twice, once per profile.
+#[test]
+fn the_proc_macros_workspace_dependencies_have_one_profile() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let out = Command::new(cargo)
+        .current_dir(root)
+        .args([
+            "tree",
+            "-p",
+            "armgen-macros",
+            "--offline",
+            "--locked",
+            "-e",
+            "normal",
+        ])
+        .args(["--prefix", "none", "--format", "{p}"])
+        .output()
+        .expect("cargo tree runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let manifest = std::fs::read_to_string(format!("{root}/Cargo.toml")).unwrap();
+    let manifest: toml::Table = manifest.parse().expect("the workspace manifest parses");
+    let packages = manifest["profile"]["dev"]["package"]
+        .as_table()
+        .expect("[profile.dev.package.*] entries");
+    let mut missing = Vec::new();
+    let mut members = 0;
+    for line in String::from_utf8_lossy(&out.stdout).lines() {
+        // Workspace members carry their path: `armgen-gen v0.1.0 (/…/gen)`.
+        if !line.contains(" (/") || line.contains("(proc-macro)") {
+            continue;
+        }
+        members += 1;
+        let name = line.split(' ').next().unwrap();
+        let ok = packages.get(name).is_some_and(|p| {
+            p.get("opt-level").and_then(|v| v.as_integer()) == Some(2)
+                && p.get("debug").and_then(|v| v.as_str()) == Some("line-tables-only")
+        });
+        if !ok {
+            missing.push(name.to_string());
+        }
+    }
+    missing.sort();
+    missing.dedup();
+    assert!(members >= 2, "armgen-macros links no workspace crate?");
+    assert!(
+        missing.is_empty(),
+        "add `[profile.dev.package.<name>] opt-level = 2, debug = \"line-tables-only\"` to the \
+         workspace Cargo.toml for: {}",
+        missing.join(", ")
+    );
+}

@@ -1,0 +1,2 @@
+//! Feature unification only: no code. See `Cargo.toml` for why this crate exists.
+#![no_std]
