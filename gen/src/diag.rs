@@ -64,7 +64,16 @@ impl Diagnostic {
 
     /// Renders in the ecosystem's style, with a snippet of the offending line when `source` is given.
     pub fn render(&self, source: Option<&str>) -> String {
-        let mut out = format!("error: {}\n", self.message);
+        self.render_as("error", source)
+    }
+
+    /// [`render`](Self::render), headed `warning:` instead of `error:`.
+    pub fn render_warning(&self, source: Option<&str>) -> String {
+        self.render_as("warning", source)
+    }
+
+    fn render_as(&self, severity: &str, source: Option<&str>) -> String {
+        let mut out = format!("{severity}: {}\n", self.message);
         match self.location {
             Some(loc) => out.push_str(&format!(
                 "  --> {}:{}:{}\n",

@@ -329,6 +329,39 @@ pub struct Arm {
     pub elasticity: Option<Vec<Elasticity>>,
     /// Operating region.
     pub region: Region,
+    /// What the description reader accepted but flagged (physically inconsistent inertias,
+    /// limits read as "unbounded", a floating base joint read as fixed, a mass matrix that is
+    /// not positive definite at a sampled configuration), in file order. Every report of the arm
+    /// should record them; `armgen check --strict` turns them into errors.
+    pub warnings: Vec<Warning>,
+}
+
+/// What a [`Warning`] is about; lets callers treat some kinds more strictly than others.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub enum WarningKind {
+    /// An inertia tensor about the CoM violates the triangle inequality, or has a slightly negative
+    /// principal moment (rounding, at most 1e-9 of its trace).
+    InconsistentInertia,
+    /// A joint limit read as "no limit" (URDF `lower == upper` on a revolute joint, or a limit
+    /// beyond the magnitude caps).
+    UnboundedLimit,
+    /// A URDF `floating` joint from the root to the arm's base, read as a fixed base.
+    FloatingBase,
+    /// A link with mass 0 but a non-zero rotational inertia (kept as written).
+    MasslessInertia,
+    /// M(q) with the nominal parameters is not positive definite at a sampled configuration.
+    /// `armgen check` refuses an arm with this warning even without `--strict`.
+    SingularMassMatrix,
+}
+
+/// A located warning of the description reader: the diagnostic (file, line, column, message,
+/// help) and its kind.
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct Warning {
+    /// What the warning is about.
+    pub kind: WarningKind,
+    /// Where and what: rendered with [`Diagnostic::render_warning`](crate::diag::Diagnostic::render_warning).
+    pub diagnostic: crate::diag::Diagnostic,
 }
 
 impl Arm {

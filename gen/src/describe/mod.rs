@@ -4,6 +4,7 @@
 //! element, what is wrong and what would be right. The formats are documented in
 //! `docs/description-format.md`.
 
+pub mod mass_check;
 mod raw;
 mod toml_format;
 mod urdf;

@@ -5,12 +5,13 @@
 //! [`build`] checks what needs the whole arm (names, parents, loops, sizes, actuators, region),
 //! merges fixed joints and numbers the uncertain parameters.
 
+use std::cell::RefCell;
 use std::collections::HashMap;
 
 use crate::diag::Diagnostic;
 use crate::model::{
     self, Affine, Arm, Body, Elasticity, InertialParams, JointKind, Motor, Param, ParamKind, Pose,
-    Region, TrajectoryBounds, INERTIAL_NAMES,
+    Region, TrajectoryBounds, Warning, WarningKind, INERTIAL_NAMES,
 };
 
 use super::{MAX_DOF, MAX_LINKS};
@@ -18,16 +19,31 @@ use super::{MAX_DOF, MAX_LINKS};
 /// Byte range in the source text.
 pub(crate) type Span = (usize, usize);
 
-/// The file being read: for building diagnostics.
+/// The file being read: for building diagnostics, and the warnings collected so far.
 #[derive(Clone, Copy)]
 pub(crate) struct Ctx<'a> {
     pub file: &'a str,
     pub src: &'a str,
+    pub warnings: &'a RefCell<Vec<Warning>>,
 }
 
 impl Ctx<'_> {
     pub fn err(&self, span: Span, message: impl Into<String>) -> Diagnostic {
         Diagnostic::at(self.file, self.src, span, message)
+    }
+
+    /// Records a located warning (kept in [`Arm::warnings`]).
+    pub fn warn(
+        &self,
+        kind: WarningKind,
+        span: Span,
+        message: impl Into<String>,
+        help: impl Into<String>,
+    ) {
+        self.warnings.borrow_mut().push(Warning {
+            kind,
+            diagnostic: self.err(span, message).help(help),
+        });
     }
 }
 
@@ -283,7 +299,34 @@ pub(crate) fn check_uq(
     Ok(())
 }
 
+/// Checks a link mass: the nominal value ≥ 0 (0 is a massless frame: a tool flange, a sensor or
+/// camera frame), an uncertain range strictly positive. Negative masses are refused.
+pub(crate) fn check_mass(
+    ctx: &Ctx,
+    uq: &Uq,
+    what: &str,
+    spans: [Span; 3],
+) -> Result<(), Diagnostic> {
+    if uq.nominal < 0.0 {
+        return Err(ctx
+            .err(spans[0], format!("the {what} is negative ({})", uq.nominal))
+            .help("write a mass ≥ 0 in kg (0 for a massless frame)"));
+    }
+    check_uq(ctx, uq, what, uq.range.is_some(), spans)
+}
+
+/// Negative principal moments down to this fraction of the trace are rounding (a tensor written
+/// with a few digits, or computed from a CAD model) and load with a warning; below it the tensor
+/// is refused.
+pub(crate) const NEGATIVE_MOMENT_TOLERANCE: f64 = 1e-9;
+
 /// Checks an inertia tensor about the CoM. All zeros means a point mass (`None`).
+///
+/// Refused: a principal moment below −[`NEGATIVE_MOMENT_TOLERANCE`]·trace (not positive
+/// semidefinite). Loaded with a located warning: a slightly negative principal moment (rounding),
+/// and a violation of the triangle inequality I1 + I2 ≥ I3 beyond a relative 1e-6 of the trace
+/// (the message says by how much). Zero principal moments (rods, discs) are physical limits and
+/// load silently.
 pub(crate) fn check_inertia(
     ctx: &Ctx,
     link: &str,
@@ -299,25 +342,43 @@ pub(crate) fn check_inertia(
     let trace = e.iter().map(|v| v.abs()).sum::<f64>();
     let g = |v: f64| format!("{v:.5e}").parse::<f64>().unwrap_or(v);
     let fmt = |e: &[f64]| format!("{}, {}, {}", g(e[0]), g(e[1]), g(e[2]));
-    if e[0] <= 1e-12 * trace {
+    if e[0] < -NEGATIVE_MOMENT_TOLERANCE * trace {
         return Err(ctx
             .err(span, format!("the inertia of link `{link}` is not positive definite (principal moments {})", fmt(&e)))
             .help(
-                "the inertia about the centre of mass needs three positive principal moments; check the signs of \
+                "the inertia about the centre of mass needs three non-negative principal moments; check the signs of \
                  `ixy`, `ixz`, `iyz` (they are tensor entries, −∫xy dm, as in URDF), or use `inertia = \"point\"`",
             ));
     }
-    if e[0] + e[1] < e[2] - 1e-6 * trace {
-        return Err(ctx
-            .err(
-                span,
-                format!(
-                    "the inertia of link `{link}` violates the triangle inequality: principal moments {} have \
-                     I1 + I2 < I3",
-                    fmt(&e)
-                ),
-            )
-            .help("no rigid body has one principal moment larger than the sum of the other two; check the values"));
+    if e[0] < 0.0 {
+        ctx.warn(
+            WarningKind::InconsistentInertia,
+            span,
+            format!(
+                "the inertia of link `{link}` has a negative principal moment {} kg·m² (principal moments {}); \
+                 it is within rounding ({NEGATIVE_MOMENT_TOLERANCE:e} of the trace) and is kept as written",
+                g(e[0]),
+                fmt(&e)
+            ),
+            "a rigid body's principal moments are ≥ 0; round the tensor to a consistent one if this is not intended",
+        );
+    }
+    let deficit = e[2] - (e[0] + e[1]);
+    if deficit > 1e-6 * trace {
+        ctx.warn(
+            WarningKind::InconsistentInertia,
+            span,
+            format!(
+                "the inertia of link `{link}` violates the triangle inequality: principal moments {} have \
+                 I1 + I2 < I3 by {} kg·m² ({}% of I3); it is kept as written",
+                fmt(&e),
+                g(deficit),
+                g(100.0 * deficit / e[2])
+            ),
+            "no rigid body has one principal moment larger than the sum of the other two; the dynamics are \
+             computed with the tensor as given, but identification and physical-consistency arguments do not \
+             hold for it; `--strict` refuses it",
+        );
     }
     Ok(Some(inertia))
 }
@@ -696,6 +757,23 @@ pub(crate) fn build(ctx: &Ctx, raw: RawArm, source_label: &str) -> Result<Arm, D
 
         // Inertial parameters of this link, in its own frame.
         if let Some(inertial) = &l.inertial {
+            if inertial.mass.nominal == 0.0
+                && inertial.mass.range.is_none()
+                && inertial.inertia_c.is_some()
+            {
+                {
+                    ctx.warn(
+                        WarningKind::MasslessInertia,
+                        inertial.mass.span,
+                        format!(
+                            "link `{}` has mass 0 but a non-zero rotational inertia; the inertia is kept as written",
+                            l.name
+                        ),
+                        "a massless frame usually has a zero inertia too; write all zeros (or remove the \
+                         inertial) if the link is only a frame",
+                    );
+                }
+            }
             let lid = model::ident(&l.name);
             let has_uncertain = inertial.mass.range.is_some() || !inertial.uncertain.is_empty();
             if this_body.is_none() && has_uncertain {
@@ -841,6 +919,8 @@ pub(crate) fn build(ctx: &Ctx, raw: RawArm, source_label: &str) -> Result<Arm, D
         bodies[b].inertia = p;
     }
 
+    check_every_joint_moves_inertia(ctx, links, &body_link, &bodies)?;
+
     let motors = all_or_none(ctx, links, &body_link, motors, "a `motor`", "`motor`")?;
     let elasticity = all_or_none(
         ctx,
@@ -852,7 +932,7 @@ pub(crate) fn build(ctx: &Ctx, raw: RawArm, source_label: &str) -> Result<Arm, D
     )?;
     let region = build_region(ctx, links, &body_link, &bodies, &raw.region)?;
 
-    Ok(Arm {
+    let mut arm = Arm {
         name: model::ident(&raw.name),
         source: source_label.to_string(),
         description: raw.description,
@@ -862,7 +942,103 @@ pub(crate) fn build(ctx: &Ctx, raw: RawArm, source_label: &str) -> Result<Arm, D
         motors,
         elasticity,
         region,
-    })
+        warnings: Vec::new(),
+    };
+    if let Some((b, q, lambda)) = super::mass_check::first_singular_sample(&arm) {
+        let l = &links[body_link[b]];
+        let qs: Vec<String> = q.iter().map(|v| format!("{v:.4}")).collect();
+        ctx.warn(
+            WarningKind::SingularMassMatrix,
+            l.span,
+            format!(
+                "the mass matrix M(q) is not positive definite at q = [{}] (smallest eigenvalue {lambda:.3e}); \
+                 joint `{}` contributes most to the null direction",
+                qs.join(", "),
+                l.joint_name
+            ),
+            format!(
+                "the bodies that joint `{}` moves have no inertia about its axis (e.g. point masses on the axis); \
+                 give them an inertia tensor, add armature to the joint, or make the joint fixed",
+                l.joint_name
+            ),
+        );
+    }
+    let mut warnings = ctx.warnings.take();
+    warnings.sort_by_key(|w| w.diagnostic.span.map_or(usize::MAX, |s| s.0));
+    arm.warnings = warnings;
+    Ok(arm)
+}
+
+/// Refuses a moving joint whose subtree (its body and every body below it) has no inertial
+/// parameter at all and whose joint has no armature: its column of M would be zero, so M would be
+/// singular at every configuration and forward dynamics undefined.
+fn check_every_joint_moves_inertia(
+    ctx: &Ctx,
+    links: &[RawLink],
+    body_link: &[usize],
+    bodies: &[Body],
+) -> Result<(), Diagnostic> {
+    let n = bodies.len();
+    let has_inertia = |b: usize| {
+        bodies[b]
+            .inertia
+            .iter()
+            .any(|a| a.constant != 0.0 || a.coeffs.values().any(|c| *c != 0.0))
+    };
+    // Bodies are in topological order: accumulate children into parents from the leaves up.
+    let mut subtree: Vec<bool> = (0..n).map(has_inertia).collect();
+    for b in (0..n).rev() {
+        if let Some(p) = bodies[b].parent {
+            subtree[p] |= subtree[b];
+        }
+    }
+    for b in 0..n {
+        let armature = &bodies[b].armature;
+        let has_armature = armature.constant != 0.0 || !armature.coeffs.is_empty();
+        if !subtree[b] && !has_armature {
+            let l = &links[body_link[b]];
+            let carried: Vec<String> = links
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| {
+                    let mut cur = Some(*i);
+                    // Walk up to see whether link i is l or below it (by link names, within the file).
+                    for _ in 0..links.len() {
+                        match cur {
+                            Some(c) if c == body_link[b] => return true,
+                            Some(c) => {
+                                cur = links[c]
+                                    .parent
+                                    .as_ref()
+                                    .and_then(|(p, _)| links.iter().position(|x| x.name == *p))
+                            }
+                            None => return false,
+                        }
+                    }
+                    false
+                })
+                .map(|(_, x)| format!("`{}`", x.name))
+                .take(8)
+                .collect();
+            return Err(ctx
+                .err(
+                    l.span,
+                    format!(
+                        "joint `{}` moves no mass or inertia (the links it carries, {}, are massless) and has no \
+                         armature, so the mass matrix M would be singular",
+                        l.joint_name,
+                        carried.join(", ")
+                    ),
+                )
+                .help(format!(
+                    "lock the joint (make it `fixed`), give a link it carries a mass and inertia, or add armature \
+                     to joint `{}` (`armature = 0.01` in TOML, `<armature joint=\"{}\" value=\"0.01\"/>` in \
+                     URDF's `<armgen>`)",
+                    l.joint_name, l.joint_name
+                )));
+        }
+    }
+    Ok(())
 }
 
 fn model_line(ctx: &Ctx, span: Span) -> usize {

@@ -8,8 +8,8 @@ use toml::de::{DeArray, DeTable, DeValue};
 use toml::Spanned;
 
 use super::raw::{
-    self, check_inertia, check_sign, check_uq, closest, Ctx, Limit, PerJoint, RawArm, RawInertial,
-    RawKind, RawLink, RawRegion, Span, Spec, StdUq, Uq,
+    self, check_inertia, check_mass, check_sign, check_uq, closest, Ctx, Limit, PerJoint, RawArm,
+    RawInertial, RawKind, RawLink, RawRegion, Span, Spec, StdUq, Uq,
 };
 use super::{MAX_LINKS, MAX_TOML_BYTES};
 use crate::diag::Diagnostic;
@@ -265,9 +265,11 @@ const LINK_KEYS: &[&str] = &[
 
 /// Parses a TOML arm description.
 pub fn parse_toml(file_label: &str, source: &str) -> Result<Arm, Diagnostic> {
+    let warnings = std::cell::RefCell::new(Vec::new());
     let ctx = Ctx {
         file: file_label,
         src: source,
+        warnings: &warnings,
     };
     if source.len() > MAX_TOML_BYTES {
         let at = source.floor_char_boundary(MAX_TOML_BYTES);
@@ -643,7 +645,7 @@ fn parse_link(
         "give the link's mass in kg: `mass = 1.5`, or `mass = { nominal = 1.5, min = 1.0, max = 2.0 }` if uncertain",
     )?;
     let (mass, mass_spans) = uq(ctx, mass_v, "mass")?;
-    check_uq(ctx, &mass, &format!("mass of {what}"), true, mass_spans)?;
+    check_mass(ctx, &mass, &format!("mass of {what}"), mass_spans)?;
     Limit::MASS.check_uq(ctx, &mass, mass_spans, &format!("the mass of {what}"))?;
     let com = t.get("com").map_or(Ok([0.0; 3]), |v| {
         numbers::<3>(ctx, v, "com", "[x, y, z]", Limit::LENGTH)

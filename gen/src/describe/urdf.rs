@@ -8,12 +8,12 @@ use std::collections::{BTreeMap, HashMap};
 use roxmltree::{Document, Node, ParsingOptions};
 
 use super::raw::{
-    self, check_inertia, check_sign, check_uq, suggest, Ctx, Limit, PerJoint, RawArm, RawInertial,
-    RawKind, RawLink, RawRegion, Span, Spec, StdUq, Uq,
+    self, check_inertia, check_mass, check_sign, check_uq, suggest, Ctx, Limit, PerJoint, RawArm,
+    RawInertial, RawKind, RawLink, RawRegion, Span, Spec, StdUq, Uq,
 };
 use super::{UrdfOptions, MAX_LINKS};
 use crate::diag::Diagnostic;
-use crate::model::{Arm, Elasticity, Motor, Pose, INERTIAL_NAMES};
+use crate::model::{Arm, Elasticity, Motor, Pose, WarningKind, INERTIAL_NAMES};
 
 /// Default gravity for URDF descriptions (z up), m/s².
 pub const URDF_GRAVITY: [f64; 3] = [0.0, 0.0, -9.81];
@@ -185,9 +185,11 @@ fn xml_error(ctx: &Ctx, e: roxmltree::Error) -> Diagnostic {
 
 /// Parses a URDF description.
 pub fn parse_urdf(file_label: &str, source: &str, opts: &UrdfOptions) -> Result<Arm, Diagnostic> {
+    let warnings = std::cell::RefCell::new(Vec::new());
     let ctx = Ctx {
         file: file_label,
         src: source,
+        warnings: &warnings,
     };
     let doc = Document::parse_with_options(
         source,
@@ -319,7 +321,12 @@ pub fn parse_urdf(file_label: &str, source: &str, opts: &UrdfOptions) -> Result<
     };
 
     // Which links are rigidly attached to the base (through fixed joints only)?
-    let is_fixed = |j: usize| joint_nodes[j].attribute("type") == Some("fixed");
+    // A `floating` joint from the root is read as fixed (see `parse_joint`).
+    let is_fixed = |j: usize| match joint_nodes[j].attribute("type") {
+        Some("fixed") => true,
+        Some("floating") => joint_parent[j] == root,
+        _ => false,
+    };
     let on_base = |mut l: usize| -> bool {
         for _ in 0..link_nodes.len() {
             if l == root {
@@ -428,7 +435,27 @@ fn parse_joint(
         "continuous" => RawKind::Continuous,
         "prismatic" => RawKind::Prismatic,
         "fixed" => RawKind::Fixed,
-        "floating" | "planar" => {
+        "floating" if parent.is_none() => {
+            ctx.warn(
+                WarningKind::FloatingBase,
+                attr_span(jn, "type"),
+                format!(
+                    "joint `{name}` is `floating` from the root link: the arm's base is read as fixed to the root"
+                ),
+                "armgen models fixed-base arms; write `type=\"fixed\"` to say so and silence this warning",
+            );
+            RawKind::Fixed
+        }
+        "floating" => {
+            return Err(ctx
+                .err(
+                    attr_span(jn, "type"),
+                    format!("joint `{name}` is `floating` between two links of the arm, which armgen does not support"),
+                )
+                .help("a `floating` joint is read as a fixed base only from the root link; make this one `fixed`, \
+                       or split the description into one arm per floating body"))
+        }
+        "planar" => {
             return Err(ctx
                 .err(
                     attr_span(jn, "type"),
@@ -449,6 +476,20 @@ fn parse_joint(
                 )))
         }
     };
+    if let Some(m) = child(jn, "mimic") {
+        if kind != RawKind::Fixed {
+            let leader = m.attribute("joint").unwrap_or("?");
+            return Err(ctx
+                .err(
+                    el_span(m),
+                    format!("joint `{name}` mimics joint `{leader}`: coupled (mimic) joints are not supported"),
+                )
+                .help(format!(
+                    "lock joint `{name}`: make it `type=\"fixed\"` (its `<origin>` is then the locked position; a \
+                     gripper finger usually is), or remove `<mimic>` to make it an independent joint"
+                )));
+        }
+    }
     let pre = origin(ctx, jn)?;
     let mut axis = [1.0, 0.0, 0.0];
     if let Some(a) = child(jn, "axis") {
@@ -479,31 +520,74 @@ fn parse_joint(
             let bound = |key: &str| -> Result<f64, Diagnostic> {
                 match lim.attribute(key) {
                     None => Ok(0.0),
-                    Some(t) => limit.check(
-                        ctx,
-                        parse_finite(ctx, lim, key, t)?,
-                        attr_span(lim, key),
-                        &format!("`{key}`"),
-                    ),
+                    Some(t) => parse_finite(ctx, lim, key, t),
                 }
             };
             let lo = bound("lower")?;
             let hi = bound("upper")?;
-            if lo >= hi {
+            let unit = if kind == RawKind::Prismatic {
+                "m"
+            } else {
+                "rad"
+            };
+            if lo.abs() > limit.max || hi.abs() > limit.max {
+                // Vendor files write ±1e16 (or similar) for "no limit".
+                ctx.warn(
+                    WarningKind::UnboundedLimit,
+                    el_span(lim),
+                    format!(
+                        "the limits [{lo:e}, {hi:e}] {unit} of joint `{name}` exceed {:e}{}, so they are read as \
+                         \"no position limit\"",
+                        limit.max, limit.unit
+                    ),
+                    if kind == RawKind::Prismatic {
+                        "write the real travel as `lower`/`upper`, or give the region in `<armgen><region joint=\"…\" q=\"lo hi\"/>`"
+                    } else {
+                        "write the real limits, or `type=\"continuous\"`; the region defaults to [-π, π]"
+                    },
+                );
+            } else if lo == hi && kind == RawKind::Revolute {
+                // `lower="0" upper="0"` (or no `lower`/`upper` at all) is a common way to write
+                // "no limit" for a revolute joint.
+                ctx.warn(
+                    WarningKind::UnboundedLimit,
+                    el_span(lim),
+                    format!(
+                        "the limits of revolute joint `{name}` are equal (`lower` = `upper` = {lo}), so they are \
+                         read as \"no position limit\""
+                    ),
+                    "write the real limits, or `type=\"continuous\"`; the region defaults to [-π, π]",
+                );
+            } else if lo >= hi {
                 return Err(ctx
                     .err(el_span(lim), format!("the `lower` limit ({lo}) of joint `{name}` is not below its `upper` limit ({hi})"))
                     .help("write `lower` < `upper` (rad or m); use `type=\"continuous\"` for a joint without limits"));
+            } else {
+                limits = Some([lo, hi]);
             }
-            limits = Some([lo, hi]);
         }
         if kind != RawKind::Fixed {
             for (key, slot) in [("velocity", &mut velocity), ("effort", &mut effort)] {
-                if let Some(v) = num_attr(ctx, lim, key)? {
-                    // URDF writes 0 for "not given" fairly often: treat 0 as absent.
-                    if v != 0.0 {
-                        check_sign(ctx, v, attr_span(lim, key), key, true)?;
-                        *slot = Some(v);
-                    }
+                let Some(t) = lim.attribute(key) else {
+                    continue;
+                };
+                let v = parse_finite(ctx, lim, key, t)?;
+                if v.abs() > Limit::ANY.max {
+                    ctx.warn(
+                        WarningKind::UnboundedLimit,
+                        attr_span(lim, key),
+                        format!(
+                            "the `{key}` limit {v:e} of joint `{name}` exceeds {:e}, so it is read as \"not given\"",
+                            Limit::ANY.max
+                        ),
+                        "write the real limit (rad/s or m/s, N·m or N)",
+                    );
+                    continue;
+                }
+                // URDF writes 0 for "not given" fairly often: treat 0 as absent.
+                if v != 0.0 {
+                    check_sign(ctx, v, attr_span(lim, key), key, true)?;
+                    *slot = Some(v);
                 }
             }
         }
@@ -575,13 +659,7 @@ fn parse_inertial(ctx: &Ctx, link: Node) -> Result<Option<RawInertial>, Diagnost
         range: None,
         span: mspan,
     };
-    check_uq(
-        ctx,
-        &mass,
-        &format!("mass of link `{lname}`"),
-        true,
-        [mspan; 3],
-    )?;
+    check_mass(ctx, &mass, &format!("mass of link `{lname}`"), [mspan; 3])?;
     Limit::MASS.check(ctx, m, mspan, &format!("the mass of link `{lname}`"))?;
     let inertia_c = match child(inn, "inertia") {
         None => {
@@ -729,7 +807,12 @@ fn apply_extension(
             if t == "*" {
                 (0..links.len())
                     .filter(|&i| {
-                        links[i].inertial.is_some() && !on_base(link_index[links[i].name.as_str()])
+                        // Massless frames (no `<inertial>`, or mass 0) have no mass to vary.
+                        links[i]
+                            .inertial
+                            .as_ref()
+                            .is_some_and(|m| m.mass.nominal > 0.0)
+                            && !on_base(link_index[links[i].name.as_str()])
                     })
                     .collect()
             } else {
@@ -771,6 +854,11 @@ fn apply_extension(
                             .help("give the link an `<inertial>` with a `<mass>`"));
                     };
                     let m = inertial.mass.nominal;
+                    if m == 0.0 && rel != (None, None) {
+                        return Err(ctx
+                            .err(el_span(e), format!("link `{lname}` is massless (mass 0), so `min_factor` and `max_factor` give no range"))
+                            .help("give the range in kg (`min=\"…\" max=\"…\" nominal=\"…\"`), or the link's mass in its `<inertial>`"));
+                    }
                     let (nominal, min, max) = match (abs, rel) {
                         (Some((n, lo, hi)), (None, None)) => (n.unwrap_or(m), lo, hi),
                         (None, (Some(a), Some(b))) => (m, a * m, b * m),

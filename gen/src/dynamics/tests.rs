@@ -48,6 +48,7 @@ pub(crate) fn two_link() -> Arm {
         params: vec![param(0, 0.8), param(1, 2.3)],
         motors: None,
         elasticity: None,
+        warnings: Vec::new(),
         region: Region {
             q: vec![[-3.2, 3.2]; 2],
             qd: vec![5.0; 2],

@@ -1,0 +1,17 @@
+<?xml version="1.0"?>
+<!-- expect: the inertia of link `a` is not positive definite @ 8:7 -->
+<robot name="bad">
+  <link name="base"/>
+  <link name="a">
+    <inertial>
+      <mass value="1.0"/>
+      <inertia ixx="0.01" iyy="0.01" izz="-1e-6"/>
+    </inertial>
+  </link>
+  <joint name="j1" type="revolute">
+    <parent link="base"/>
+    <child link="a"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="10" velocity="2"/>
+  </joint>
+</robot>
