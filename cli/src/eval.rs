@@ -59,6 +59,8 @@ pub fn eval(
     let g = &d.graph;
     let out = json!({
         "arm": arm.name,
+        // The moving joints in the order of q (body order: parents first, otherwise file order).
+        "joints": arm.bodies.iter().map(|b| b.joint_name.clone()).collect::<Vec<_>>(),
         "q": env.q, "qd": env.qd, "qdd": env.qdd,
         "M": rows(&g.eval_all(&d.mass_matrix, &env), n),
         "C": rows(&g.eval_all(&d.coriolis, &env), n),

@@ -60,6 +60,10 @@ enum Command {
     Check {
         /// The description file.
         file: PathBuf,
+        /// Treat warnings (inconsistent inertias, limits read as unbounded, a floating base read as
+        /// fixed) as errors: exit 2 at the first.
+        #[arg(long)]
+        strict: bool,
     },
     /// Generate the arm's code: a ready-to-build crate into a new or empty directory, else
     /// (or with `--module`) the module files (`mod.rs`, `dynamics.rs`, `controllers/`).
@@ -89,6 +93,9 @@ enum Command {
         /// Write only the module files, even into a new or empty directory.
         #[arg(long)]
         module: bool,
+        /// Treat the description's warnings as errors (exit 2, nothing written).
+        #[arg(long)]
+        strict: bool,
     },
     /// Simulate a controller's closed loop with the generated plant and controller code.
     ///
@@ -144,6 +151,9 @@ enum Command {
         /// Exit 1 when any verdict is not PASS.
         #[arg(long)]
         deny_fail: bool,
+        /// Treat the description's warnings as errors (exit 2, nothing written).
+        #[arg(long)]
+        strict: bool,
     },
     /// Evaluate M, C, G, F, τ and Y at one state from the symbolic model; prints one JSON object.
     #[command(
@@ -190,19 +200,61 @@ fn load(file: &Path) -> Result<(armgen_gen::model::Arm, String), Failure> {
     r
 }
 
+/// Prints the description's warnings on stderr; with `strict` (or for the kinds in `refuse`) the
+/// first of them becomes the error (exit 2).
+fn warnings(
+    arm: &armgen_gen::model::Arm,
+    text: &str,
+    strict: bool,
+    refuse: &[armgen_gen::model::WarningKind],
+) -> Result<(), Failure> {
+    let fatal = arm
+        .warnings
+        .iter()
+        .position(|w| strict || refuse.contains(&w.kind));
+    for (i, w) in arm.warnings.iter().enumerate() {
+        if Some(i) != fatal {
+            eprint!("{}", w.diagnostic.render_warning(Some(text)));
+        }
+    }
+    match fatal {
+        None => Ok(()),
+        Some(i) => {
+            let mut d = arm.warnings[i].diagnostic.clone();
+            if strict {
+                d.help = Some(format!(
+                    "{} (a warning, an error with `--strict`)",
+                    d.help.unwrap_or_default()
+                ));
+            }
+            Err(Failure::Input(Box::new(d), Some(text.to_string())))
+        }
+    }
+}
+
 fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
         None => demo(),
         Some(Command::New { name, out }) => new::run(&name, out.as_deref()),
         Some(Command::List { controller }) => list::run(controller.as_deref()),
-        Some(Command::Check { file }) => {
-            let (arm, _) = load(&file)?;
+        Some(Command::Check { file, strict }) => {
+            let (arm, text) = load(&file)?;
+            // `check` refuses a mass matrix that is not positive definite whatever `--strict` says.
+            warnings(
+                &arm,
+                &text,
+                strict,
+                &[armgen_gen::model::WarningKind::SingularMassMatrix],
+            )?;
+            let joints: Vec<&str> = arm.bodies.iter().map(|b| b.joint_name.as_str()).collect();
             println!(
-                "{}: ok: arm `{}`, {} DOF, {} uncertain parameters",
+                "{}: ok: arm `{}`, {} DOF, {} uncertain parameters, {} warning(s); joints in the order of q: {}",
                 file.display(),
                 arm.name,
                 arm.dof(),
-                arm.params.len()
+                arm.params.len(),
+                arm.warnings.len(),
+                joints.join(", ")
             );
             Ok(())
         }
@@ -212,10 +264,12 @@ fn run(cli: Cli) -> Result<(), Failure> {
             controllers,
             gains,
             module,
+            strict,
         }) => {
             check_out_dir(&out)?;
             let given = gains.as_deref().map(report::read_gains).transpose()?;
             let (arm, text) = load(&file)?;
+            warnings(&arm, &text, strict, &[])?;
             let selected = crate_gen::select(&arm, controllers.as_deref())?;
             let as_crate = !module && crate_gen::is_new_or_empty(&out);
             if let Some(g) = &given {
@@ -309,7 +363,15 @@ fn run(cli: Cli) -> Result<(), Failure> {
             gains,
             out,
             deny_fail,
-        }) => report_cmd(&file, &controller, gains.as_deref(), &out, deny_fail),
+            strict,
+        }) => report_cmd(
+            &file,
+            &controller,
+            gains.as_deref(),
+            &out,
+            deny_fail,
+            strict,
+        ),
         Some(Command::Eval {
             file,
             q,
@@ -335,9 +397,11 @@ fn report_cmd(
     gains: Option<&str>,
     out: &Path,
     deny_fail: bool,
+    strict: bool,
 ) -> Result<(), Failure> {
     check_out_dir(out)?;
     let (arm, text) = load(file)?;
+    warnings(&arm, &text, strict, &[])?;
     let prep = armgen_sim::suite::Prepared::new(arm, &file.display().to_string(), &text);
     let slugs: Vec<&str> = if controller == "all" {
         armgen_gen::controllers::CATALOGUE

@@ -44,6 +44,10 @@ fn cases() -> Vec<Case> {
         .collect()
 }
 
+/// A one-joint arm whose only mass is a point on the joint axis: M(q) = 0 everywhere.
+const SINGULAR: &str = "name = \"singular\"\ngravity = [0.0, 0.0, -9.81]\nkinematics = \"dh\"\n\n\
+                        [[link]]\nname = \"spinner\"\ndh = { d = 0.1 }\nmass = 1.0\n";
+
 /// The sandbox every case runs in (see the header of `cases.txt`).
 fn sandbox() -> Sandbox {
     let sb = Sandbox::new("bad-args");
@@ -56,6 +60,10 @@ fn sandbox() -> Sandbox {
     copy(&root.join("generated/src/two_link/arm.toml"), "arm.toml");
     copy(&bad.join("04-negative-mass.toml"), "bad.toml");
     copy(&bad.join("24-malformed-xml.urdf"), "bad.urdf");
+    // Valid, with a warning (an inconsistent hand inertia), and valid but with a singular M.
+    let real = root.join("gen/tests/real-world");
+    copy(&real.join("05-panda-inconsistent-hand.urdf"), "warn.urdf");
+    std::fs::write(dir.join("singular.toml"), SINGULAR).unwrap();
     // A valid arm that is not bundled (the starter of `armgen new user_arm`).
     let starter = std::fs::read_to_string(root.join("cli/src/starter.toml")).unwrap();
     std::fs::write(
@@ -160,4 +168,46 @@ fn generate_into_a_file_is_bad_input() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(stderr.contains("is a file, not a directory"), "{stderr}");
     assert_eq!(std::fs::read(sb.path().join("afile")).unwrap(), before);
+}
+
+/// Without `--strict` a warning is printed (located, on stderr) and `check` succeeds.
+#[test]
+fn check_prints_warnings_and_accepts() {
+    let sb = sandbox();
+    let out = armgen(sb.path(), &["check", "warn.urdf"]);
+    assert_eq!(out.status.code(), Some(0));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr
+            .contains("warning: the inertia of link `panda_hand` violates the triangle inequality"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("warn.urdf:"), "{stderr}");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("1 warning(s)"), "{stdout}");
+    assert!(stdout.contains("panda_joint1, panda_joint2"), "{stdout}");
+}
+
+/// `armgen eval` names the moving joints in the order of q (the massless and fixed frames of the
+/// URDF are not among them).
+#[test]
+fn eval_names_the_joints_in_the_order_of_q() {
+    let sb = sandbox();
+    let q = "0.1,0.2,0.3,-1.0,0.5,1.0,0.7";
+    let out = armgen(sb.path(), &["eval", "warn.urdf", "--q", q]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let joints: Vec<&str> = v["joints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|j| j.as_str().unwrap())
+        .collect();
+    let want: Vec<String> = (1..=7).map(|i| format!("panda_joint{i}")).collect();
+    assert_eq!(joints, want);
 }
