@@ -1,4 +1,4 @@
-//! The whole journey of a user (DESIGN §1, journey 4), in one file: describe an arm (here the
+//! The whole journey of a user who instantiates a checked controller in their own code, in one file: describe an arm (here the
 //! book's two-link arm, `generated/src/two_link/arm.toml`), generate its code at compile time,
 //! instantiate a DCAL and a Slotine-Li controller whose gains are checked against their theorems
 //! by the compiler, and run each against the generated plant for a few seconds.

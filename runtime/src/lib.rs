@@ -109,8 +109,8 @@ pub trait Controller<const N: usize> {
     fn step(&mut self, t: f64, dt: f64, state: &State<N>, desired: &Desired<N>) -> Vector<N>;
 }
 
-/// A control law for an `N`-joint arm whose actuators have dynamics of their own (DESIGN §5:
-/// voltages for electrically driven (RLED) arms, motor torques for flexible-joint (RLFJ) arms).
+/// A control law for an `N`-joint arm whose actuators have dynamics of their own (the
+/// corrective controllers of Lewis et al. (2004) §7.4: voltages for electrically driven (RLED) arms, motor torques for flexible-joint (RLFJ) arms).
 ///
 /// [`Controller`] maps the link state to a joint torque; these laws also read the measured
 /// actuator state and command the actuator's input. The actuator state is an associated type so

@@ -241,7 +241,7 @@ impl Theory for ApproximateCt {
                         book states UUB without a bound.]"
                 .into(),
             source: "Lewis, Dawson, Abdallah (2004) §6.2 (approximate computed torque, UUB); bounds in the \
-                     style of Spong & Vidyasagar (1987), reference §2.0; bounded-real lemma"
+                     style of Spong & Vidyasagar (1987); bounded-real lemma"
                 .into(),
             derivation_link: "../../../docs/controllers/approximate-ct.md".into(),
         }

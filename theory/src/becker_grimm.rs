@@ -3,7 +3,7 @@
 //! C = (y1 s + y0)/(s + x0), closed loop (s + a)²(s + c)), analysed by the small-gain theorem in
 //! L2 with the H∞ norms of the closed-loop maps (bounded-real lemma, certified and re-checked).
 //!
-//! The book's statement was not recovered (reference §2.3, NOT FOUND); Becker & Grimm (1988)
+//! The book's statement was not recovered (NOT FOUND); Becker & Grimm (1988)
 //! showed how the L2 and L∞ settings differ. The theorem here is derived by armgen:
 //! pointwise ‖η‖ ≤ β‖v‖ + d0 + d1‖ė‖ + d2‖ė‖² (vector 2-norms, [`crate::model_error::error_terms`]).
 //! The quadratic term has no L2 gain; on the set ‖ė(t)‖ ≤ E it is below d2E‖ė‖, and E is taken
@@ -154,7 +154,7 @@ impl Theory for BeckerGrimm {
                 .into(),
             source: "Becker & Grimm (1988), On L2- and L∞-stability approaches for the robust control of \
                      robot manipulators, IEEE Trans. Autom. Control 33(1); Spong & Vidyasagar (1987); \
-                     Lewis, Dawson, Abdallah (2004) Theorem 5.2-4 (statement NOT FOUND, reference §2.3); \
+                     Lewis, Dawson, Abdallah (2004) Theorem 5.2-4 (statement NOT FOUND); \
                      bounded-real lemma"
                 .into(),
             derivation_link: "../../../docs/controllers/becker-grimm.md".into(),

@@ -4,7 +4,7 @@
 //! small-gain theorem in ∞-norms (peak values, the L∞ gains of the linear blocks as certified L1
 //! norms of impulse responses).
 //!
-//! The book's inequality (5.2.28) and its "k_v > 720" were not recovered (reference §2.2, NOT
+//! The book's inequality (5.2.28) and its "k_v > 720" were not recovered (NOT
 //! FOUND). The condition here is derived by armgen after Craig (1988) and the small-gain theorem
 //! (Desoer & Vidyasagar): with x(0) = 0 and the certified model-error bounds of
 //! [`crate::model_error::error_terms`],
@@ -79,7 +79,7 @@ impl Theory for CraigSmallGain {
                         not recovered.]"
                 .into(),
             source: "Craig (1988), Adaptive Control of Mechanical Manipulators; Lewis, Dawson, Abdallah \
-                     (2004) Theorem 5.2-2 and Example 5.2-2 (statement NOT FOUND, reference §2.2); \
+                     (2004) Theorem 5.2-2 and Example 5.2-2 (statement NOT FOUND); \
                      small-gain theorem (Desoer & Vidyasagar 1975)"
                 .into(),
             derivation_link: "../../../docs/controllers/craig-small-gain.md".into(),

@@ -1,5 +1,5 @@
 //! The saturation-type robust controller with a quadratic bounding function of Dawson, Qu, Lewis
-//! and Dorsey (1990) (Lewis et al., Theorem 5.3-5; reconstructed, reference §2.7):
+//! and Dorsey (1990) (Lewis et al., Theorem 5.3-5; reconstructed):
 //! τ = M̂(q)(q̈_d + K_v ė + K_p e + v_R) + N̂(q, q̇), w = BᵀPx (AᵀP + PA = −Q, here Q = I),
 //! v_R = ρ w/‖w‖ (‖w‖ > ε), ρ w/ε (‖w‖ ≤ ε), ρ(x) = γ₀ + γ₁‖x‖ + γ₂‖x‖² with user-chosen γᵢ.
 //!
@@ -25,7 +25,7 @@ pub struct DawsonSaturation;
 
 const SOURCE: &str =
     "derived by armgen after Dawson, Qu, Lewis, Dorsey (1990); Lewis et al. (2004) \
-                      Theorem 5.3-5 (reconstructed, reference §2.7)";
+                      Theorem 5.3-5 (reconstructed)";
 
 /// Relative safety on floating-point eigenvalues (lower ends shrunk, upper ends grown).
 const EIG_SAFETY: f64 = 1e-9;
@@ -197,8 +197,8 @@ impl Theory for DawsonSaturation {
                         book form was not recovered). [Derived by armgen after Dawson et al. (1990).]"
                 .into(),
             source: "Dawson, Qu, Lewis, Dorsey (1990), \"Robust control for the tracking of robot motion\", \
-                     Int. J. Control 52(3); Lewis, Dawson, Abdallah (2004), Theorem 5.3-5 (reconstructed, \
-                     reference §2.7; (5.3.15) not recovered)"
+                     Int. J. Control 52(3); Lewis, Dawson, Abdallah (2004), Theorem 5.3-5 (reconstructed; \
+                     (5.3.15) not recovered)"
                 .into(),
             derivation_link: "../../../docs/controllers/dawson-saturation.md".into(),
         }

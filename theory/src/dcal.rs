@@ -1,5 +1,5 @@
 //! DCAL, the desired compensation adaptation law (Sadegh & Horowitz 1990; Lewis et al. §7.2,
-//! Table 7.2.1), in the Dawson-style form of reference §4.1:
+//! Table 7.2.1), in the Dawson-style form of Lewis et al. (2004) Table 7.2.1:
 //! τ = Y_d θ̂ + K_v r + K_p e + k_a‖e‖²r, θ̂̇ = Γ Y_dᵀ r, r = ė + e, Y_d = Y(q_d, q̇_d, q̈_d).
 //!
 //! The bound ‖χ‖ ≤ ζ1‖e‖ + ζ2‖e‖² + ζ3‖r‖ + ζ4‖r‖‖e‖ on the difference χ between the actual and
@@ -146,7 +146,7 @@ pub fn analyse(ctx: &Context<'_>, gains: &Gains, sc: &Scenario) -> Result<Analys
     })
 }
 
-/// DCAL's gain conditions for the macro issue: the sign conditions, μ1 > 0, the K_p condition
+/// DCAL's gain conditions as `controller!` checks them: the sign conditions, μ1 > 0, the K_p condition
 /// (after (7.2.22)) and the K_v condition (after (7.2.25)) for the report's scenario (its initial
 /// condition enters the K_v condition through ‖y(0)‖), each with both sides and its margin.
 pub fn dcal_conditions(ctx: &Context<'_>, gains: &Gains) -> Vec<Condition> {

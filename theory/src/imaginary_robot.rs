@@ -12,7 +12,7 @@
 //! τ = M̄(q̈_d + K_v ė + K_p e) + N̂(q, q̇) (N̂ at the model θ̂), applied to the real arm gives
 //! ë + K_v ė + K_p e = η with η = M⁻¹((M − M̄)a + ΔN), a = q̈_d + Kx: the structure of Craig's
 //! design (Theorem 5.2-2) with ΔM replaced by D = M − M̄. The book's conditions (1)-(3) were not
-//! recovered (reference §2.8, NOT FOUND); the condition here is derived by armgen as a small gain
+//! recovered (NOT FOUND); the condition here is derived by armgen as a small gain
 //! in L∞ with the imaginary robot's norm ‖v‖_M̄ = √(vᵀM̄v) at each instant. In that norm the
 //! inertia error is the symmetric I − M̄^{½}M⁻¹M̄^{½}, so α_M̄ = sup max |1 − 1/μ| over the
 //! generalised eigenvalues μ of (M, M̄), certified by the eigenvalue branch and bound of L⁻¹ML⁻ᵀ
@@ -670,7 +670,7 @@ impl Theory for ImaginaryRobot {
                         conditions (1)-(3) of Theorem 5.4-1 were not recovered.]"
                 .into(),
             source: "Gu & Loh (1988), IEEE J. Robotics & Automation; Lewis, Dawson, Abdallah (2004) §5.4, \
-                     (5.4.4)-(5.4.6) and Theorem 5.4-1 (statement NOT FOUND, reference §2.8); proof \"an \
+                     (5.4.4)-(5.4.6) and Theorem 5.4-1 (statement NOT FOUND); proof \"an \
                      immediate result of Theorem 5.2-2\" (small gain, Desoer & Vidyasagar 1975)"
                 .into(),
             derivation_link: "../../../docs/controllers/imaginary-robot.md".into(),

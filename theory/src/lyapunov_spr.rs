@@ -1,5 +1,5 @@
 //! Static Lyapunov design with SPR output (Lewis et al., Theorem 5.2-1; the book's statement was
-//! not recovered, reference §2.1): nominal computed torque τ = M̂(q)(q̈_d + K_v ė + K_p e) + N̂(q, q̇)
+//! not recovered): nominal computed torque τ = M̂(q)(q̈_d + K_v ė + K_p e) + N̂(q, q̇)
 //! with K_v = 2aI, K_p = 4aI, so that u = −2a r with r = ė + 2e, and each joint's
 //! (s + 2)/(s² + 2as + 4a) is SPR for a > 1.
 //!
@@ -33,8 +33,7 @@ use nalgebra::DMatrix;
 /// The Lyapunov-SPR theory.
 pub struct LyapunovSpr;
 
-const SOURCE: &str =
-    "derived by armgen (Lewis et al. (2004) Theorem 5.2-1 not recovered; reference §2.0/§2.1, \
+const SOURCE: &str = "derived by armgen (Lewis et al. (2004) Theorem 5.2-1 not recovered; \
                       bounds after Spong & Vidyasagar (1987))";
 
 /// Relative safety on floating-point eigenvalues (lower ends shrunk, upper ends grown).
@@ -325,8 +324,8 @@ impl Theory for LyapunovSpr {
                         finite time, provided q, q̇ stay in the box where the bounds hold (checked). [Derived by \
                         armgen; the book's statement and its μ1, μ2, δ conditions were not recovered.]"
                 .into(),
-            source: "Lewis, Dawson, Abdallah (2004), Theorem 5.2-1 (statement not recovered, reference §2.1); \
-                     setting of reference §2.0 after Spong & Vidyasagar (1987); KYP lemma (Khalil Lemma 6.3)"
+            source: "Lewis, Dawson, Abdallah (2004), Theorem 5.2-1 (statement not recovered); \
+                     setting of Lewis et al. (2004) §5.2 after Spong & Vidyasagar (1987); KYP lemma (Khalil Lemma 6.3)"
                 .into(),
             derivation_link: "../../../docs/controllers/lyapunov-spr.md".into(),
         }

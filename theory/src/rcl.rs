@@ -1,5 +1,5 @@
 //! RCL, the repetitive control law (Sadegh, Horowitz, Kao & Tomizuka 1990; Lewis et al. §7.2,
-//! Table 7.2.2), in the saturated-learning form of reference §4.2:
+//! Table 7.2.2), in the saturated-learning form of Lewis et al. (2004) Table 7.2.2:
 //! τ = û + K_v r + K_p e + k_a‖e‖²r, û(t) = sat_β(û(t − T)) + k_L r(t).
 //!
 //! The learned signal replaces u_d = τ(q_d, q̇_d, q̈_d) (periodic); the saturation level must

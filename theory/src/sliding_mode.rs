@@ -20,7 +20,7 @@ use armgen_gen::model::Arm;
 pub struct SlidingMode;
 
 const SOURCE: &str =
-    "Slotine (1985); Slotine & Li (1991); Lewis et al. (2004) Theorem 5.3-2 (reconstructed, reference §2.5)";
+    "Slotine (1985); Slotine & Li (1991); Lewis et al. (2004) Theorem 5.3-2 (reconstructed)";
 const DERIVED: &str =
     "derived by armgen after Slotine & Li (1991): envelope of V̇ ≤ −rᵀK_v r + Σε_i/4";
 
@@ -97,8 +97,8 @@ impl Theory for SlidingMode {
                         [Explicit envelope derived by armgen after Slotine & Li (1991).]"
                 .into(),
             source: "Slotine (1985), Int. J. Control 42(6); Slotine & Li (1991), Applied Nonlinear \
-                     Control, §7.2, §9.3; Lewis, Dawson, Abdallah (2004), Theorem 5.3-2 (reconstructed, \
-                     reference §2.5)"
+                     Control, §7.2, §9.3; Lewis, Dawson, Abdallah (2004), Theorem 5.3-2 \
+                     (reconstructed)"
                 .into(),
             derivation_link: "../../../docs/controllers/sliding-mode.md".into(),
         }

@@ -58,7 +58,7 @@ impl Theory for SlotineLi {
     }
 
     fn default_gains(&self, _arm: &Arm) -> GainInput {
-        // robot1.m's values (reference §3.3).
+        // robot1.m's values.
         controllers::gains::input(&[
             ("kv", GainValue::Scalar(20.0)),
             ("lambda", GainValue::Scalar(5.0)),

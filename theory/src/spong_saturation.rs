@@ -4,7 +4,7 @@
 //!
 //! Closed loop M ṙ + C r + K_v r = Y(θ − θ̂ − v). With x = [e; ė],
 //! V = ½rᵀM(q)r + eᵀΛK_v e = xᵀP(q)x and V̇ = −xᵀQx + wᵀ(θ − θ̂ − v) ≤ −xᵀQx + ερ/4,
-//! Q = diag(ΛK_vΛ, K_v) (reference §2.6). The certified μ1, μ2 (every θ in its range) sandwich
+//! Q = diag(ΛK_vΛ, K_v). The certified μ1, μ2 (every θ in its range) sandwich
 //! V between xᵀP(μ1)x and xᵀP(μ2)x, which turns this into an explicit exponential envelope and
 //! ultimate bound (derived by armgen; see `docs/controllers/spong-saturation.md`).
 
@@ -22,8 +22,7 @@ use nalgebra::DMatrix;
 /// The Spong saturation theory.
 pub struct SpongSaturation;
 
-const SOURCE: &str =
-    "Spong (1992) §III; Lewis et al. (2004) Theorem 5.3-4 (reconstructed, reference §2.6)";
+const SOURCE: &str = "Spong (1992) §III; Lewis et al. (2004) Theorem 5.3-4 (reconstructed)";
 const DERIVED: &str = "derived by armgen after Spong (1992): envelope of V̇ ≤ −xᵀQx + ερ/4";
 
 /// Where in its range the simulated plant's θ lies: θ_plant = θ̂ + PLANT_OFFSET·(θ_max − θ̂).
@@ -200,7 +199,7 @@ impl Theory for SpongSaturation {
                 .into(),
             source: "Spong (1992), \"On the robust control of robot manipulators\", IEEE TAC 37(11), \
                      1782-1786; Lewis, Dawson, Abdallah (2004), Theorem 5.3-4, (5.3.12)-(5.3.14) \
-                     (reconstructed, reference §2.6)"
+                     (reconstructed)"
                 .into(),
             derivation_link: "../../../docs/controllers/spong-saturation.md".into(),
         }

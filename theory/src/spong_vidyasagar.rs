@@ -12,7 +12,7 @@
 //!
 //! The error obeys ë = −v + η, η = M⁻¹(ΔM(q̈_d + v) + ΔN), so η → (v, ė, e) are the stable
 //! maps (y1 s + y0)/Δ, s(s + x0)/Δ, (s + x0)/Δ, Δ = (s + a)²(s + c), per joint. The book's
-//! statement and its error bound (2) were not recovered (reference §2.3, NOT FOUND). The theorem
+//! statement and its error bound (2) were not recovered (NOT FOUND). The theorem
 //! here is derived by armgen after Spong & Vidyasagar (1987) and the small-gain theorem in
 //! ∞-norms, exactly as [`super::craig_small_gain`] with K x replaced by v: with the certified
 //! terms of [`crate::model_error::error_terms`], h = sup‖η‖∞ obeys
@@ -68,7 +68,7 @@ impl Theory for SpongVidyasagar {
             source: "Spong & Vidyasagar (1987), Robust linear compensator design for nonlinear robotic \
                      control, IEEE J. Robotics Automat. 3(4); Vidyasagar (1985), Control System \
                      Synthesis: A Factorization Approach; Lewis, Dawson, Abdallah (2004) Theorem 5.2-3 \
-                     (statement NOT FOUND, reference §2.3)"
+                     (statement NOT FOUND)"
                 .into(),
             derivation_link: "../../../docs/controllers/spong-vidyasagar.md".into(),
         }

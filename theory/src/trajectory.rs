@@ -1,4 +1,4 @@
-//! Desired trajectories: the book's sinusoids (reference §1.1: q_d1 = g1 sin(2πt/T),
+//! Desired trajectories: the book's sinusoids (the two-link examples of Lewis et al. (2004): q_d1 = g1 sin(2πt/T),
 //! q_d2 = g2 cos(2πt/T)) generalised to n joints, and constant set points. Derivatives are
 //! analytic up to the fourth (flexible-joint backstepping needs them).
 

@@ -6,7 +6,7 @@
 //! e_f = q_f − q, v = K_p e_f + K_v ė_f + K_i ∫e_f and τ = M̂(q)(q̈_f + v) + N̂(q, q̇) (model θ̂),
 //! the plant at θ gives ë_f + K_v ė_f + K_p e_f + K_i ∫e_f = η, η = M⁻¹(ΔM(q̈_f + v) + ΔN): with
 //! z = [∫e_f; e_f; ė_f], ż = Az + Bη, A Hurwitz iff k_v k_p > k_i per joint (Routh). The book's
-//! statement was not recovered (reference §2.5, NOT FOUND); the theorem here is derived by armgen
+//! statement was not recovered (NOT FOUND); the theorem here is derived by armgen
 //! like [`super::craig_small_gain`]: ‖η‖∞ ≤ √nβ‖v‖∞ + d0 + d1√n‖ė_f‖∞ + d2 n‖ė_f‖∞² with the
 //! certified bounds of [`crate::model_error::error_terms`] and
 //! d0 = βQ_f + (ν_G + ν_C V_f²)/(1 − β̂) + ΔF/μ1, where V_f, Q_f bound the prefilter's sup ‖q̇_f‖, ‖q̈_f‖ for the scenario's trajectory

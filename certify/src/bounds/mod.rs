@@ -1,4 +1,4 @@
-//! Certified model bounds over the operating region (DESIGN §6).
+//! Certified model bounds over the operating region.
 //!
 //! The theorems behind the controllers need constants such as μ1 ≤ λ(M(q)) ≤ μ2, the Coriolis
 //! constant ζ_c with ‖C(q,x)y‖ ≤ ζ_c‖x‖‖y‖, and sup ‖G‖. A number a control engineer tunes gains

@@ -93,7 +93,7 @@ pub struct ControllerSpec {
     pub type_name: &'static str,
     /// Human name.
     pub title: &'static str,
-    /// Family (catalogue table of DESIGN §5).
+    /// Family: baseline, robust (Lewis et al. ch. 5), adaptive (ch. 6, Campion-Bastin) or advanced (ch. 7).
     pub family: &'static str,
     /// Where the law comes from.
     pub source: &'static str,
@@ -455,7 +455,7 @@ const SIGMA_CB: GainSpec = GainSpec {
     doc: "adaptation gains σᵢ² of the estimates p̂ (18a)",
 };
 
-/// The catalogue, in the order of DESIGN §5.
+/// The catalogue: the baselines first, then the robust, adaptive and advanced designs.
 pub static CATALOGUE: &[ControllerSpec] = &[
     ControllerSpec {
         slug: "computed-torque",
@@ -510,7 +510,7 @@ pub static CATALOGUE: &[ControllerSpec] = &[
         type_name: "DawsonSaturation",
         title: "Saturation-type robust controller with a quadratic bounding function (Dawson, Qu, Lewis, Dorsey 1990)",
         family: "robust, ch. 5",
-        source: "Dawson, Qu, Lewis, Dorsey (1990), IJC 52; Lewis, Dawson, Abdallah (2004), Theorem 5.3-5 (reconstructed, reference §2.7); conditions and bounds derived by armgen",
+        source: "Dawson, Qu, Lewis, Dorsey (1990), IJC 52; Lewis, Dawson, Abdallah (2004), Theorem 5.3-5 (reconstructed); conditions and bounds derived by armgen",
         doc_page: "dawson-saturation.md",
         gains: &[KP, KV, GAMMA0_DQLD, GAMMA1_DQLD, GAMMA2_DQLD, EPS_DQLD, THETA_ERROR],
         adaptive: false,

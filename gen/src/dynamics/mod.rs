@@ -1,4 +1,4 @@
-//! Dynamics of an arm as symbolic expressions: everything DESIGN §4 lists.
+//! Dynamics of an arm as symbolic expressions: everything the generated code evaluates.
 //!
 //! * τ = M(q) q̈ + C(q, q̇) q̇ + G(q) + F(q̇) from a symbolic RNEA ([`rnea`]) plus friction and
 //!   the armature (I_a,i q̈_i; M gets I_a on its diagonal);

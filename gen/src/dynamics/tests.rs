@@ -128,7 +128,7 @@ fn two_link_matches_closed_form() {
             assert!(close(yt, got_tau[i], 1e-12));
             assert!(tau0[i].abs() < 1e-12);
         }
-        // The book's plain regressor W (reference §1.1 (a)): W11, W12, W21 = 0, W22.
+        // The book's plain regressor W (Lewis et al. (2004) Example 3.2.2): W11, W12, W21 = 0, W22.
         let (qdd1, qdd2) = (env.qdd[0], env.qdd[1]);
         let w11 = a1 * a1 * qdd1 + g * a1 * c1;
         let w12 = (a1 * a1 + 2.0 * a1 * a2 * c2 + a2 * a2) * qdd1 + (a2 * a2 + a1 * a2 * c2) * qdd2

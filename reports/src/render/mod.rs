@@ -101,7 +101,7 @@ pub struct Simulation {
     /// Desired positions.
     #[serde(default)]
     pub q_des: Matrix,
-    /// Desired velocities (the desired-trajectory samples the issue calls `qd_des`).
+    /// Desired velocities (the desired-trajectory samples `q̇_d(t_k)`, named `qd_des` in the JSON).
     pub qd_des: Matrix,
     /// Tracking error `e = q_des - q` (or as the controller defines it).
     pub e: Matrix,

@@ -7,7 +7,7 @@
 //! (1 + k_p,i)/(2k_p,i k_v,i) ė_i); v_R = ρ w/‖w‖ if ‖w‖ > ε, ρ w/ε otherwise, with
 //! ρ(x) = γ₀ + γ₁‖x‖ + γ₂‖x‖². `theta_error` (ε_θ) is the model error the report verifies the
 //! gains for; the law does not use it. Theorem and conditions: `docs/controllers/dawson-saturation.md`.
-//! Source: Dawson, Qu, Lewis, Dorsey (1990), IJC 52; Lewis, Dawson, Abdallah (2004), Theorem 5.3-5 (reconstructed, reference §2.7); conditions and bounds derived by armgen.
+//! Source: Dawson, Qu, Lewis, Dorsey (1990), IJC 52; Lewis, Dawson, Abdallah (2004), Theorem 5.3-5 (reconstructed); conditions and bounds derived by armgen.
 use armgen::nalgebra::SVector;
 use super::super as arm;
 use arm::{DOF, PARAMS};
