@@ -9,7 +9,7 @@ use armgen_certify::verdict::Verdict;
 use armgen_gen::controllers::{self, GainValue, Gains};
 use armgen_sim::simulate;
 use armgen_sim::suite::{self, BundledArm, Prepared};
-use armgen_theory::{self as theory, craig_small_gain, Context};
+use armgen_theory::{self as theory, craig_small_gain, small_gain, Context};
 
 #[test]
 fn craig_small_gain() {
@@ -25,7 +25,7 @@ fn craig_small_gain() {
     let g = Gains::resolve(spec, 2, p.arm.params.len(), &input).unwrap();
     let bound = craig_small_gain::error_bound(&ctx, &g).unwrap();
     let (kp, kv) = (g.diagonal("kp"), g.diagonal("kv"));
-    let (lg, _) = craig_small_gain::loop_gains(&kp, &kv).unwrap();
+    let (lg, _) = small_gain::loop_gains(&kp, &kv).unwrap();
     let h_star = bound / lg.e[1];
 
     let sc = th.scenario(&p.arm);

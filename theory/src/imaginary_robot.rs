@@ -945,7 +945,7 @@ mod tests {
         (arm, d)
     }
 
-    const TWO_LINK: &str = include_str!("../../../generated/src/two_link/arm.toml");
+    const TWO_LINK: &str = include_str!("../../generated/src/two_link/arm.toml");
 
     /// Two perpendicular prismatic joints (a Cartesian chain): M = diag(m1 + m2, m2), C = 0.
     const CARTESIAN: &str = r#"

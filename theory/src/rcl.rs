@@ -378,7 +378,7 @@ mod tests {
     fn beta_has_one_entry_per_joint_above_the_certified_sup() {
         let arm = armgen_gen::describe::parse_toml(
             "t.toml",
-            include_str!("../../../generated/src/rled_one_link/arm.toml"),
+            include_str!("../../generated/src/rled_one_link/arm.toml"),
         )
         .unwrap();
         let d = armgen_gen::dynamics::derive(&arm);

@@ -277,6 +277,7 @@ pub fn error_bound(ctx: &Context<'_>, gains: &Gains) -> Option<(f64, f64)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::compensator::{Compensator, LoopGains, LoopOutput};
     use nalgebra::Complex;
 
     /// (s + a)²(s + c) expanded by hand.
