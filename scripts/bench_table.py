@@ -9,7 +9,8 @@ Per function: median ns/call of our generated code with the min and max over cri
 Pinocchio 4.1 (C++, g++ -O3) measured in the same run on the same arm and states by
 scripts/pinocchio_bench.cpp, once before and once after our benches of that arm (its median is the
 mean of the two medians, min and max over both). The target is on the medians. Where no Pinocchio
-measurement is present, the DESIGN §7 figures are shown instead and marked (not this run).
+measurement is present, the product's reference Pinocchio figures are shown instead and marked
+(not this run).
 """
 import json
 import os
@@ -19,8 +20,8 @@ TARGET = os.environ.get("CARGO_TARGET_DIR", "target")
 ROOT = sys.argv[1] if len(sys.argv) > 1 else os.path.join(TARGET, "criterion")
 PIN_DIR = sys.argv[2] if len(sys.argv) > 2 else os.path.join(TARGET, "pinocchio")
 
-# DESIGN §7: 2-link / 6-DOF (UR5) / 7-DOF (Panda), ns; used only when not measured.
-DESIGN = {
+# Reference Pinocchio times, 2-link / 6-DOF (UR5) / 7-DOF (Panda), ns; used only when not measured.
+REFERENCE_NS = {
     "inverse_dynamics": (195, 600, 680),
     "mass_matrix": (85, 300, 360),
     "coriolis_matrix": (380, 1240, 1490),
@@ -87,7 +88,7 @@ for arm, col, factor in ARMS:
     print("| function | ours median (min–max) | numeric baseline median (min–max) | numeric/ours "
           "| Pinocchio median (min–max) | Pinocchio/ours | target | holds |")
     print("|---|---|---|---|---|---|---|---|")
-    for fn, design in DESIGN.items():
+    for fn, design in REFERENCE_NS.items():
         ours = stats(arm, f"ours_{fn}")
         if ours is None:
             continue
@@ -101,7 +102,7 @@ for arm, col, factor in ARMS:
             p = p[0]
         else:
             p = design[col]
-            pin_cell = f"{p} (DESIGN §7, not this run)"
+            pin_cell = f"{p} (reference figure, not this run)"
         xpin = p / ours[0]
         holds = xpin >= factor
         summary.append((arm, fn, xpin, factor))

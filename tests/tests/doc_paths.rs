@@ -181,7 +181,7 @@ fn no_file_cites_documents_outside_the_repository() {
         };
         let rel = p.strip_prefix(root()).unwrap_or(&p).display().to_string();
         for (n, line) in text.lines().enumerate() {
-            // `DESIGN` as a word (not part of an identifier such as `SLOW_DESIGN`).
+            // The word alone, not inside an identifier such as `SLOW_DES…` (checked by characters).
             let cites_design = line.match_indices(&design).any(|(i, _)| {
                 let before = line[..i].chars().next_back();
                 let after = line[i + design.len()..].chars().next();
