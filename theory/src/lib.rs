@@ -14,7 +14,7 @@
 //! the certified L∞ gains of the PD error loop; [`compensator`] the Spong–Vidyasagar
 //! compensators; [`zeta`] the DCAL/RCL constants ζ1..ζ4.
 //!
-//! * [`checks`]: theorem, conditions, bound and LMI entries; [`format`]: the number formatting
+//! * [`checks`]: theorem, conditions, bound and LMI entries; [`format`](mod@format): the number formatting
 //!   their notes and the reports share.
 //! * [`trajectory`], [`scenario`]: desired trajectories and what a report simulates (the crate
 //!   `armgen-sim` runs it with the generated code: this crate does not depend on the runtime, so
