@@ -82,7 +82,7 @@ fn needs_escape(c: char) -> bool {
 ///
 /// * unchanged if every character is [plain](self) (`generated/src/two_link/arm.toml`);
 /// * in single quotes if it has only other printable characters (`'my arm.toml'`);
-/// * else in ANSI-C quotes, `$'…'`, with every character of [`needs_escape`] written as `\n`,
+/// * else in ANSI-C quotes, `$'…'`, with every character of `needs_escape` written as `\n`,
 ///   `\t`, `\r`, `\'`, `\\`, `\xHH` or `\uHHHH` (`$'a\npub fn pwned() {} //x.toml'`).
 ///
 /// The result never holds a line break, a control character or a backtick.
@@ -112,7 +112,7 @@ pub fn shell_quote(arg: &str) -> String {
     s
 }
 
-/// `text` with every [invisible] character written as a Rust-style escape (`\n`, `\u{202e}`),
+/// `text` with every invisible character (see `invisible`) written as a Rust-style escape (`\n`, `\u{202e}`),
 /// for free text (a description line) placed in a comment of generated code: nothing in it can
 /// end the comment, and rustc's lint against bidirectional controls cannot fire.
 pub fn comment_safe(text: &str) -> String {
