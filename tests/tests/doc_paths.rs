@@ -153,7 +153,7 @@ fn text_files() -> Vec<PathBuf> {
                     walk(&p, out);
                 }
             } else if [
-                "rs", "md", "toml", "tera", "json", "txt", "in", "urdf", "sh", "py",
+                "rs", "md", "toml", "tera", "json", "txt", "in", "urdf", "sh", "py", "stderr",
             ]
             .iter()
             .any(|x| name.ends_with(&format!(".{x}")))
@@ -174,6 +174,8 @@ fn no_file_cites_documents_outside_the_repository() {
     let design = ["DES", "IGN"].concat();
     let shared = ["../", "shared"].concat();
     let reference = ["shared/", "reference"].concat();
+    // The outside reference document's section numbers, as theory strings used to cite them.
+    let reference_section = ["reference ", "§"].concat();
     let mut found = Vec::new();
     for p in text_files() {
         let Ok(text) = std::fs::read_to_string(&p) else {
@@ -188,7 +190,11 @@ fn no_file_cites_documents_outside_the_repository() {
                 let ident = |c: Option<char>| c.is_some_and(|c| c.is_alphanumeric() || c == '_');
                 !ident(before) && !ident(after)
             });
-            if cites_design || line.contains(&shared) || line.contains(&reference) {
+            if cites_design
+                || line.contains(&shared)
+                || line.contains(&reference)
+                || line.contains(&reference_section)
+            {
                 found.push(format!("{rel}:{}: {}", n + 1, line.trim()));
             }
         }
