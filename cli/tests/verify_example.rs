@@ -1,6 +1,6 @@
 //! The two ways to the verification report of a generated crate's controller write the same
 //! files: `armgen report arm.toml …` run in the crate (the CLI builds the crate's code under the
-//! temporary folder and runs its example as a subprocess), and what the example's `verify`
+//! user's cache folder and runs its example as a subprocess), and what the example's `verify`
 //! feature runs in process: `armgen_reports::report` with the example's gains and
 //! `armgen_reports::samples::GeneratedExample`, here fed with the samples that the compiled
 //! example code recorded. The example's own build with `verify` takes minutes (the verifier), too
@@ -13,7 +13,7 @@ use armgen_reports::report::{output_files, report};
 use armgen_reports::samples::GeneratedExample;
 use armgen_theory::scenario::Scenario;
 use armgen_theory::Context;
-use common::{armgen, snapshot, Sandbox};
+use common::{armgen, snapshot, test_cache, Sandbox};
 
 fn text(b: &[u8]) -> String {
     String::from_utf8_lossy(b).into_owned()
@@ -32,8 +32,8 @@ fn gain_arg(example: &str) -> String {
 #[test]
 fn the_verify_example_and_armgen_report_write_the_same_files() {
     let sb = Sandbox::new("verify-same");
-    // An arm name of its own: the CLI's build folder under the temporary folder is per arm, and
-    // other tests build theirs at the same time.
+    // An arm name of its own: the CLI's build folder under the cache folder is per arm, and other
+    // tests build theirs at the same time.
     assert!(armgen(sb.path(), &["new", "verify_arm"]).status.success());
     let out = armgen(
         sb.path(),
@@ -67,7 +67,7 @@ fn the_verify_example_and_armgen_report_write_the_same_files() {
         text(&out.stdout),
         text(&out.stderr)
     );
-    let build = std::env::temp_dir().join("armgen-report/verify_arm");
+    let build = test_cache().join("armgen/report/verify_arm");
     let recorded = std::fs::read_to_string(build.join("samples/pd-gravity.json")).unwrap();
 
     // The example's `verify` path: its description copy, its gains, the same functions.
