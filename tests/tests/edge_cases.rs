@@ -310,12 +310,16 @@ fn ill_conditioned_inertia_thin_rod() {
     compare(&arm, "principal moments 1e-9, 1, 1");
 }
 
-/// Beyond what armgen accepts as positive definite (smallest moment ≤ 1e-12 of the trace): one
-/// located diagnostic that says what is wrong and what to do.
+/// A principal moment of 1e-14 of the trace is a thin rod's physical limit and loads (and its
+/// dynamics equal the oracle's); a clearly negative moment (−1 % of the trace: not a rounding
+/// error of a tensor written with a few digits) is refused with one located diagnostic that says
+/// what is wrong and what to do.
 #[test]
-fn numerically_singular_inertia_is_refused_with_a_location() {
-    let src = chain_toml(&six(1.0, [1e-14, 1.0, 1.0]), [0.0, 0.0, -9.81]);
-    let d = armgen_gen::describe::parse_toml("edge.toml", &src).expect_err("singular inertia");
+fn numerically_singular_inertia_loads_and_a_negative_one_is_refused_with_a_location() {
+    let rod = parse(&chain_toml(&six(1.0, [1e-14, 1.0, 1.0]), [0.0, 0.0, -9.81]));
+    compare(&rod, "principal moments 1e-14, 1, 1");
+    let src = chain_toml(&six(1.0, [-0.02, 1.0, 1.0]), [0.0, 0.0, -9.81]);
+    let d = armgen_gen::describe::parse_toml("edge.toml", &src).expect_err("negative moment");
     assert!(
         d.message
             .contains("the inertia of link `l0` is not positive definite"),

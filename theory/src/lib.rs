@@ -223,22 +223,33 @@ mod tests {
         let mut named = 0;
         for entry in std::fs::read_dir(&dir).unwrap() {
             let path = entry.unwrap().path();
+            if path.ends_with("lib.rs") || path.is_dir() {
+                continue; // this test's own text names the patterns
+            }
             let text = std::fs::read_to_string(&path).unwrap();
-            let Some(slug) = text
+            // A theory names its controller; a shared module (no `find`) serves several, so a
+            // gain it names must be a gain of at least one controller of the catalogue.
+            let slug = text
                 .split("controllers::find(\"")
                 .nth(1)
-                .and_then(|s| s.split('"').next())
-            else {
-                continue;
+                .and_then(|s| s.split('"').next());
+            let known = |gain: &str| match slug {
+                Some(slug) => armgen_gen::controllers::find(slug)
+                    .unwrap()
+                    .gain(gain)
+                    .is_some(),
+                None => armgen_gen::controllers::CATALOGUE
+                    .iter()
+                    .any(|c| c.gain(gain).is_some()),
             };
-            let spec = armgen_gen::controllers::find(slug).unwrap();
             for pat in ["decided_by(\"", "gain: Some(\""] {
                 for piece in text.split(pat).skip(1) {
                     let gain = piece.split('"').next().unwrap();
                     assert!(
-                        spec.gain(gain).is_some(),
-                        "{}: `{gain}` is not a gain of `{slug}`",
-                        path.display()
+                        known(gain),
+                        "{}: `{gain}` is not a gain of `{}`",
+                        path.display(),
+                        slug.unwrap_or("any controller")
                     );
                     named += 1;
                 }
