@@ -1,7 +1,7 @@
 //! The macro-input bad-input corpus (`tests/macro-input/cases.txt`): each invocation of
 //! `armgen::arm!` or `armgen::controller!` that is wrong gives exactly one `compile_error!` with
 //! the expected message, and no panic. The proc-macros call these library functions unchanged
-//! (the trybuild UI tests in `macros/tests/ui/` check the spans a user sees for a few of them).
+//! (the UI tests in `macros/tests/ui/` check the spans a user sees for a few of them).
 
 use proc_macro2::TokenStream;
 use std::path::Path;
