@@ -279,7 +279,7 @@ pub fn check(input: &ControllerInput, manifest_dir: Option<&str>) -> Result<Chec
         })?;
         let dynamics = armgen_gen::dynamics::derive(&arm);
         let ctx = Context::new(&arm, &dynamics);
-        let checks = th.check(&ctx, &gains);
+        let checks = theory::run_check(th, &ctx, &gains);
         let theorem = th.theorem();
         let cite = format!("{} ({})", theorem.name, theorem.source);
         for c in checks
@@ -297,6 +297,27 @@ pub fn check(input: &ControllerInput, manifest_dir: Option<&str>) -> Result<Chec
                 span: deciding_span(input, l.gain.as_deref()),
                 message: lmi_message(spec, l, &cite),
             });
+        }
+        if problems.is_empty() {
+            // Every row passed; a conclusion the theorem needs may still be missing (a bound
+            // that could not be computed ends a theory's check early).
+            let ids: Vec<String> = th
+                .conclusions(&arm)
+                .iter()
+                .map(|c| c.id.to_string())
+                .collect();
+            for id in crate::render::missing_conclusions(&checks.conditions, &checks.lmis, &ids) {
+                problems.push(Problem {
+                    span: input.controller.span(),
+                    message: format!(
+                        "the stability conditions of `{}` are not complete: the theorem's conclusion \
+                         condition `{id}` was not evaluated; theorem: {cite} (help: see the report \
+                         of `armgen report` for why, or write `unverified` after the gains to skip \
+                         the stability checks)",
+                        spec.slug
+                    ),
+                });
+            }
         }
         if !problems.is_empty() {
             return Err(problems);

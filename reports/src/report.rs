@@ -6,7 +6,9 @@
 //! description, controller, gains and samples they write the same bytes. Only the
 //! [`SampleSource`] differs.
 
-use crate::render::{index_file, report_files, slug, Report, ReportSummary, Simulation};
+use crate::render::{
+    index_file, report_files, slug, Provenance, Report, ReportSummary, Simulation,
+};
 use crate::scenario::Scenario;
 use crate::theory::{self, common, Checks, Context, Theory};
 use armgen_gen::controllers::{self, GainError, GainInput, Gains};
@@ -73,7 +75,7 @@ pub fn report(
     )
     .map_err(ReportError::Gains)?;
     let t0 = Instant::now();
-    let mut checks = th.check(ctx, &gains);
+    let mut checks = theory::run_check(th, ctx, &gains);
     let t_check = t0.elapsed().as_secs_f64();
     let scenario = th.scenario(arm);
     let t1 = Instant::now();
@@ -101,6 +103,12 @@ pub fn report(
         lmis: checks.lmis,
         certificates: checks.certificates,
         simulation,
+        conclusions: th
+            .conclusions(arm)
+            .into_iter()
+            .map(|c| c.id.to_string())
+            .collect(),
+        provenance: Provenance::new(&canonical_description(arm)),
         regenerate: format!(
             "armgen report {source} --controller {} --gains '{}' -o reports/out",
             spec.slug,
@@ -115,6 +123,15 @@ pub fn report(
             .collect(),
         ),
     })
+}
+
+/// The text the description hash is taken of: the validated model (every number in shortest
+/// round-trip form), without the path it was read from, so the same description hashes the same
+/// wherever it lies.
+pub fn canonical_description(arm: &armgen_gen::model::Arm) -> String {
+    let mut a = arm.clone();
+    a.source = String::new();
+    format!("{a:?}")
 }
 
 /// `gains` as `armgen report --gains` takes them: `name=value,...` (values in JSON: a number, a

@@ -9,11 +9,13 @@
 //!   that produced it* — the certificate is rebuilt at the returned point and
 //!   its eigenvalues are recomputed with nalgebra against a stated tolerance.
 //!   A solver saying "solved" is never enough on its own.
-//! * [`Verdict::Fail`] is given only when there is positive evidence that the
-//!   property does not hold: a solver infeasibility certificate (or a clearly
-//!   negative optimal margin) together with, wherever one is available, an
-//!   independent argument such as an unstable eigenvalue or a frequency at which
-//!   the frequency-domain condition is violated.
+//! * [`Verdict::Fail`] of a theorem's condition means that a *sufficient* condition
+//!   is violated with certified numbers (or, for an LMI, that the solver certified
+//!   infeasibility or a clearly negative margin): the property is **not
+//!   certified** by this theorem. It is not evidence that the closed loop is
+//!   unstable — a sufficient condition can fail for a stable loop. Only rows of
+//!   evidence from an implementation or a simulation (role `evidence`) say
+//!   "unstable". Every report states which of the two its FAIL is.
 //! * [`Verdict::Inconclusive`] covers everything else: reduced-accuracy solver
 //!   exits, iteration limits, numerical errors, boundary cases that are decided
 //!   only at the level of rounding, and any disagreement between the solver and
@@ -34,9 +36,9 @@ pub enum Verdict {
     /// independently of the solver that produced it.
     #[serde(rename = "PASS")]
     Pass,
-    /// The property does not hold: the solver certified infeasibility (or a
-    /// negative optimal margin) and, where available, an independent argument
-    /// agrees.
+    /// Not certified: a sufficient condition of the theorem is violated with
+    /// certified numbers, or an LMI is certified infeasible (for evidence rows:
+    /// the implementation is unstable).
     #[serde(rename = "FAIL")]
     Fail,
     /// Neither of the above could be established; the report must say why.

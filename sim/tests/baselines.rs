@@ -231,10 +231,26 @@ fn same_json(a: &serde_json::Value, b: &serde_json::Value) -> bool {
 
 #[test]
 fn checked_in_reports_are_fresh() {
-    // The demo writes reports/out/two_link; a stale checked-in report names the command.
+    // The demo writes reports/out/two_link; a stale checked-in report names the command. With
+    // ARMGEN_WRITE_REPORTS=1 this test writes the reports (and the index) it computes instead of
+    // comparing, in the test profile (the demo's release build gives the same files up to the
+    // last bits of the JSON, which the comparison tolerates).
     let p = prepared();
     let ctx = Context::new(&p.arm, &p.dynamics);
     let out = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../reports/out");
+    if std::env::var_os("ARMGEN_WRITE_REPORTS").is_some() {
+        let reports: Vec<_> = theory::all()
+            .into_iter()
+            .filter(|t| t.spec().applies_to(&p.arm))
+            .map(|th| suite::report(&p, &ctx, th.spec().slug, None).unwrap())
+            .collect();
+        for f in armgen_reports::report::output_files(&out, "two_link", &reports) {
+            let path = out.join(&f.path);
+            std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+            std::fs::write(path, f.contents).unwrap();
+        }
+        return;
+    }
     for th in theory::all()
         .into_iter()
         .filter(|t| t.spec().applies_to(&p.arm))
@@ -252,7 +268,9 @@ fn checked_in_reports_are_fresh() {
             };
             assert!(
                 fresh,
-                "reports/out/{} is stale: run `cargo run --release` (the demo) to regenerate it",
+                "reports/out/{} is stale: run `cargo run --release` (the demo) to regenerate it \
+                 (or `ARMGEN_WRITE_REPORTS=1 cargo test -p armgen-sim --test baselines \
+                 checked_in_reports_are_fresh`)",
                 path.display()
             );
         }

@@ -16,9 +16,9 @@ pub struct ReportSummary {
     pub theorem: String,
     /// Overall verdict (computed).
     pub verdict: Verdict,
-    /// Number of conditions and LMI checks that PASS.
+    /// Number of counted checks (conditions and LMIs; not inputs, not figures) that PASS.
     pub passed: usize,
-    /// Number of conditions and LMI checks.
+    /// Number of counted checks.
     pub total: usize,
     /// Link to the Markdown report, relative to the index (`<controller>.md`).
     pub link: String,
@@ -26,11 +26,7 @@ pub struct ReportSummary {
 
 impl From<&Report> for ReportSummary {
     fn from(r: &Report) -> Self {
-        let verdicts = r
-            .conditions
-            .iter()
-            .map(|c| c.effective_verdict())
-            .chain(r.lmis.iter().map(|l| l.verdict));
+        let verdicts = r.counted_verdicts().into_iter();
         ReportSummary {
             controller: r.controller.clone(),
             theorem: r.theorem.name.clone(),

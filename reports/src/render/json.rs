@@ -3,7 +3,8 @@
 //! is the only non-deterministic content and is kept under its own key.
 
 use super::{
-    svg, BoundEntry, Condition, GainValue, LmiEntry, Report, SimSummary, Simulation, Theorem,
+    svg, BoundEntry, Condition, GainValue, LmiEntry, Provenance, Report, SimSummary, Simulation,
+    Theorem,
 };
 use crate::verdict::Verdict;
 use serde::Serialize;
@@ -16,6 +17,12 @@ struct JsonView<'a> {
     controller: &'a str,
     gains: &'a BTreeMap<String, GainValue>,
     verdict: Verdict,
+    /// What the verdict means, in words (see [`crate::verdict::Verdict::meaning`]).
+    verdict_meaning: &'static str,
+    /// Conclusion ids not backed by a PASS check (why a report is INCONCLUSIVE).
+    missing_conclusions: Vec<String>,
+    conclusions: &'a [String],
+    provenance: &'a Provenance,
     theorem: &'a Theorem,
     assumptions: &'a [String],
     conditions: &'a [Condition],
@@ -43,6 +50,10 @@ pub fn render_json(report: &Report) -> String {
         controller: &report.controller,
         gains: &report.gains,
         verdict: report.verdict(),
+        verdict_meaning: report.verdict_meaning(),
+        missing_conclusions: report.missing_conclusions(),
+        conclusions: &report.conclusions,
+        provenance: &report.provenance,
         theorem: &report.theorem,
         assumptions: &report.assumptions,
         conditions: &report.conditions,

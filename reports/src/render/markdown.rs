@@ -5,7 +5,7 @@
 
 use super::{
     fmt_gain, fmt_interval, fmt_interval_outward, fmt_num, fmt_side, svg, Condition, LmiEntry,
-    Matrix, Report,
+    Matrix, Report, Role,
 };
 use crate::verdict::Verdict;
 use serde::Serialize;
@@ -108,6 +108,7 @@ struct LmiRow {
     tolerance: String,
     verdict: &'static str,
     note: Option<String>,
+    note_cell: String,
     matrices: Vec<MatrixView>,
 }
 
@@ -141,8 +142,14 @@ struct View<'a> {
     arm_source: &'a str,
     controller: &'a str,
     verdict: &'static str,
+    verdict_meaning: &'static str,
     verdict_counts: String,
     non_pass: Vec<String>,
+    inputs: Vec<CondRow>,
+    figures: Vec<LmiRow>,
+    armgen_version: &'a str,
+    description_hash: &'a str,
+    schema_version: u32,
     gains: Vec<NameValue>,
     theorem: TheoremView<'a>,
     assumptions: &'a [String],
@@ -155,20 +162,24 @@ struct View<'a> {
 }
 
 fn counts(report: &Report) -> String {
-    let all: Vec<Verdict> = report
+    let all = report.counted_verdicts();
+    let n = |v: Verdict| all.iter().filter(|&&x| x == v).count();
+    let inputs = report
         .conditions
         .iter()
-        .map(|c| c.verdict)
-        .chain(report.lmis.iter().map(|l| l.verdict))
-        .collect();
-    let n = |v: Verdict| all.iter().filter(|&&x| x == v).count();
-    format!(
+        .filter(|c| c.role == Role::Input)
+        .count();
+    let mut s = format!(
         "{} checks: {} PASS, {} FAIL, {} INCONCLUSIVE",
         all.len(),
         n(Verdict::Pass),
         n(Verdict::Fail),
         n(Verdict::Inconclusive)
-    )
+    );
+    if inputs > 0 {
+        s.push_str(&format!("; {inputs} inputs validated, not counted"));
+    }
+    s
 }
 
 fn non_pass_condition(c: &Condition) -> Option<String> {
@@ -176,8 +187,13 @@ fn non_pass_condition(c: &Condition) -> Option<String> {
         return None;
     }
     let mut s = format!(
-        "{} — condition **{}** ({}): {} {} {} required, margin {}",
+        "{} — {} **{}** ({}): {} {} {} required, margin {}",
         c.verdict,
+        match c.role {
+            Role::Input => "input",
+            Role::Evidence => "evidence",
+            _ => "condition",
+        },
         c.name,
         c.source,
         fmt_side(c.lhs),
@@ -192,7 +208,7 @@ fn non_pass_condition(c: &Condition) -> Option<String> {
 }
 
 fn non_pass_lmi(l: &LmiEntry) -> Option<String> {
-    if l.verdict.is_pass() {
+    if l.verdict.is_pass() || l.role == Role::Figure {
         return None;
     }
     let mut s = format!(
@@ -215,7 +231,25 @@ fn view(report: &Report) -> View<'_> {
         .filter_map(non_pass_condition)
         .chain(report.lmis.iter().filter_map(non_pass_lmi))
         .collect();
-    if report.conditions.is_empty() && report.lmis.is_empty() {
+    for id in report.missing_conclusions() {
+        let present = report
+            .conditions
+            .iter()
+            .any(|c| c.id.as_deref() == Some(id.as_str()))
+            || report
+                .lmis
+                .iter()
+                .any(|l| l.id.as_deref() == Some(id.as_str()));
+        non_pass.push(format!(
+            "INCONCLUSIVE — conclusion condition `{id}` {}: the theorem's conclusion is not reached.",
+            if present {
+                "does not PASS"
+            } else {
+                "was not evaluated"
+            }
+        ));
+    }
+    if report.counted_verdicts().is_empty() {
         non_pass.push("INCONCLUSIVE — nothing was checked.".to_string());
     }
     let gains = report
@@ -226,19 +260,27 @@ fn view(report: &Report) -> View<'_> {
             value: cell(&fmt_gain(v)),
         })
         .collect();
+    let cond_row = |c: &Condition| CondRow {
+        name: cell(&c.name),
+        source: cell(&c.source),
+        lhs: fmt_side(c.lhs),
+        rel: c.relation.symbol(),
+        rhs: fmt_side(c.rhs),
+        margin: fmt_side(c.margin),
+        verdict: c.verdict.as_str(),
+        note: c.note.clone(),
+    };
     let conditions = report
         .conditions
         .iter()
-        .map(|c| CondRow {
-            name: cell(&c.name),
-            source: cell(&c.source),
-            lhs: fmt_side(c.lhs),
-            rel: c.relation.symbol(),
-            rhs: fmt_side(c.rhs),
-            margin: fmt_side(c.margin),
-            verdict: c.verdict.as_str(),
-            note: c.note.clone(),
-        })
+        .filter(|c| c.role != Role::Input)
+        .map(cond_row)
+        .collect();
+    let inputs = report
+        .conditions
+        .iter()
+        .filter(|c| c.role == Role::Input)
+        .map(cond_row)
         .collect();
     let bounds = report
         .bounds
@@ -253,36 +295,45 @@ fn view(report: &Report) -> View<'_> {
             method: cell(&b.method),
         })
         .collect();
+    let lmi_row = |l: &LmiEntry| {
+        let matrices = [
+            ("A", &l.a),
+            ("B", &l.b),
+            ("C", &l.c),
+            ("D", &l.d),
+            ("P", &l.p),
+        ]
+        .into_iter()
+        .filter_map(|(label, m)| {
+            m.as_ref().map(|m| MatrixView {
+                label,
+                text: fmt_matrix(m),
+            })
+        })
+        .collect();
+        LmiRow {
+            name: cell(&l.name),
+            kind: l.kind.as_str(),
+            value: opt_num(l.value),
+            min_eig: opt_num(l.min_eig),
+            tolerance: opt_num(l.tolerance),
+            verdict: l.verdict.as_str(),
+            note: l.note.clone(),
+            note_cell: cell(l.note.as_deref().unwrap_or("")),
+            matrices,
+        }
+    };
     let lmis = report
         .lmis
         .iter()
-        .map(|l| {
-            let matrices = [
-                ("A", &l.a),
-                ("B", &l.b),
-                ("C", &l.c),
-                ("D", &l.d),
-                ("P", &l.p),
-            ]
-            .into_iter()
-            .filter_map(|(label, m)| {
-                m.as_ref().map(|m| MatrixView {
-                    label,
-                    text: fmt_matrix(m),
-                })
-            })
-            .collect();
-            LmiRow {
-                name: cell(&l.name),
-                kind: l.kind.as_str(),
-                value: opt_num(l.value),
-                min_eig: opt_num(l.min_eig),
-                tolerance: opt_num(l.tolerance),
-                verdict: l.verdict.as_str(),
-                note: l.note.clone(),
-                matrices,
-            }
-        })
+        .filter(|l| l.role != Role::Figure)
+        .map(lmi_row)
+        .collect();
+    let figures = report
+        .lmis
+        .iter()
+        .filter(|l| l.role == Role::Figure)
+        .map(lmi_row)
         .collect();
     let simulation = report.simulation.as_ref().map(|s| {
         let sum = s.summary();
@@ -315,8 +366,14 @@ fn view(report: &Report) -> View<'_> {
         arm_source: &report.arm_source,
         controller: &report.controller,
         verdict: verdict.as_str(),
+        verdict_meaning: report.verdict_meaning(),
         verdict_counts: counts(report),
         non_pass,
+        inputs,
+        figures,
+        armgen_version: &report.provenance.armgen_version,
+        description_hash: &report.provenance.description_hash,
+        schema_version: report.provenance.schema_version,
         gains,
         theorem: TheoremView {
             name: &report.theorem.name,

@@ -76,12 +76,52 @@ pub struct Report {
     /// Closed-loop simulation, if one was run.
     #[serde(default)]
     pub simulation: Option<Simulation>,
-    /// The command that regenerates this report.
+    /// Ids of the conclusion conditions the theorem needs ([`Condition::id`], [`LmiEntry::id`]):
+    /// a report in which one of them is missing or not PASS cannot PASS.
+    #[serde(default)]
+    pub conclusions: Vec<String>,
+    /// Provenance: the armgen version, a hash of the description, the JSON schema version.
+    #[serde(default)]
+    pub provenance: Provenance,
+    /// The exact command that regenerates this report.
     pub regenerate: String,
     /// Wall-clock timings (seconds) by phase. Emitted only under the JSON key
     /// `timing`, never in the Markdown, so that everything else is deterministic.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub timing: Option<BTreeMap<String, f64>>,
+}
+
+/// The version of the report's JSON layout; raised whenever a field changes meaning or is added.
+pub const SCHEMA_VERSION: u32 = 2;
+
+/// Where a report comes from.
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Provenance {
+    /// armgen version (`CARGO_PKG_VERSION` of the reports crate) that wrote the report.
+    pub armgen_version: String,
+    /// FNV-1a 64-bit hash (hex) of the validated description, see [`description_hash`].
+    pub description_hash: String,
+    /// [`SCHEMA_VERSION`] of the JSON.
+    pub schema_version: u32,
+}
+
+impl Provenance {
+    /// The provenance of a report made now from a description whose canonical text is `canonical`.
+    pub fn new(canonical: &str) -> Provenance {
+        Provenance {
+            armgen_version: env!("CARGO_PKG_VERSION").into(),
+            description_hash: description_hash(canonical),
+            schema_version: SCHEMA_VERSION,
+        }
+    }
+}
+
+/// FNV-1a 64-bit hash of `text`, as 16 hex digits (identifies a description; not cryptographic).
+pub fn description_hash(text: &str) -> String {
+    use std::hash::Hasher;
+    let mut h = fnv::FnvHasher::default();
+    h.write(text.as_bytes());
+    format!("{:016x}", h.finish())
 }
 
 /// A controller gain: a scalar, a vector (e.g. a diagonal) or a matrix.
@@ -142,9 +182,40 @@ fn default_relation() -> Relation {
     Relation::Lt
 }
 
+/// What a row of a report is, and so whether it counts toward the verdict.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Role {
+    /// A condition of the theorem evaluated with certified numbers: counts toward the verdict.
+    #[default]
+    Check,
+    /// Validation of an input (a gain's sign, a period matching the trajectory): shown in its own
+    /// "Inputs" table and not counted as a check. It cannot make a report PASS; one that is not
+    /// PASS makes the report INCONCLUSIVE (the theorem's hypotheses on its inputs are not met).
+    Input,
+    /// A computed number (a gain bound, a norm) that later checks use: shown, never counted.
+    Figure,
+    /// Evidence from simulating an implementation (not part of the theorem): counts, and a FAIL
+    /// of it reads "unstable", not "not certified".
+    Evidence,
+}
+
+impl Role {
+    fn is_check(r: &Role) -> bool {
+        *r == Role::Check
+    }
+}
+
 /// One scalar condition of a theorem, `lhs <relation> rhs`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Condition {
+    /// Identifier of a conclusion condition (one the theorem's conclusion needs, see
+    /// [`Report::conclusions`]); `None` for the others.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub id: Option<String>,
+    /// What the row is (a check, an input validation, …); default a check.
+    #[serde(default, skip_serializing_if = "Role::is_check")]
+    pub role: Role,
     /// Name, e.g. "Kv > 0 (damping)".
     pub name: String,
     /// Where the condition comes from (theorem, equation).
@@ -222,6 +293,13 @@ impl LmiKind {
 /// One LMI / SDP check with its system realization and certificate.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LmiEntry {
+    /// Identifier of a conclusion check, as for [`Condition::id`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub id: Option<String>,
+    /// What the row is: a check (re-validated from its numbers, see
+    /// [`LmiEntry::effective_verdict`]) or a figure (a computed gain, shown, not counted).
+    #[serde(default, skip_serializing_if = "Role::is_check")]
+    pub role: Role,
     /// Name of the check.
     pub name: String,
     /// Kind of the check.
@@ -316,9 +394,10 @@ impl Simulation {
 }
 
 impl Report {
-    /// The overall verdict, computed from the conditions and LMIs (see [`overall_verdict`]).
+    /// The overall verdict, computed from the conditions, LMIs and conclusions (see
+    /// [`overall_verdict`]).
     pub fn verdict(&self) -> Verdict {
-        overall_verdict(&self.conditions, &self.lmis)
+        overall_verdict(&self.conditions, &self.lmis, &self.conclusions)
     }
 
     /// File stem of this report's files (the controller name, made path-safe).
@@ -368,11 +447,62 @@ impl Condition {
     }
 }
 
+impl Condition {
+    /// The condition as the conclusion condition `id` (see [`Report::conclusions`]).
+    pub fn concludes(mut self, id: &str) -> Condition {
+        self.id = Some(id.into());
+        self
+    }
+
+    /// The condition as an input validation ([`Role::Input`]).
+    pub fn input(mut self) -> Condition {
+        self.role = Role::Input;
+        self
+    }
+}
+
 impl LmiEntry {
     /// The check with `gain` as its deciding gain (see [`Condition::gain`]).
     pub fn decided_by(mut self, gain: &str) -> LmiEntry {
         self.gain = Some(gain.into());
         self
+    }
+
+    /// The check as the conclusion check `id` (see [`Report::conclusions`]).
+    pub fn concludes(mut self, id: &str) -> LmiEntry {
+        self.id = Some(id.into());
+        self
+    }
+
+    /// The entry as a figure ([`Role::Figure`]): a computed gain bound, shown, not counted.
+    pub fn figure(mut self) -> LmiEntry {
+        self.role = Role::Figure;
+        self
+    }
+
+    /// Whether a stored PASS is backed by the entry's own numbers: a certificate `P` with a
+    /// positive smallest eigenvalue for the Lyapunov, SPR and L2-gain kinds, a positive decrease
+    /// (`value`) for the Lyapunov and SPR kinds, a finite `value` for the gain kinds.
+    pub fn pass_is_consistent(&self) -> bool {
+        let pos = |x: Option<f64>| x.is_some_and(|v| v > 0.0);
+        let finite = self.value.is_some_and(f64::is_finite);
+        match self.kind {
+            LmiKind::Lyapunov | LmiKind::Spr => {
+                self.p.is_some() && pos(self.min_eig) && pos(self.value)
+            }
+            LmiKind::L2Gain => self.p.is_some() && pos(self.min_eig) && finite,
+            LmiKind::LinfGain | LmiKind::Other => finite,
+        }
+    }
+
+    /// The verdict used for this entry: the stored one, except that a PASS contradicted by its
+    /// own numbers counts as INCONCLUSIVE.
+    pub fn effective_verdict(&self) -> Verdict {
+        if self.verdict.is_pass() && !self.pass_is_consistent() {
+            Verdict::Inconclusive
+        } else {
+            self.verdict
+        }
     }
 }
 
@@ -398,23 +528,146 @@ impl Report {
                 c.verdict = v;
             }
         }
+        for l in &mut r.lmis {
+            let v = l.effective_verdict();
+            if v != l.verdict {
+                let why = format!(
+                    "stored verdict {} is not backed by its own numbers (needs a certificate with \
+                     λ_min > 0 and a positive, finite value); counted as {}",
+                    l.verdict, v
+                );
+                l.note = Some(match l.note.take() {
+                    Some(n) => format!("{n} ({why})"),
+                    None => why,
+                });
+                l.verdict = v;
+            }
+        }
         r
+    }
+
+    /// The effective verdicts of the rows that count ([`Role::Check`], [`Role::Evidence`]).
+    pub fn counted_verdicts(&self) -> Vec<Verdict> {
+        let counts = |r: Role| matches!(r, Role::Check | Role::Evidence);
+        self.conditions
+            .iter()
+            .filter(|c| counts(c.role))
+            .map(Condition::effective_verdict)
+            .chain(
+                self.lmis
+                    .iter()
+                    .filter(|l| counts(l.role))
+                    .map(LmiEntry::effective_verdict),
+            )
+            .collect()
+    }
+
+    /// The overall verdict in words: PASS is "certified"; FAIL is "not certified (a sufficient
+    /// condition fails)" when a condition of the theorem fails, "unstable" when only evidence
+    /// from an implementation or simulation does; INCONCLUSIVE is "not decided".
+    pub fn verdict_meaning(&self) -> &'static str {
+        match self.verdict() {
+            Verdict::Pass => {
+                "certified: every condition the theorem's conclusion needs was evaluated with certified \
+                 numbers and holds"
+            }
+            Verdict::Fail => {
+                let check_fails = self
+                    .conditions
+                    .iter()
+                    .filter(|c| c.role == Role::Check)
+                    .map(Condition::effective_verdict)
+                    .chain(
+                        self.lmis
+                            .iter()
+                            .filter(|l| l.role == Role::Check)
+                            .map(LmiEntry::effective_verdict),
+                    )
+                    .any(|v| v == Verdict::Fail);
+                if check_fails {
+                    "not certified (a sufficient condition fails): the theorem does not apply with \
+                     these gains and bounds; the closed loop may still be stable"
+                } else {
+                    "unstable: evidence from the implementation or its simulation shows the loop \
+                     does not converge"
+                }
+            }
+            Verdict::Inconclusive => {
+                "not decided: a condition, an input or a conclusion the theorem needs could not be \
+                 evaluated or is decided only at rounding level"
+            }
+        }
+    }
+
+    /// The conclusion ids the report declares but does not back with a PASS check: missing from
+    /// the checks, or present but not PASS.
+    pub fn missing_conclusions(&self) -> Vec<String> {
+        missing_conclusions(&self.conditions, &self.lmis, &self.conclusions)
     }
 }
 
-/// The overall verdict rule: FAIL if any condition or LMI is FAIL; PASS only if
-/// there is at least one and all are PASS; INCONCLUSIVE otherwise (including
-/// when there is nothing to check). Conditions count with their
-/// [`Condition::effective_verdict`].
-pub fn overall_verdict(conditions: &[Condition], lmis: &[LmiEntry]) -> Verdict {
+/// The ids of `conclusions` that no counted condition or LMI with that id backs with a PASS.
+pub fn missing_conclusions(
+    conditions: &[Condition],
+    lmis: &[LmiEntry],
+    conclusions: &[String],
+) -> Vec<String> {
+    conclusions
+        .iter()
+        .filter(|id| {
+            let c = conditions.iter().any(|c| {
+                c.role == Role::Check
+                    && c.id.as_deref() == Some(id.as_str())
+                    && c.effective_verdict().is_pass()
+            });
+            let l = lmis.iter().any(|l| {
+                l.role == Role::Check
+                    && l.id.as_deref() == Some(id.as_str())
+                    && l.effective_verdict().is_pass()
+            });
+            !(c || l)
+        })
+        .cloned()
+        .collect()
+}
+
+/// The overall verdict rule. Counted are the conditions and LMIs with [`Role::Check`] or
+/// [`Role::Evidence`], each with its effective verdict (re-validated from its numbers):
+/// * FAIL if any counted row is FAIL (for a theorem's condition: a sufficient condition is
+///   violated, so the property is *not certified*; for evidence: the implementation is unstable);
+/// * else INCONCLUSIVE if an input validation ([`Role::Input`]) is not PASS, if a conclusion id
+///   in `conclusions` is not backed by a PASS row, if any counted row is not PASS, or if nothing
+///   is counted;
+/// * else PASS.
+///
+/// Figures ([`Role::Figure`]) never count.
+pub fn overall_verdict(
+    conditions: &[Condition],
+    lmis: &[LmiEntry],
+    conclusions: &[String],
+) -> Verdict {
+    let counts = |r: Role| matches!(r, Role::Check | Role::Evidence);
     let all: Vec<Verdict> = conditions
         .iter()
+        .filter(|c| counts(c.role))
         .map(Condition::effective_verdict)
-        .chain(lmis.iter().map(|l| l.verdict))
+        .chain(
+            lmis.iter()
+                .filter(|l| counts(l.role))
+                .map(LmiEntry::effective_verdict),
+        )
         .collect();
+    let inputs_ok = conditions
+        .iter()
+        .filter(|c| c.role == Role::Input)
+        .all(|c| c.effective_verdict().is_pass());
     if all.contains(&Verdict::Fail) {
         Verdict::Fail
-    } else if !all.is_empty() && all.iter().all(|v| v.is_pass()) {
+    } else if !all.is_empty()
+        && all.iter().all(|v| v.is_pass())
+        && inputs_ok
+        && missing_conclusions(conditions, lmis, conclusions).is_empty()
+    {
         Verdict::Pass
     } else {
         Verdict::Inconclusive

@@ -49,6 +49,8 @@ fn lyapunov_entry() -> LmiEntry {
         }
     }
     LmiEntry {
+        id: None,
+        role: crate::render::Role::Check,
         gain: None,
         name: "Lyapunov P for the error dynamics".into(),
         kind: LmiKind::Lyapunov,
@@ -67,6 +69,8 @@ fn lyapunov_entry() -> LmiEntry {
 
 fn cond(name: &str, lhs: f64, rhs: f64, verdict: Verdict) -> Condition {
     Condition {
+        id: None,
+        role: crate::render::Role::Check,
         gain: None,
         name: name.into(),
         source: "Spong, Hutchinson & Vidyasagar, Robot Modeling and Control, §8.3".into(),
@@ -167,6 +171,8 @@ fn sample() -> Report {
             theta_hat: None,
             description: "Generated two_link plant, RK4, h = 10 ms.".into(),
         }),
+        conclusions: vec![],
+        provenance: Provenance::new("two_link"),
         regenerate: "cargo run --release -p armgen-cli -- report two_link computed_torque".into(),
         timing: None,
     }
@@ -333,26 +339,34 @@ fn render_overall_verdict_rule() {
     let f = || cond("b", 2.0, 1.0, Verdict::Fail);
     let i = || cond("c", 1.0, 1.0, Verdict::Inconclusive);
     let lmi = |v| LmiEntry {
+        id: None,
+        role: crate::render::Role::Check,
         gain: None,
         verdict: v,
         ..lyapunov_entry()
     };
     assert_eq!(
-        overall_verdict(&[p(), p()], &[lmi(Verdict::Pass)]),
+        overall_verdict(&[p(), p()], &[lmi(Verdict::Pass)], &[]),
         Verdict::Pass
     );
-    assert_eq!(overall_verdict(&[p(), f(), i()], &[]), Verdict::Fail);
+    assert_eq!(overall_verdict(&[p(), f(), i()], &[], &[]), Verdict::Fail);
     assert_eq!(
-        overall_verdict(&[p()], &[lmi(Verdict::Fail)]),
+        overall_verdict(&[p()], &[lmi(Verdict::Fail)], &[]),
         Verdict::Fail
     );
-    assert_eq!(overall_verdict(&[p(), i()], &[]), Verdict::Inconclusive);
     assert_eq!(
-        overall_verdict(&[p()], &[lmi(Verdict::Inconclusive)]),
+        overall_verdict(&[p(), i()], &[], &[]),
         Verdict::Inconclusive
     );
-    assert_eq!(overall_verdict(&[], &[]), Verdict::Inconclusive);
-    assert_eq!(overall_verdict(&[], &[lmi(Verdict::Pass)]), Verdict::Pass);
+    assert_eq!(
+        overall_verdict(&[p()], &[lmi(Verdict::Inconclusive)], &[]),
+        Verdict::Inconclusive
+    );
+    assert_eq!(overall_verdict(&[], &[], &[]), Verdict::Inconclusive);
+    assert_eq!(
+        overall_verdict(&[], &[lmi(Verdict::Pass)], &[]),
+        Verdict::Pass
+    );
 
     // The rendered verdict follows the rule and names the failing condition.
     let mut r = sample();
@@ -489,4 +503,100 @@ fn render_contradicted_pass_is_inconclusive() {
     assert_eq!(c.effective_verdict(), Verdict::Pass);
     c.lhs = f64::NAN;
     assert_eq!(c.effective_verdict(), Verdict::Inconclusive);
+}
+
+/// Rows that do not count: a report of inputs alone is not PASS, a PASS of a figure is not a
+/// check, and an LMI PASS whose certificate has a non-positive eigenvalue is not PASS.
+#[test]
+fn inputs_and_figures_do_not_count_and_lmis_are_revalidated() {
+    let input = || cond("λ_min(Kp) > 0", 0.0, KP, Verdict::Pass).input();
+    assert_eq!(
+        overall_verdict(&[input(), input()], &[], &[]),
+        Verdict::Inconclusive
+    );
+    let figure = lyapunov_entry().figure();
+    assert_eq!(
+        overall_verdict(&[input()], &[figure.clone()], &[]),
+        Verdict::Inconclusive
+    );
+    // A failing input blocks PASS (the theorem's hypotheses on its inputs are not met).
+    let bad_input = cond("T equals the period", 3.0, 2.0, Verdict::Fail).input();
+    let p = cond("a", 0.0, 1.0, Verdict::Pass);
+    assert_eq!(
+        overall_verdict(&[p.clone(), bad_input], &[], &[]),
+        Verdict::Inconclusive
+    );
+    // An LMI PASS not backed by its numbers.
+    let mut lmi = lyapunov_entry();
+    lmi.min_eig = Some(-1e-3);
+    assert_eq!(lmi.effective_verdict(), Verdict::Inconclusive);
+    assert_eq!(
+        overall_verdict(&[p.clone()], &[lmi.clone()], &[]),
+        Verdict::Inconclusive
+    );
+    let mut no_p = lyapunov_entry();
+    no_p.p = None;
+    assert_eq!(no_p.effective_verdict(), Verdict::Inconclusive);
+    assert_eq!(lyapunov_entry().effective_verdict(), Verdict::Pass);
+    // The rendered counts leave inputs and figures out.
+    let mut r = sample();
+    r.conditions.insert(0, input());
+    r.lmis.push(figure);
+    let md = render_markdown(&r);
+    assert!(md.contains("## Inputs"), "{md}");
+    assert!(md.contains("Computed gains (figures, not checks)"), "{md}");
+    let counted = r.counted_verdicts().len();
+    assert!(md.contains(&format!("{counted} checks:")), "{md}");
+}
+
+/// A declared conclusion that no PASS row carries makes the report INCONCLUSIVE, and the report
+/// says which one.
+#[test]
+fn a_missing_conclusion_is_inconclusive() {
+    let p = cond("K_v condition", 0.0, 1.0, Verdict::Pass).concludes("kv");
+    let needs = vec!["kv".to_string(), "kp".to_string()];
+    assert_eq!(
+        overall_verdict(&[p.clone()], &[], &needs),
+        Verdict::Inconclusive
+    );
+    let q = cond("K_p condition", 0.0, 1.0, Verdict::Pass).concludes("kp");
+    assert_eq!(overall_verdict(&[p.clone(), q], &[], &needs), Verdict::Pass);
+    let mut r = sample();
+    r.conditions.push(p);
+    r.conclusions = needs;
+    assert_eq!(r.verdict(), Verdict::Inconclusive);
+    assert_eq!(r.missing_conclusions(), vec!["kp".to_string()]);
+    let md = render_markdown(&r);
+    assert!(
+        md.contains("conclusion condition `kp` was not evaluated"),
+        "{md}"
+    );
+    let json: Value = serde_json::from_str(&render_json(&r)).unwrap();
+    assert_eq!(json["missing_conclusions"][0], "kp");
+    assert_eq!(json["verdict"], "INCONCLUSIVE");
+}
+
+/// Every report says what its verdict means; a FAIL of a theorem's condition reads "not
+/// certified", a FAIL of simulation evidence "unstable".
+#[test]
+fn fail_says_what_it_knows() {
+    let mut r = sample();
+    r.conditions.push(cond("b", 2.0, 1.0, Verdict::Fail));
+    let md = render_markdown(&r);
+    assert!(
+        md.contains("not certified (a sufficient condition fails)"),
+        "{md}"
+    );
+    assert!(!md.contains("unstable: evidence"), "{md}");
+    assert!(md.contains("What the verdicts mean"), "{md}");
+    let mut e = sample();
+    let mut ev = cond("simulated error decays", 2.0, 1.0, Verdict::Fail);
+    ev.role = Role::Evidence;
+    e.conditions.push(ev);
+    assert!(render_markdown(&e).contains("unstable: evidence"));
+    let pass = sample();
+    let md = render_markdown(&pass);
+    assert!(md.contains("What the verdicts mean"));
+    assert!(md.contains(&pass.provenance.description_hash));
+    assert!(md.contains(&format!("report schema {SCHEMA_VERSION}")));
 }

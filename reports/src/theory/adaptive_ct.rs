@@ -7,6 +7,7 @@
 //! The projection needs M(θ̂) ≻ 0 on the whole box: certified as μ1 > 0 over θ's range.
 
 use super::common::{self, num};
+use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::bounds::ThetaRange;
 use crate::lmi::linalg::rows;
@@ -173,6 +174,14 @@ impl Theory for AdaptiveCt {
         }
     }
 
+    fn conclusions(&self, _arm: &Arm) -> Vec<Conclusion> {
+        vec![
+            needs("mu1", "μ1 > 0"),
+            needs("spr", "SPR of"),
+            needs("lyapunov", "Lyapunov P:"),
+        ]
+    }
+
     fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks {
         let n = ctx.n();
         let mut out = Checks {
@@ -227,6 +236,8 @@ impl Theory for AdaptiveCt {
                 None => {
                     spr_ok = false;
                     out.lmis.push(LmiEntry {
+                        id: None,
+                        role: crate::render::Role::Check,
                         gain: Some("psi".into()),
                         name,
                         kind: LmiKind::Spr,
@@ -359,6 +370,8 @@ pub const GAMMA: f64 = 2.0;
 fn spr_entry(name: &str, sys: &StateSpace) -> LmiEntry {
     match certify_spr(sys) {
         Ok(r) => LmiEntry {
+            id: None,
+            role: crate::render::Role::Check,
             gain: None,
             name: name.into(),
             kind: LmiKind::Spr,
@@ -378,6 +391,8 @@ fn spr_entry(name: &str, sys: &StateSpace) -> LmiEntry {
             )),
         },
         Err(e) => LmiEntry {
+            id: None,
+            role: crate::render::Role::Check,
             gain: None,
             name: name.into(),
             kind: LmiKind::Spr,

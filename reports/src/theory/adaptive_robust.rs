@@ -7,6 +7,7 @@
 //! constants are armgen's derivation after Corless & Leitmann (1981) and Qu & Dawson.
 
 use super::common::{self, num};
+use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::bounds::ThetaRange;
 use crate::render::{BoundEntry, Condition, Relation, Theorem};
@@ -102,6 +103,19 @@ pub fn deltas(ctx: &Context<'_>, gains: &Gains, sc: &Scenario) -> Result<Deltas,
         unmodelled: [fvb, fcb, db],
         global: full_turn && f == 0.0,
     })
+}
+
+/// Whether the bounding function holds for every state without a containment argument: the
+/// description has no friction (the only q̇-box-bound term) and every joint is revolute with a
+/// full-turn box (the model is then 2π-periodic in q).
+pub fn global_bound(arm: &Arm) -> bool {
+    let zero =
+        |a: &armgen_gen::model::Affine| a.constant == 0.0 && a.coeffs.values().all(|&c| c == 0.0);
+    (0..arm.dof()).all(|i| super::campion_bastin::full_turn(arm, i))
+        && arm
+            .bodies
+            .iter()
+            .all(|b| zero(&b.viscous) && zero(&b.coulomb))
 }
 
 fn positive(name: &str, v: f64) -> Condition {
@@ -216,6 +230,19 @@ impl Theory for AdaptiveRobust {
         }
     }
 
+    fn conclusions(&self, arm: &Arm) -> Vec<Conclusion> {
+        let mut c = vec![
+            needs("mu1", "μ1 > 0"),
+            needs("delta0", "δ₀ certified finite"),
+            needs("delta1", "δ₁ certified finite"),
+            needs("delta2", "δ₂ certified finite"),
+        ];
+        if !global_bound(arm) {
+            c.push(needs("containment", common::CONTAINMENT));
+        }
+        c
+    }
+
     fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks {
         let n = ctx.n();
         let mut out = Checks {
@@ -225,10 +252,38 @@ impl Theory for AdaptiveRobust {
         let (mu, _) =
             common::mass_matrix_bounds(ctx, ThetaRange::Uncertain, "assumption 3", &mut out.bounds);
         out.conditions.push(mu);
-        out.conditions
-            .push(positive(KEPS_CONDITION, gains.scalar("keps")).decided_by("keps"));
-        out.conditions
-            .push(positive(EPS0_CONDITION, gains.scalar("eps0")).decided_by("eps0"));
+        out.conditions.push(
+            positive(KEPS_CONDITION, gains.scalar("keps"))
+                .decided_by("keps")
+                .input(),
+        );
+        out.conditions.push(
+            positive(EPS0_CONDITION, gains.scalar("eps0"))
+                .decided_by("eps0")
+                .input(),
+        );
+        if !global_bound(ctx.arm) {
+            // The bounding constants use the q box (and the description's friction over the q̇
+            // box); no level-set bound on the motion is derived for this controller, so the
+            // hypothesis that the motion stays in the region is not shown.
+            let mut c = common::exact(
+                &format!(
+                    "{}: the motion stays in the q, q̇ boxes",
+                    common::CONTAINMENT
+                ),
+                SOURCE,
+                f64::NAN,
+                Relation::Lt,
+                f64::NAN,
+            );
+            c.note = Some(
+                "not shown: the bounding constants hold on the region only (a q box smaller than a turn \
+                 or friction bounded over the q̇ box) and no bound on the closed-loop motion is derived \
+                 for this controller; the conclusion is not reached"
+                    .into(),
+            );
+            out.conditions.push(c);
+        }
         let sc = self.scenario(ctx.arm);
         match deltas(ctx, gains, &sc) {
             Ok(d) => {

@@ -11,6 +11,7 @@
 //! ρ₋ < ‖Wx‖ < ρ₊ and the ultimate bound ‖e‖ ≤ ρ₋√(λ_max(P) λ_max((P⁻¹)_ee)).
 
 use super::common::{self, num};
+use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::bounds::{
     model_error_bounds, region_box, Interval, ModelErrorBounds, ModelExprs, Options, ThetaRange,
@@ -318,6 +319,23 @@ impl Theory for ApproximateCt {
             ),
             trajectory: traj,
         }
+    }
+
+    fn conclusions(&self, arm: &Arm) -> Vec<Conclusion> {
+        let mut c = vec![
+            needs("mu1", "μ1 > 0"),
+            needs("beta_hat", "β̂ = sup"),
+            needs("gamma", "γ < 1"),
+            needs("decrease", "δ − c d1 > 0"),
+            needs("annulus", "λ_max ρ₋²"),
+            needs("initial", "V(x(0))"),
+            needs("speed_room", "sup ‖ė‖ on the invariant set"),
+            needs("bounded_real", "bounded-real lemma of the error loop"),
+        ];
+        if !super::spong_vidyasagar::full_turn(arm) {
+            c.push(needs("containment", "sup ‖e‖ on the invariant set"));
+        }
+        c
     }
 
     fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks {
@@ -697,6 +715,8 @@ pub fn analyse_at(
     let n2 = sys.states();
     let p = DMatrix::from_fn(n2, n2, |i, j| r.p.as_ref().map_or(f64::NAN, |p| p[i][j]));
     let entry = LmiEntry {
+        id: None,
+        role: crate::render::Role::Check,
         gain: None,
         name: "bounded-real lemma of the error loop, C = [βK; δW]".into(),
         kind: LmiKind::L2Gain,

@@ -20,6 +20,7 @@ use super::spong_vidyasagar::{
     self as sv, compensators, full_turn, loop_gains, model_conditions, small_gain, speed_room,
     LoopOutput,
 };
+use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::lmi::l2gain::certify_l2_gain;
 use crate::render::{LmiEntry, LmiKind, Relation, Theorem};
@@ -60,6 +61,8 @@ pub fn l2_gains(a: &[f64], c: &[f64]) -> Option<(L2Gains, Vec<LmiEntry>)> {
             let sys = k.loop_system(out)?;
             let r = certify_l2_gain(&sys).ok()?;
             entries.push(LmiEntry {
+                id: None,
+                role: crate::render::Role::Check,
                 gain: None,
                 name: format!(
                     "H∞ norm (bounded-real lemma) of the closed loop, η → {} (a = {}, c = {})",
@@ -190,6 +193,25 @@ impl Theory for BeckerGrimm {
 
     fn scenario(&self, arm: &Arm) -> Scenario {
         sv::scenario_for(arm, "v = C(s)e (the compensator of spong-vidyasagar)")
+    }
+
+    fn conclusions(&self, arm: &Arm) -> Vec<Conclusion> {
+        let mut c = vec![
+            needs("mu1", "μ1 > 0"),
+            needs("beta_hat", "β̂ = sup"),
+            needs("l2_small_gain", "βρ_v + d1ρ_ė < 1"),
+            needs("loop_gain", "b = √nβγ_v"),
+            needs("quadratic", "(1 − b)² > 4 q d0"),
+            needs("speed_room", "γ_ė h* ≤ room"),
+            needs("l2_on_set", "b2 = βρ_v"),
+        ];
+        if !full_turn(arm) {
+            c.push(needs(
+                "containment",
+                "√n γ_e h* ≤ room of q_d in the joint box",
+            ));
+        }
+        c
     }
 
     fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks {

@@ -11,6 +11,7 @@
 
 use super::common::{self, num};
 use super::spong_saturation::joint_room;
+use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::bounds::{bound_matrix_norm, region_box, Bound, Interval, Options, ThetaRange, VarBox};
 use crate::render::{BoundEntry, Condition, LmiEntry, Relation, Theorem};
@@ -244,6 +245,18 @@ impl Theory for CampionBastin {
             ),
             trajectory: traj,
         }
+    }
+
+    fn conclusions(&self, _arm: &Arm) -> Vec<Conclusion> {
+        vec![
+            needs("mu1", "μ1 > 0"),
+            needs("r_pos", "λ_min(R) > 0"),
+            needs("alpha1", "α1 = "),
+            needs("region", "D(c) inside"),
+            needs("mu_star", "μ* > 0"),
+            needs("r_lyapunov", "R of (20)/(21)"),
+            needs("p_lyapunov", "P of (26)"),
+        ]
     }
 
     fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks {
@@ -787,6 +800,22 @@ pub fn analysis(ctx: &Context<'_>, gains: &Gains, sc: &Scenario) -> Result<Analy
         )
         .decided_by("kv"),
     );
+    // An unbounded constant of Lemma 1 (k1, b, α2 or δ*² not finite: a bound over the box of
+    // D(c) could not be certified) decides nothing about μ*: μ* = 0 then means "not computed",
+    // not "no flexibility is tolerated".
+    if ![k1, b, alpha2, delta_sq, mu1].iter().all(|x| x.is_finite()) {
+        if let Some(c) = conditions.last_mut() {
+            c.verdict = Verdict::Inconclusive;
+            c.note = Some(format!(
+                "a constant of Lemma 1 is not finite (k1 = {}, b = {}, α2 = {}, δ*² = {}): μ* is not \
+                 computed, so the condition is not decided",
+                num(k1),
+                num(b),
+                num(alpha2),
+                num(delta_sq)
+            ));
+        }
+    }
     Ok(Analysis {
         r,
         p: Some(p),

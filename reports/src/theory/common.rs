@@ -30,6 +30,8 @@ pub fn exact(name: &str, source: &str, lhs: f64, rel: Relation, rhs: f64) -> Con
         Verdict::Inconclusive
     };
     Condition {
+        id: None,
+        role: crate::render::Role::Check,
         gain: None,
         name: name.into(),
         source: source.into(),
@@ -112,8 +114,9 @@ pub fn enclosed(
     c
 }
 
-/// One condition per sign-constrained gain: its smallest entry (smallest eigenvalue for a
-/// matrix) > 0.
+/// One input validation per sign-constrained gain: its smallest entry (smallest eigenvalue for a
+/// matrix) > 0. These rows cannot fail in a report (non-positive gains are refused before the
+/// theory runs), so they are [`crate::render::Role::Input`] rows and do not count as checks.
 pub fn positive_gains(
     gains: &Gains,
     spec: &armgen_gen::controllers::ControllerSpec,
@@ -143,7 +146,9 @@ pub fn positive_gains(
             } else {
                 format!("{what} {}", g.symbol)
             };
-            exact(&format!("{lhs} > 0"), source, v, Relation::Gt, 0.0).decided_by(g.name)
+            exact(&format!("{lhs} > 0"), source, v, Relation::Gt, 0.0)
+                .decided_by(g.name)
+                .input()
         })
         .collect()
 }
@@ -250,6 +255,8 @@ pub fn lyapunov(
             let min_eig = r.lmi.p_eigenvalues.first().copied();
             let tol = r.direct.as_ref().map(|d| d.tol_p);
             let entry = LmiEntry {
+                id: None,
+                role: crate::render::Role::Check,
                 gain: None,
                 name: name.into(),
                 kind: LmiKind::Lyapunov,
@@ -277,6 +284,8 @@ pub fn lyapunov(
         }
         Err(e) => (
             LmiEntry {
+                id: None,
+                role: crate::render::Role::Check,
                 gain: None,
                 name: name.into(),
                 kind: LmiKind::Lyapunov,
@@ -368,4 +377,77 @@ pub fn parameter_scale(arm: &Arm) -> Vec<f64> {
 /// `base · scale_i` per joint, as a gain value.
 pub fn scaled(base: f64, scale: &[f64]) -> armgen_gen::controllers::GainValue {
     armgen_gen::controllers::GainValue::Vector(scale.iter().map(|s| base * s).collect())
+}
+
+/// Start of the name of every containment condition (see [`containment`]).
+pub const CONTAINMENT: &str = "q stays in the region";
+
+/// The room the desired trajectory leaves inside the q box on the joints whose box is not a full
+/// turn of a revolute joint (on those the model is 2π-periodic and every q is covered): min over
+/// those joints and both sides of the distance from the range of q_d,i to the box edge, rad (or m).
+/// `None` if every joint is a full turn (constants over the box then hold for every q).
+pub fn position_room(arm: &Arm, traj: &crate::trajectory::Trajectory) -> Option<f64> {
+    let rooms: Vec<f64> = (0..arm.dof())
+        .filter(|&i| !super::campion_bastin::full_turn(arm, i))
+        .map(|i| super::spong_saturation::joint_room(arm, traj, i))
+        .collect();
+    (!rooms.is_empty()).then(|| rooms.into_iter().fold(f64::INFINITY, f64::min))
+}
+
+/// The containment condition of a theorem whose constants hold only on the region's q box:
+/// `e_sup` < the room the desired trajectory leaves in the box ([`position_room`]), where
+/// `e_sup` bounds sup_t ‖e(t)‖ (so every |e_i|) along the closed loop as long as it stays in the
+/// box; by continuity the loop then never reaches the box's edge. `how` says where `e_sup` comes
+/// from. `None` if every joint is a full turn (nothing to contain).
+pub fn containment(
+    arm: &Arm,
+    traj: &crate::trajectory::Trajectory,
+    source: &str,
+    how: &str,
+    e_sup: f64,
+) -> Option<Condition> {
+    position_room(arm, traj).map(|room| {
+        let mut c = exact(
+            &format!("{CONTAINMENT}: sup‖e‖ ≤ {how} < room of q_d in the q box"),
+            source,
+            e_sup,
+            Relation::Lt,
+            room,
+        );
+        if c.verdict == Verdict::Fail {
+            c.note = Some(
+                "the bound on ‖e‖ exceeds the distance from the desired trajectory to the edge of the \
+                 joint box: the constants, certified on the box only, are not shown to hold along \
+                 the motion"
+                    .into(),
+            );
+        }
+        c
+    })
+}
+
+/// Whether some joint's box is not a full turn of a revolute joint (then constants certified over
+/// the q box need a containment argument).
+pub fn has_bounded_joint(arm: &Arm) -> bool {
+    (0..arm.dof()).any(|i| !super::campion_bastin::full_turn(arm, i))
+}
+
+/// An INCONCLUSIVE containment row for a theory that derives no bound on the motion: its
+/// constants hold on the q box only, and nothing shows that q stays in it. `None` if every joint
+/// is a full turn.
+pub fn containment_not_shown(arm: &Arm, source: &str, why: &str) -> Option<Condition> {
+    has_bounded_joint(arm).then(|| {
+        let mut c = exact(
+            &format!("{CONTAINMENT}: not shown"),
+            source,
+            f64::NAN,
+            Relation::Lt,
+            f64::NAN,
+        );
+        c.note = Some(format!(
+            "the constants are certified on the region's q box only and {why}; the theorem's \
+             conclusion is not reached"
+        ));
+        c
+    })
 }

@@ -3,6 +3,7 @@
 //! it with a Lyapunov matrix P (AᵀP + PA = −I, re-checked) and gives the decay rate it implies.
 
 use super::common::{self, num};
+use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::bounds::ThetaRange;
 use crate::render::Theorem;
@@ -79,6 +80,13 @@ impl Theory for ComputedTorque {
             ),
             trajectory: traj,
         }
+    }
+
+    fn conclusions(&self, _arm: &Arm) -> Vec<Conclusion> {
+        vec![
+            needs("mu1", "μ1 > 0"),
+            needs("lyapunov", "Lyapunov matrix of the error system"),
+        ]
     }
 
     fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks {

@@ -15,6 +15,7 @@
 
 use super::approximate_ct::{error_terms, theta_box};
 use super::common::{self, num};
+use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::lmi::linf::linf_gain;
 use crate::lmi::statespace::StateSpace;
@@ -72,6 +73,8 @@ pub fn loop_gains(kp: &[f64], kv: &[f64]) -> Option<(LoopGains, Vec<LmiEntry>)> 
         let sys = error_loop(kp, kv, c)?;
         let r = linf_gain(&sys).ok()?;
         entries.push(LmiEntry {
+            id: None,
+            role: crate::render::Role::Figure,
             gain: None,
             name: format!("L∞ gain of the error loop, η → {name}"),
             kind: LmiKind::LinfGain,
@@ -222,6 +225,24 @@ impl Theory for CraigSmallGain {
         }
     }
 
+    fn conclusions(&self, arm: &Arm) -> Vec<Conclusion> {
+        let mut c = vec![
+            needs("mu1", "μ1 > 0"),
+            needs("beta_hat", "β̂ = sup"),
+            needs("small_gain", "√n β γ_K < 1"),
+            needs("loop_gain", "b = √nβγ_K"),
+            needs("quadratic", "(1 − b)² > 4ac"),
+            needs("speed_room", "γ_ė h* ≤ room"),
+        ];
+        if !super::spong_vidyasagar::full_turn(arm) {
+            c.push(needs(
+                "containment",
+                "√n γ_e h* ≤ room of q_d in the joint box",
+            ));
+        }
+        c
+    }
+
     fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks {
         let n = ctx.n();
         let mut out = Checks {
@@ -366,6 +387,20 @@ impl Theory for CraigSmallGain {
                     .decided_by("kv"),
                 );
                 let e_sup = g.e[1] * h * up;
+                // β, d0..d2 are certified over the q box: on an arm whose box is not a full turn,
+                // the bound on e must keep q in it (as for spong-vidyasagar).
+                if !super::spong_vidyasagar::full_turn(ctx.arm) {
+                    out.conditions.push(
+                        common::exact(
+                            "√n γ_e h* ≤ room of q_d in the joint box",
+                            SOURCE,
+                            (n as f64).sqrt() * e_sup,
+                            Relation::Le,
+                            super::spong_saturation::trajectory_room(ctx.arm, &sc.trajectory),
+                        )
+                        .decided_by("kv"),
+                    );
+                }
                 out.certificates = format!(
                     "Model error over Θ (ε_θ = {}): β̂ ≤ {}, β ≤ {}; ‖M⁻¹ΔN‖ + β‖q̈_d‖ ≤ {} + {}‖ė‖ + {}‖ė‖². \
                      Certified L∞ gains of the error loop: γ_K ∈ [{}, {}], γ_ė ∈ [{}, {}], γ_e ∈ [{}, {}].\n\n\

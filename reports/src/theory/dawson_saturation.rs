@@ -12,6 +12,7 @@
 
 use super::approximate_ct::{error_terms, theta_box, Terms};
 use super::common::{self, num};
+use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::render::{Relation, Theorem};
 use crate::scenario::Scenario;
@@ -267,6 +268,26 @@ impl Theory for DawsonSaturation {
             ),
             trajectory: traj,
         }
+    }
+
+    fn conclusions(&self, arm: &Arm) -> Vec<Conclusion> {
+        let mut c = vec![
+            needs("mu1", "μ1 > 0"),
+            needs("beta_hat", "β̂ = sup"),
+            needs("gamma0", "γ₀(1 − β) ≥"),
+            needs("gamma1", "γ₁(1 − β) ≥"),
+            needs("gamma2", "γ₂(1 − β) ≥"),
+            needs("uub", "εγ₂/2 <"),
+            needs("speed_room", "sup ‖ė‖ on the invariant set"),
+            needs(
+                "lyapunov",
+                "Lyapunov equation AᵀP + PA = −Q of the nominal error loop",
+            ),
+        ];
+        if !super::spong_vidyasagar::full_turn(arm) {
+            c.push(needs("containment", "sup ‖e‖ on the invariant set"));
+        }
+        c
     }
 
     fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks {

@@ -7,10 +7,13 @@
 //! of certified model bounds (μ2, ζ_c, a Lipschitz constant of the inverse dynamics in q over the
 //! desired-trajectory box, one of the friction in q̇), see [`zeta_bounds`] and
 //! `docs/controllers/dcal.md`. The gain conditions are derived by armgen after Sadegh & Horowitz
-//! (the book's exact (7.2.22), (7.2.25) were not found).
+//! (the book sets k_a by (7.2.22) and k_p by (7.2.25); their exact forms were not found).
+//!
+//! The ζ constants, μ1 and μ2 are certified over the region's q box only, so the report also
+//! shows that q stays in the box ([`common::containment`], from sup‖e‖ ≤ √(2V(0)/λ_min K_p)).
 
 use super::common::{self, num};
-use super::{Checks, Context, Theory};
+use super::{needs, Checks, Conclusion, Context, Theory};
 use crate::bounds::{bound_matrix_norm, region_box, Bound, Interval, Options, ThetaRange, VarBox};
 use crate::render::{BoundEntry, Condition, Relation, Theorem};
 use crate::scenario::Scenario;
@@ -25,10 +28,12 @@ pub struct Dcal;
 
 const SOURCE: &str = "derived by armgen after Sadegh & Horowitz (1990); Lewis et al. (2004) §7.2";
 /// Name of the K_p condition (the FAIL a too-small K_p gives names it).
-pub const KP_CONDITION: &str = "K_p condition (after (7.2.22)): λ_min(K_p) > ζ1/2 + ζ2²/(4k_a)";
-/// Name of the K_v condition.
+/// (The book adjusts k_a by (7.2.22) and k_p by (7.2.25); armgen's condition couples the two.)
+pub const KP_CONDITION: &str =
+    "K_p condition (k_a and k_p, after (7.2.22), (7.2.25)): λ_min(K_p) > ζ1/2 + ζ2²/(4k_a)";
+/// Name of the K_v condition (derived by armgen; the seed text gives no k_v equation for DCAL).
 pub const KV_CONDITION: &str =
-    "K_v condition (after (7.2.25)): λ_min(K_v) > ζ1/2 + ζ3 + ζ4·√(λ2/λ1)·‖y(0)‖";
+    "K_v condition (derived by armgen): λ_min(K_v) > ζ1/2 + ζ3 + ζ4·√(λ2/λ1)·‖y(0)‖";
 
 /// Relative factor by which θ̂(0) is off the plant's θ in the report's simulation.
 pub const ESTIMATE_ERROR: f64 = -0.3;
@@ -244,6 +249,11 @@ pub struct Analysis {
     pub beta: f64,
     /// Radius R: every y(0) with ‖y(0)‖ < R is covered (certified lower end).
     pub radius: f64,
+    /// V(0) ≤ ½μ2‖r(0)‖² + ½λ_max(K_p)‖e(0)‖² + ½λ_max(Γ⁻¹)‖θ̃(0)‖² (upper end).
+    pub v0: f64,
+    /// sup_t ‖e(t)‖ ≤ √(2V(0)/λ_min K_p) while q stays in the box (upper end): V̇ ≤ 0 there and
+    /// V ≥ ½eᵀK_p e.
+    pub e_sup: f64,
     /// The conditions.
     pub conditions: Vec<Condition>,
 }
@@ -321,6 +331,22 @@ pub fn analyse(ctx: &Context<'_>, gains: &Gains, sc: &Scenario) -> Result<Analys
         [rhs_kv.lo(), rhs_kv.hi()],
     )
     .decided_by("kv");
+    // V(0) from the scenario's e(0), r(0) and the worst θ̃(0).
+    let mut er = (Interval::point(0.0), Interval::point(0.0));
+    for i in 0..ctx.n() {
+        let [qd, qdd, ..] = sc.trajectory.joint(i, 0.0);
+        let e = Interval::point(qd) - Interval::point(sc.q0[i]);
+        let r = (Interval::point(qdd) - Interval::point(sc.qd0[i])) + e;
+        er.0 += e.sqr();
+        er.1 += r.sqr();
+    }
+    let v0 = (half * z.mu2 * er.1
+        + half * Interval::point(kp_max) * er.0
+        + half * ginv_max * Interval::point(theta_err).sqr())
+    .hi();
+    let e_sup = (Interval::point(2.0) * Interval::point(v0) / Interval::point(kp_min))
+        .sqrt()
+        .hi();
     let alpha = (Interval::point(kp_min) - rhs_kp).lo();
     let beta = (Interval::point(kv_min) - rhs_kv).lo();
     let radius = ((Interval::point(kv_min) - base_kv) / gain_kv).lo();
@@ -333,6 +359,8 @@ pub fn analyse(ctx: &Context<'_>, gains: &Gains, sc: &Scenario) -> Result<Analys
         alpha,
         beta,
         radius,
+        v0,
+        e_sup,
         conditions: vec![c_kp, c_kv],
     })
 }
@@ -363,8 +391,8 @@ impl Theory for Dcal {
                         trajectory only and can be computed off-line."
                 .into(),
             source: "Sadegh & Horowitz (1990), Int. J. Robotics Research 9(3); Lewis, Dawson, Abdallah (2004), \
-                     §7.2, Table 7.2.1; conditions and ζ constants derived by armgen (the book's (7.2.22), (7.2.25) \
-                     were not found)"
+                     §7.2, Table 7.2.1; conditions and ζ constants derived by armgen (the book adjusts k_a by (7.2.22) \
+                     and k_p by (7.2.25); their exact forms were not found)"
                 .into(),
             derivation_link: "../../../docs/controllers/dcal.md".into(),
         }
@@ -376,8 +404,9 @@ impl Theory for Dcal {
             "q, q̇ are measured; |q̇_d,i|, |q̈_d,i| stay within the desired box (the arm's stated trajectory \
              bounds, widened to the simulated trajectory)."
                 .into(),
-            "q(t) stays in the region's q box (automatic for full-turn revolute joints, whose model is \
-             2π-periodic); q̇ is not restricted (μ2, ζ_c do not depend on q̇)."
+            "q(t) stays in the region's q box: automatic for full-turn revolute joints (the model is \
+             2π-periodic), shown by the containment condition for the others; q̇ is not restricted \
+             (μ2, ζ_c do not depend on q̇)."
                 .into(),
             "Friction, if any, is viscous (a Coulomb term is not Lipschitz and breaks (7.2.41)).".into(),
             "θ̂(0) is given; θ̃(0) is bounded by the farthest corner of the θ range.".into(),
@@ -427,6 +456,18 @@ impl Theory for Dcal {
         }
     }
 
+    fn conclusions(&self, arm: &Arm) -> Vec<Conclusion> {
+        let mut c = vec![
+            needs("mu1", "μ1 > 0"),
+            needs("kp", "K_p condition"),
+            needs("kv", "K_v condition"),
+        ];
+        if common::position_room(arm, &self.scenario(arm).trajectory).is_some() {
+            c.push(needs("containment", common::CONTAINMENT));
+        }
+        c
+    }
+
     fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks {
         let n = ctx.n();
         let mut out = Checks {
@@ -453,6 +494,29 @@ impl Theory for Dcal {
                     },
                 );
                 out.conditions.extend(a.conditions.iter().cloned());
+                let contained = common::containment(
+                    ctx.arm,
+                    &sc.trajectory,
+                    SOURCE,
+                    "√(2V(0)/λ_min K_p)",
+                    a.e_sup,
+                )
+                .map(|c| c.decided_by("kp"));
+                let contained_text = match &contained {
+                    Some(c) => format!(
+                        "\n\n**Staying in the region.** The constants hold on the region's q box; V(0) ≤ {}, so \
+                         sup‖e‖ ≤ √(2V(0)/λ_min K_p) = {} (V̇ ≤ 0 in the box, V ≥ ½eᵀK_pe) against a room of {} \
+                         between the desired trajectory and the box's edge ({}).",
+                        num(a.v0),
+                        num(a.e_sup),
+                        num(c.rhs),
+                        c.verdict
+                    ),
+                    None => "\n\n**Staying in the region.** Every joint is revolute with a full-turn box: the \
+                             model is 2π-periodic and the constants hold for every q."
+                        .into(),
+                };
+                out.conditions.extend(contained);
                 let z = &a.zeta.zeta;
                 let e_room = (a.radius * a.radius - a.theta_err * a.theta_err)
                     .max(0.0)
@@ -487,7 +551,7 @@ impl Theory for Dcal {
                     num(a.beta),
                     num(a.radius),
                     num(e_room)
-                );
+                ) + &contained_text;
             }
             Err(why) => {
                 for (name, gain) in [(KP_CONDITION, "kp"), (KV_CONDITION, "kv")] {

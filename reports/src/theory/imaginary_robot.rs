@@ -27,6 +27,7 @@
 use super::approximate_ct::{error_terms, theta_box, Terms};
 use super::common::{self, num};
 use super::craig_small_gain::{fixed_point, loop_gains, LoopGains};
+use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::bounds::{
     bound_eigs_sym, region_box, Bound, ModelErrorBounds, Options, ThetaRange, VarBox,
@@ -734,6 +735,22 @@ impl Theory for ImaginaryRobot {
         }
     }
 
+    fn conclusions(&self, arm: &Arm) -> Vec<Conclusion> {
+        let mut c = vec![
+            needs("mbar", "λ_min M̄ > 0"),
+            needs("mu1", "μ1 > 0"),
+            needs("beta_hat", "β̂ = sup"),
+            needs("small_gain", "κ α_M̄ γ_K < 1"),
+            needs("loop_gain", "b = κ("),
+            needs("quadratic", "(1 − b)² > 4ac"),
+            needs("speed_room", "κγ_ė h*"),
+        ];
+        if common::has_bounded_joint(arm) {
+            c.push(needs("containment", common::CONTAINMENT));
+        }
+        c
+    }
+
     fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks {
         let n = ctx.n();
         let st = structure(ctx.dynamics, ctx.arm);
@@ -742,6 +759,11 @@ impl Theory for ImaginaryRobot {
             certificates: st.markdown(),
             ..Checks::default()
         };
+        out.conditions.extend(common::containment_not_shown(
+            ctx.arm,
+            SOURCE,
+            "no bound on ‖e‖ in the joint box is derived for this loop (only on ė, against the speed box)",
+        ));
         if out.conditions.iter().any(|c| c.verdict != Verdict::Pass) {
             return out;
         }

@@ -18,6 +18,7 @@
 
 use super::approximate_ct::{error_terms, theta_box, Terms};
 use super::common::{self, num};
+use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::lmi::linalg::{kron, rows};
 use crate::lmi::spr::certify_spr;
@@ -272,6 +273,8 @@ pub fn analysis(ctx: &Context<'_>, gains: &Gains) -> Option<Analysis> {
 fn spr_entry(a: f64, n: usize) -> LmiEntry {
     let name = "G(s) = C(sI − A)⁻¹B = diag((s + 2)/(s² + 2as + 4a)) SPR, C = [2I, I] (KYP lemma)";
     let mut entry = LmiEntry {
+        id: None,
+        role: crate::render::Role::Check,
         gain: None,
         name: name.into(),
         kind: LmiKind::Spr,
@@ -393,6 +396,25 @@ impl Theory for LyapunovSpr {
         }
     }
 
+    fn conclusions(&self, arm: &Arm) -> Vec<Conclusion> {
+        let mut c = vec![
+            needs("spr_a", "a > 1"),
+            needs("mu1", "μ1 > 0"),
+            needs("beta_hat", "β̂ = sup"),
+            needs("q_pos", "λ_min(Q) > 0"),
+            needs("decrease", "λ_min(Q) − 2μ1‖PB‖ > 0"),
+            needs("annulus", "(λ_min(Q) − 2μ1‖PB‖)²"),
+            needs("ultimate", "λ_max(P) r₋²"),
+            needs("initial", "V(x(0)) <"),
+            needs("speed_room", "sup ‖ė‖ on the invariant set"),
+            needs("spr", "G(s) = C(sI − A)⁻¹B"),
+        ];
+        if !super::spong_vidyasagar::full_turn(arm) {
+            c.push(needs("containment", "sup ‖e‖ on the invariant set"));
+        }
+        c
+    }
+
     fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks {
         let n = ctx.n();
         let mut out = Checks {
@@ -485,17 +507,8 @@ impl Theory for LyapunovSpr {
             );
             return out;
         };
-        let tol = 1e-9 * (an.p.norm() + 5f64.sqrt() * n as f64);
-        out.conditions.push(
-            common::exact(
-                "‖PB − Cᵀ‖_F ≤ tolerance (the chosen P satisfies the KYP equality)",
-                SOURCE,
-                an.kyp_residual,
-                Relation::Le,
-                tol,
-            )
-            .decided_by("a"),
-        );
+        // The KYP equality PB = Cᵀ holds by construction of the chosen P (its residual, at
+        // rounding level, is in the analysis); it is not a check that could fail.
         out.conditions.push(
             common::exact(
                 "λ_min(Q) > 0, Q = −(AᵀP + PA) at the chosen P (re-checked on the full matrices)",

@@ -143,6 +143,55 @@ pub trait Theory: Sync {
     fn scenario(&self, arm: &Arm) -> Scenario;
     /// Evaluates every condition of the theorem for these (shape-checked) gains.
     fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks;
+    /// The ids ([`Condition::id`], [`LmiEntry::id`]) of the conditions the theorem's conclusion
+    /// needs on `arm`: a report where one is missing (an early return) or not PASS is not PASS.
+    /// Declared apart from [`Theory::check`] so that a path of `check` that skips a condition
+    /// cannot also skip its requirement.
+    fn conclusions(&self, arm: &Arm) -> Vec<Conclusion>;
+}
+
+/// One condition the conclusion of a theorem needs: its id in the report and the start of the
+/// name of the condition (or LMI check) that carries it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Conclusion {
+    /// Id written into the report ([`Condition::id`], [`crate::render::Report::conclusions`]).
+    pub id: &'static str,
+    /// The name of the row that carries it starts with this.
+    pub prefix: &'static str,
+}
+
+/// Shorthand for a [`Conclusion`].
+pub const fn needs(id: &'static str, prefix: &'static str) -> Conclusion {
+    Conclusion { id, prefix }
+}
+
+/// The checks of `th` for `gains` with the conclusion rows tagged by their ids (see
+/// [`Theory::conclusions`]): what a report is made of.
+pub fn run_check(th: &dyn Theory, ctx: &Context<'_>, gains: &Gains) -> Checks {
+    let mut out = th.check(ctx, gains);
+    tag_conclusions(&mut out, &th.conclusions(ctx.arm));
+    out
+}
+
+/// Gives every counted row whose name starts with a conclusion's prefix that conclusion's id.
+pub fn tag_conclusions(out: &mut Checks, conclusions: &[Conclusion]) {
+    use crate::render::Role;
+    for c in conclusions {
+        for row in out
+            .conditions
+            .iter_mut()
+            .filter(|x| x.role == Role::Check && x.id.is_none() && x.name.starts_with(c.prefix))
+        {
+            row.id = Some(c.id.into());
+        }
+        for row in out
+            .lmis
+            .iter_mut()
+            .filter(|x| x.role == Role::Check && x.id.is_none() && x.name.starts_with(c.prefix))
+        {
+            row.id = Some(c.id.into());
+        }
+    }
 }
 
 /// Every theory, in catalogue order.

@@ -7,6 +7,7 @@
 //! (the book's equations were not recovered).
 
 use super::common::{self, num};
+use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::bounds::ThetaRange;
 use crate::lmi::linalg::rows;
@@ -79,6 +80,8 @@ pub fn kyp_margin(sys: &StateSpace, p: &DMatrix<f64>) -> f64 {
 pub fn certify_filter(kv: &[f64], kf: &[f64], af: &[f64]) -> FilterCertificate {
     let name = "Λ_f(s) = diag(k_v + k_f a_f/(s + a_f)) SPR (KYP lemma)";
     let empty = |note: String| LmiEntry {
+        id: None,
+        role: crate::render::Role::Check,
         gain: None,
         name: name.into(),
         kind: LmiKind::Spr,
@@ -120,6 +123,8 @@ pub fn certify_filter(kv: &[f64], kf: &[f64], af: &[f64]) -> FilterCertificate {
                 r.verdict
             };
             let entry = LmiEntry {
+                id: None,
+                role: crate::render::Role::Check,
                 gain: None,
                 name: name.into(),
                 kind: LmiKind::Spr,
@@ -273,6 +278,10 @@ impl Theory for PassiveSpr {
             ),
             trajectory: traj,
         }
+    }
+
+    fn conclusions(&self, _arm: &Arm) -> Vec<Conclusion> {
+        vec![needs("mu1", "μ1 > 0"), needs("spr", "Λ_f(s) = diag")]
     }
 
     fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks {

@@ -4,6 +4,7 @@
 //! global asymptotic stability of (e, q̇) = 0.
 
 use super::common::{self, num};
+use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::bounds::ThetaRange;
 use crate::render::{Relation, Theorem};
@@ -109,6 +110,13 @@ impl Theory for PdGravity {
             ),
             trajectory: traj,
         }
+    }
+
+    fn conclusions(&self, _arm: &Arm) -> Vec<Conclusion> {
+        vec![
+            needs("mu1", "μ1 > 0"),
+            needs("friction", "min friction coefficient"),
+        ]
     }
 
     fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks {

@@ -5,11 +5,13 @@
 //! The learned signal replaces u_d = τ(q_d, q̇_d, q̈_d) (periodic); the saturation level must
 //! exceed the certified sup |u_d,i| (bounded with `bound_expr` over the desired box and every θ).
 //! χ obeys the bound (7.2.41) of DCAL, certified by [`super::dcal::zeta_bounds`]. The gain
-//! conditions are derived by armgen (the book's (7.2.48) was not found).
+//! conditions are derived by armgen: the book keeps k_a and k_p as DCAL's (7.2.22), (7.2.25) and
+//! sets k_v with k_L by (7.2.48), whose exact forms were not found. The constants hold on the
+//! region's q box only, so the report shows that q stays in it ([`common::containment`]).
 
 use super::common::{self, num};
 use super::dcal::{self, desired_box, zeta_bounds};
-use super::{Checks, Context, Theory};
+use super::{needs, Checks, Conclusion, Context, Theory};
 use crate::bounds::{bound_expr, region_box, Interval, Options, Sense, ThetaRange};
 use crate::render::{BoundEntry, Condition, Relation, Theorem};
 use crate::scenario::Scenario;
@@ -25,7 +27,8 @@ const SOURCE: &str =
 /// Samples of the learning memory per period (the simulation steps at T / MEMORY_SLOTS).
 pub const MEMORY_SLOTS: usize = 10_000;
 /// Name of the K_p condition.
-pub const KP_CONDITION: &str = "K_p condition (after (7.2.48)): λ_min(K_p) > ζ1/2 + ζ2²/(4k_a)";
+pub const KP_CONDITION: &str =
+    "K_p condition (k_a and k_p, after (7.2.22), (7.2.25)): λ_min(K_p) > ζ1/2 + ζ2²/(4k_a)";
 /// Name of the K_v condition.
 pub const KV_CONDITION: &str =
     "K_v condition (after (7.2.48)): λ_min(K_v) + k_L/2 > ζ1/2 + ζ3 + ζ4·√(2V(0)/λ_min(K_p))";
@@ -216,8 +219,8 @@ impl Theory for Rcl {
                         ζ1/2 − ζ3 − ζ4 sup‖e‖, sup‖e‖ ≤ √(2V(0)/λ_min K_p). If α, β > 0: e, r → 0."
                 .into(),
             source: "Sadegh, Horowitz, Kao & Tomizuka (1990), ASME J. Dyn. Sys. Meas. Control 112; Lewis, Dawson, \
-                     Abdallah (2004), §7.2, Table 7.2.2; conditions derived by armgen (the book's (7.2.48) was not \
-                     found)"
+                     Abdallah (2004), §7.2, Table 7.2.2; conditions derived by armgen (the book keeps k_a, k_p by \
+                     (7.2.22), (7.2.25) and sets k_v with k_L by (7.2.48); their exact forms were not found)"
                 .into(),
             derivation_link: "../../../docs/controllers/rcl.md".into(),
         }
@@ -227,7 +230,9 @@ impl Theory for Rcl {
         vec![
             "The plant is the arm's rigid model with θ unknown but constant in its range; no disturbance.".into(),
             "q_d is T-periodic (T the gain `period`) with q_d, q̇_d, q̈_d in the desired box; q, q̇ measured.".into(),
-            "q(t) stays in the region's q box (automatic for full-turn revolute joints); friction, if any, viscous.".into(),
+            "q(t) stays in the region's q box (automatic for full-turn revolute joints, shown by the \
+             containment condition for the others); friction, if any, viscous."
+                .into(),
             "The learning memory samples one period at dt = T/S (S slots); the analysis is in continuous time.".into(),
         ]
     }
@@ -290,6 +295,19 @@ impl Theory for Rcl {
         }
     }
 
+    fn conclusions(&self, arm: &Arm) -> Vec<Conclusion> {
+        let mut c = vec![
+            needs("mu1", "μ1 > 0"),
+            needs("saturation", SAT_CONDITION),
+            needs("kp", "K_p condition"),
+            needs("kv", "K_v condition"),
+        ];
+        if common::position_room(arm, &self.scenario(arm).trajectory).is_some() {
+            c.push(needs("containment", common::CONTAINMENT));
+        }
+        c
+    }
+
     fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks {
         let n = ctx.n();
         let mut out = Checks {
@@ -302,6 +320,8 @@ impl Theory for Rcl {
         let sc = self.scenario(ctx.arm);
         let period = gains.scalar("period");
         let tp = sc.trajectory.period().unwrap_or(f64::NAN);
+        // An input: the scenario takes T from the trajectory, so with the example gains this
+        // row cannot fail; a user's `period` that differs makes the report INCONCLUSIVE.
         let mut pc = common::exact(
             "T equals the period of the desired trajectory",
             "assumption 2",
@@ -309,7 +329,8 @@ impl Theory for Rcl {
             Relation::Le,
             tp,
         )
-        .decided_by("period");
+        .decided_by("period")
+        .input();
         if tp.is_nan() {
             pc.note =
                 Some("the desired trajectory is not periodic: no period to compare T with".into());
@@ -326,6 +347,27 @@ impl Theory for Rcl {
             Ok(a) => {
                 out.bounds.extend(a.zeta.entries.clone());
                 out.conditions.extend(a.conditions.iter().cloned());
+                let contained = common::containment(
+                    ctx.arm,
+                    &sc.trajectory,
+                    SOURCE,
+                    "√(2V(0)/λ_min K_p)",
+                    a.e_sup,
+                )
+                .map(|c| c.decided_by("kp"));
+                let contained_text = match &contained {
+                    Some(c) => format!(
+                        "\n\n**Staying in the region.** The constants hold on the region's q box; sup‖e‖ ≤ {} \
+                         against a room of {} between the desired trajectory and the box's edge ({}).",
+                        num(a.e_sup),
+                        num(c.rhs),
+                        c.verdict
+                    ),
+                    None => "\n\n**Staying in the region.** Every joint is revolute with a full-turn box: the \
+                             model is 2π-periodic and the constants hold for every q."
+                        .into(),
+                };
+                out.conditions.extend(contained);
                 let z = &a.zeta.zeta;
                 out.certificates = format!(
                     "**Bound (7.2.41), certified** (as for DCAL): ζ1 ≤ {}, ζ2 ≤ {}, ζ3 ≤ {}, ζ4 ≤ {}.\n\n\
@@ -343,7 +385,7 @@ impl Theory for Rcl {
                     num(a.e_sup),
                     num(a.alpha),
                     num(a.beta)
-                );
+                ) + &contained_text;
             }
             Err(why) => {
                 for (name, gain) in [(KP_CONDITION, "kp"), (KV_CONDITION, "kv")] {

@@ -10,6 +10,7 @@
 //! λ = min(2 min k_v / μ2, 2 min k_η / max L) of V.
 
 use super::common::{self, num};
+use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::bounds::ThetaRange;
 use crate::render::{Relation, Theorem};
@@ -118,6 +119,10 @@ impl Theory for RledCorrective {
         }
     }
 
+    fn conclusions(&self, _arm: &Arm) -> Vec<Conclusion> {
+        vec![needs("mu1", "μ1 > 0")]
+    }
+
     fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks {
         let mut out = Checks::default();
         let kv = gains.diagonal("kv");
@@ -130,7 +135,8 @@ impl Theory for RledCorrective {
                 Relation::Gt,
                 0.0,
             )
-            .decided_by("kv"),
+            .decided_by("kv")
+            .input(),
         );
         out.conditions.push(
             common::exact(
@@ -140,7 +146,8 @@ impl Theory for RledCorrective {
                 Relation::Gt,
                 0.0,
             )
-            .decided_by("keta"),
+            .decided_by("keta")
+            .input(),
         );
         let (mu, mus) = common::mass_matrix_bounds(
             ctx,
@@ -164,20 +171,26 @@ impl Theory for RledCorrective {
         };
         let l: Vec<f64> = motors.iter().map(|m| m.inductance).collect();
         let kt: Vec<f64> = motors.iter().map(|m| m.torque_constant).collect();
-        out.conditions.push(common::exact(
-            "min L > 0 (V positive definite in η)",
-            "description (motor model)",
-            min(&l),
-            Relation::Gt,
-            0.0,
-        ));
-        out.conditions.push(common::exact(
-            "min K_T > 0 (I_d defined)",
-            "description (motor model)",
-            min(&kt),
-            Relation::Gt,
-            0.0,
-        ));
+        out.conditions.push(
+            common::exact(
+                "min L > 0 (V positive definite in η)",
+                "description (motor model)",
+                min(&l),
+                Relation::Gt,
+                0.0,
+            )
+            .input(),
+        );
+        out.conditions.push(
+            common::exact(
+                "min K_T > 0 (I_d defined)",
+                "description (motor model)",
+                min(&kt),
+                Relation::Gt,
+                0.0,
+            )
+            .input(),
+        );
         out.certificates = match mus {
             Some((mu1, mu2)) => {
                 let lam = rate(&kv, &keta, mu2[1], &l);

@@ -9,6 +9,7 @@
 //! gives the certified exponential rate λ = min(2 min k_v/μ2, 2, 2 min k_s/max J) of V.
 
 use super::common::{self, num};
+use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::bounds::ThetaRange;
 use crate::render::{Relation, Theorem};
@@ -122,6 +123,10 @@ impl Theory for RlfjCorrective {
         }
     }
 
+    fn conclusions(&self, _arm: &Arm) -> Vec<Conclusion> {
+        vec![needs("mu1", "μ1 > 0")]
+    }
+
     fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks {
         let mut out = Checks::default();
         let kv = gains.diagonal("kv");
@@ -134,7 +139,8 @@ impl Theory for RlfjCorrective {
                 Relation::Gt,
                 0.0,
             )
-            .decided_by("kv"),
+            .decided_by("kv")
+            .input(),
         );
         out.conditions.push(
             common::exact(
@@ -144,7 +150,8 @@ impl Theory for RlfjCorrective {
                 Relation::Gt,
                 0.0,
             )
-            .decided_by("ks"),
+            .decided_by("ks")
+            .input(),
         );
         let (mu, mus) = common::mass_matrix_bounds(
             ctx,
@@ -169,20 +176,26 @@ impl Theory for RlfjCorrective {
         };
         let k: Vec<f64> = joints.iter().map(|j| j.stiffness).collect();
         let jr: Vec<f64> = joints.iter().map(|j| j.rotor_inertia).collect();
-        out.conditions.push(common::exact(
-            "min K > 0 (q_md defined)",
-            "description (elasticity)",
-            min(&k),
-            Relation::Gt,
-            0.0,
-        ));
-        out.conditions.push(common::exact(
-            "min J > 0 (V positive definite in s)",
-            "description (elasticity)",
-            min(&jr),
-            Relation::Gt,
-            0.0,
-        ));
+        out.conditions.push(
+            common::exact(
+                "min K > 0 (q_md defined)",
+                "description (elasticity)",
+                min(&k),
+                Relation::Gt,
+                0.0,
+            )
+            .input(),
+        );
+        out.conditions.push(
+            common::exact(
+                "min J > 0 (V positive definite in s)",
+                "description (elasticity)",
+                min(&jr),
+                Relation::Gt,
+                0.0,
+            )
+            .input(),
+        );
         out.certificates = match mus {
             Some((mu1, mu2)) => {
                 let lam = rate(&kv, &ks, mu2[1], &jr);

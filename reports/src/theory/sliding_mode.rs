@@ -9,6 +9,7 @@
 
 use super::common::{self, num};
 use super::spong_saturation::{rho_required, trajectory_room};
+use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::bounds::ThetaRange;
 use crate::render::{Relation, Theorem};
@@ -176,6 +177,15 @@ impl Theory for SlidingMode {
             ),
             trajectory: traj,
         }
+    }
+
+    fn conclusions(&self, _arm: &Arm) -> Vec<Conclusion> {
+        vec![
+            needs("rho", "ρ ≥ sup_θ"),
+            needs("disturbance", "min_i (d̄_i"),
+            needs("mu1", "μ1 > 0"),
+            needs("containment", "sup_t ‖e(t)‖_∞ ≤ room"),
+        ]
     }
 
     fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks {

@@ -4,6 +4,7 @@
 //! persistently exciting, which the report evaluates (λ_min of ∫ Y_dᵀY_d over a period).
 
 use super::common::{self, num};
+use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::bounds::ThetaRange;
 use crate::render::{BoundEntry, Theorem};
@@ -113,6 +114,10 @@ impl Theory for SlotineLi {
             ),
             trajectory: traj,
         }
+    }
+
+    fn conclusions(&self, _arm: &Arm) -> Vec<Conclusion> {
+        vec![needs("mu1", "μ1 > 0")]
     }
 
     fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks {

@@ -9,6 +9,7 @@
 //! ultimate bound (derived by armgen; see `docs/controllers/spong-saturation.md`).
 
 use super::common::{self, num};
+use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::bounds::ThetaRange;
 use crate::render::{Relation, Theorem};
@@ -321,6 +322,14 @@ impl Theory for SpongSaturation {
             ),
             trajectory: traj,
         }
+    }
+
+    fn conclusions(&self, _arm: &Arm) -> Vec<Conclusion> {
+        vec![
+            needs("rho", "ρ ≥ sup_θ"),
+            needs("mu1", "μ1 > 0"),
+            needs("containment", "sup_t ‖e(t)‖ ≤ room"),
+        ]
     }
 
     fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks {

@@ -22,6 +22,7 @@
 use super::approximate_ct::{error_terms, theta_box};
 use super::common::{self, num};
 use super::craig_small_gain::fixed_point;
+use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::lmi::linf::linf_gain;
 use crate::lmi::statespace::StateSpace;
@@ -186,6 +187,8 @@ pub fn loop_gains(a: &[f64], c: &[f64]) -> Option<(LoopGains, Vec<LmiEntry>)> {
             let sys = k.loop_system(out)?;
             let r = linf_gain(&sys).ok()?;
             entries.push(LmiEntry {
+                id: None,
+                role: crate::render::Role::Figure,
                 gain: None,
                 name: format!(
                     "L∞ gain of the closed loop, η → {} (a = {}, c = {})",
@@ -440,6 +443,24 @@ impl Theory for SpongVidyasagar {
 
     fn scenario(&self, arm: &Arm) -> Scenario {
         scenario_for(arm, "v = C(s)e")
+    }
+
+    fn conclusions(&self, arm: &Arm) -> Vec<Conclusion> {
+        let mut c = vec![
+            needs("mu1", "μ1 > 0"),
+            needs("beta_hat", "β̂ = sup"),
+            needs("small_gain", "√n β γ_v < 1"),
+            needs("loop_gain", "b = √nβγ_v"),
+            needs("quadratic", "(1 − b)² > 4 q d0"),
+            needs("speed_room", "γ_ė h* ≤ room"),
+        ];
+        if !full_turn(arm) {
+            c.push(needs(
+                "containment",
+                "√n γ_e h* ≤ room of q_d in the joint box",
+            ));
+        }
+        c
     }
 
     fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks {

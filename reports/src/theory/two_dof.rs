@@ -17,6 +17,7 @@
 use super::approximate_ct::{error_terms, theta_box};
 use super::common::{self, num};
 use super::craig_small_gain::fixed_point;
+use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::lmi::linf::linf_gain;
 use crate::lmi::statespace::StateSpace;
@@ -72,6 +73,8 @@ pub fn routh_margin(kp: &[f64], kv: &[f64], ki: &[f64]) -> f64 {
 
 fn linf_entry(name: String, sys: &StateSpace, r: &crate::lmi::linf::LinfReport) -> LmiEntry {
     LmiEntry {
+        id: None,
+        role: crate::render::Role::Figure,
         gain: None,
         name,
         kind: LmiKind::LinfGain,
@@ -360,12 +363,33 @@ impl Theory for TwoDof {
         }
     }
 
+    fn conclusions(&self, arm: &Arm) -> Vec<Conclusion> {
+        let mut c = vec![
+            needs("routh", "Routh:"),
+            needs("mu1", "μ1 > 0"),
+            needs("beta_hat", "β̂ = sup"),
+            needs("small_gain", "√n β γ_v < 1"),
+            needs("loop_gain", "b = √nβγ_v"),
+            needs("quadratic", "(1 − b)² > 4ac"),
+            needs("speed_room", "γ_ė h* ≤ room"),
+        ];
+        if common::has_bounded_joint(arm) {
+            c.push(needs("containment", common::CONTAINMENT));
+        }
+        c
+    }
+
     fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks {
         let n = ctx.n();
         let mut out = Checks {
             conditions: common::positive_gains(gains, self.spec(), SOURCE, n),
             ..Checks::default()
         };
+        out.conditions.extend(common::containment_not_shown(
+            ctx.arm,
+            SOURCE,
+            "no bound on q − q_d is derived for the prefiltered loop (only on e_f = q_f − q and ė_f)",
+        ));
         if out.conditions.iter().any(|c| c.verdict != Verdict::Pass) {
             return out;
         }
@@ -387,24 +411,11 @@ impl Theory for TwoDof {
                 Relation::Gt,
                 0.0,
             )
-            .decided_by("zf"),
+            .decided_by("zf")
+            // Implied by the signs of ω_f and ζ_f, which are refused before the theory runs.
+            .input(),
         );
-        out.conditions.push(
-            common::exact(
-                "K1(0) = 1: max |ω_f²/ω_f² − 1| ≤ 0 (the prefilter passes constants unchanged)",
-                SOURCE,
-                (0..n)
-                    .map(|i| {
-                        // Numerator ω_f² over the denominator's constant term ω_f² at s = 0.
-                        let (num0, den0) = (wf[i] * wf[i], wf[i].powi(2));
-                        (num0 / den0 - 1.0).abs()
-                    })
-                    .fold(0.0, f64::max),
-                Relation::Le,
-                0.0,
-            )
-            .decided_by("wf"),
-        );
+        // K1(0) = ω_f²/ω_f² = 1 holds for every ω_f ≠ 0 by construction: no row.
         out.conditions.push(common::exact(
             // k_i is the gain that the PID design adds to a stable PD loop: the one to lower.
             "Routh: min (k_v k_p − k_i) > 0 (s³ + k_v s² + k_p s + k_i Hurwitz, the PID loop is stable)",
