@@ -737,7 +737,6 @@ impl Theory for ImaginaryRobot {
 
     fn conclusions(&self, arm: &Arm) -> Vec<Conclusion> {
         let mut c = vec![
-            needs("mbar", "λ_min M̄ > 0"),
             needs("mu1", "μ1 > 0"),
             needs("beta_hat", "β̂ = sup"),
             needs("small_gain", "κ α_M̄ γ_K < 1"),
