@@ -160,6 +160,9 @@ pub fn loop_gains(a: &[f64], c: &[f64]) -> Option<(LoopGains, Vec<LmiEntry>)> {
             let sys = k.loop_system(out)?;
             let r = linf_gain(&sys).ok()?;
             entries.push(LmiEntry {
+                id: None,
+                // A computed gain that later conditions use: shown, not counted.
+                role: crate::checks::Role::Figure,
                 gain: None,
                 name: format!(
                     "L∞ gain of the closed loop, η → {} (a = {}, c = {})",

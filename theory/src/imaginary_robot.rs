@@ -27,6 +27,7 @@
 use super::common::{self, num};
 use super::model_error::{self, error_terms, theta_box, Terms};
 use super::small_gain::{fixed_point, loop_gains, LoopGains};
+use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::checks::{LmiEntry, Relation, Theorem};
 use crate::scenario::Scenario;
@@ -734,6 +735,21 @@ impl Theory for ImaginaryRobot {
         }
     }
 
+    fn conclusions(&self, arm: &Arm) -> Vec<Conclusion> {
+        let mut c = vec![
+            needs("mu1", "μ1 > 0"),
+            needs("beta_hat", "β̂ = sup"),
+            needs("small_gain", "κ α_M̄ γ_K < 1"),
+            needs("loop_gain", "b = κ("),
+            needs("quadratic", "(1 − b)² > 4ac"),
+            needs("speed_room", "κγ_ė h*"),
+        ];
+        if common::has_bounded_joint(arm) {
+            c.push(needs("containment", common::CONTAINMENT));
+        }
+        c
+    }
+
     fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks {
         let n = ctx.n();
         let st = structure(ctx.dynamics, ctx.arm);
@@ -742,6 +758,11 @@ impl Theory for ImaginaryRobot {
             certificates: st.markdown(),
             ..Checks::default()
         };
+        out.conditions.extend(common::containment_not_shown(
+            ctx.arm,
+            SOURCE,
+            "no bound on ‖e‖ in the joint box is derived for this loop (only on ė, against the speed box)",
+        ));
         if out.conditions.iter().any(|c| c.verdict != Verdict::Pass) {
             return out;
         }
@@ -945,7 +966,7 @@ mod tests {
         (arm, d)
     }
 
-    const TWO_LINK: &str = include_str!("../../../generated/src/two_link/arm.toml");
+    const TWO_LINK: &str = include_str!("../../generated/src/two_link/arm.toml");
 
     /// Two perpendicular prismatic joints (a Cartesian chain): M = diag(m1 + m2, m2), C = 0.
     const CARTESIAN: &str = r#"

@@ -8,6 +8,7 @@
 //! see `docs/controllers/sliding-mode.md`).
 
 use super::common::{self, num};
+use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::checks::{Relation, Theorem};
 use crate::scenario::Scenario;
@@ -175,6 +176,15 @@ impl Theory for SlidingMode {
             ),
             trajectory: traj,
         }
+    }
+
+    fn conclusions(&self, _arm: &Arm) -> Vec<Conclusion> {
+        vec![
+            needs("rho", "ρ ≥ sup_θ"),
+            needs("disturbance", "min_i (d̄_i"),
+            needs("mu1", "μ1 > 0"),
+            needs("containment", "sup_t ‖e(t)‖_∞ ≤ room"),
+        ]
     }
 
     fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks {

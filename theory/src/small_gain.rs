@@ -48,6 +48,9 @@ pub fn loop_gains(kp: &[f64], kv: &[f64]) -> Option<(LoopGains, Vec<LmiEntry>)> 
         let sys = error_loop(kp, kv, c)?;
         let r = linf_gain(&sys).ok()?;
         entries.push(LmiEntry {
+            id: None,
+            // A computed gain that later conditions use: shown, not counted.
+            role: crate::checks::Role::Figure,
             gain: None,
             name: format!("L∞ gain of the error loop, η → {name}"),
             kind: LmiKind::LinfGain,

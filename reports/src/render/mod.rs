@@ -11,8 +11,10 @@
 //! * Matrices are row-major `Vec<Vec<f64>>`; simulation signals are time-major
 //!   (`q[k][j]` is joint `j` at time `t[k]`).
 //! * The overall verdict is **computed** by [`overall_verdict`], never stored:
-//!   PASS only if there is at least one check and every condition and LMI is
-//!   PASS; FAIL if any is FAIL; otherwise INCONCLUSIVE.
+//!   FAIL if any counted row (a check or evidence) is FAIL; PASS only if there is
+//!   at least one counted row, every one is PASS, every input validation is PASS
+//!   and every conclusion condition the theorem declares is present and PASS;
+//!   otherwise INCONCLUSIVE. Inputs and figures are shown but not counted.
 //! * Markdown shows numbers with 6 significant digits; certified interval
 //!   bounds are rounded *outwards* (lower end down, upper end up) so the shown
 //!   interval still contains the certified one. The JSON holds the exact `f64`
@@ -38,7 +40,8 @@ use std::path::PathBuf;
 // The check data and the number formatting live beside the theories (`armgen-theory`), which
 // fill them in without depending on rendering; re-exported here as part of a report's model.
 pub use armgen_theory::checks::{
-    overall_verdict, BoundEntry, Condition, GainValue, LmiEntry, LmiKind, Matrix, Relation, Theorem,
+    missing_conclusions, overall_verdict, BoundEntry, Condition, GainValue, LmiEntry, LmiKind,
+    Matrix, Relation, Role, Theorem,
 };
 pub use armgen_theory::format::{
     fmt_gain, fmt_interval, fmt_interval_outward, fmt_num, fmt_num_dir, fmt_side, fmt_vec, Round,
@@ -83,12 +86,52 @@ pub struct Report {
     /// Closed-loop simulation, if one was run.
     #[serde(default)]
     pub simulation: Option<Simulation>,
-    /// The command that regenerates this report.
+    /// Ids of the conclusion conditions the theorem needs ([`Condition::id`], [`LmiEntry::id`]):
+    /// a report in which one of them is missing or not PASS cannot PASS.
+    #[serde(default)]
+    pub conclusions: Vec<String>,
+    /// Provenance: the armgen version, a hash of the description, the JSON schema version.
+    #[serde(default)]
+    pub provenance: Provenance,
+    /// The exact command that regenerates this report.
     pub regenerate: String,
     /// Wall-clock timings (seconds) by phase. Emitted only under the JSON key
     /// `timing`, never in the Markdown, so that everything else is deterministic.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub timing: Option<BTreeMap<String, f64>>,
+}
+
+/// The version of the report's JSON layout; raised whenever a field changes meaning or is added.
+pub const SCHEMA_VERSION: u32 = 2;
+
+/// Where a report comes from.
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Provenance {
+    /// armgen version (`CARGO_PKG_VERSION` of the reports crate) that wrote the report.
+    pub armgen_version: String,
+    /// FNV-1a 64-bit hash (hex) of the validated description, see [`description_hash`].
+    pub description_hash: String,
+    /// [`SCHEMA_VERSION`] of the JSON.
+    pub schema_version: u32,
+}
+
+impl Provenance {
+    /// The provenance of a report made now from a description whose canonical text is `canonical`.
+    pub fn new(canonical: &str) -> Provenance {
+        Provenance {
+            armgen_version: env!("CARGO_PKG_VERSION").into(),
+            description_hash: description_hash(canonical),
+            schema_version: SCHEMA_VERSION,
+        }
+    }
+}
+
+/// FNV-1a 64-bit hash of `text`, as 16 hex digits (identifies a description; not cryptographic).
+pub fn description_hash(text: &str) -> String {
+    use std::hash::Hasher;
+    let mut h = fnv::FnvHasher::default();
+    h.write(text.as_bytes());
+    format!("{:016x}", h.finish())
 }
 
 /// Closed-loop simulation samples, time-major.
@@ -146,9 +189,10 @@ impl Simulation {
 }
 
 impl Report {
-    /// The overall verdict, computed from the conditions and LMIs (see [`overall_verdict`]).
+    /// The overall verdict, computed from the conditions, LMIs and conclusions (see
+    /// [`overall_verdict`]).
     pub fn verdict(&self) -> Verdict {
-        overall_verdict(&self.conditions, &self.lmis)
+        overall_verdict(&self.conditions, &self.lmis, &self.conclusions)
     }
 
     /// File stem of this report's files (the controller name, made path-safe).
@@ -184,7 +228,81 @@ impl Report {
                 c.verdict = v;
             }
         }
+        for l in &mut r.lmis {
+            let v = l.effective_verdict();
+            if v != l.verdict {
+                let why = format!(
+                    "stored verdict {} is not backed by its own numbers (needs a certificate with \
+                     λ_min > 0 and a positive, finite value); counted as {}",
+                    l.verdict, v
+                );
+                l.note = Some(match l.note.take() {
+                    Some(n) => format!("{n} ({why})"),
+                    None => why,
+                });
+                l.verdict = v;
+            }
+        }
         r
+    }
+
+    /// The effective verdicts of the rows that count ([`Role::Check`], [`Role::Evidence`]).
+    pub fn counted_verdicts(&self) -> Vec<Verdict> {
+        let counts = |r: Role| matches!(r, Role::Check | Role::Evidence);
+        self.conditions
+            .iter()
+            .filter(|c| counts(c.role))
+            .map(Condition::effective_verdict)
+            .chain(
+                self.lmis
+                    .iter()
+                    .filter(|l| counts(l.role))
+                    .map(LmiEntry::effective_verdict),
+            )
+            .collect()
+    }
+
+    /// The overall verdict in words: PASS is "certified"; FAIL is "not certified (a sufficient
+    /// condition fails)" when a condition of the theorem fails, "unstable" when only evidence
+    /// from an implementation or simulation does; INCONCLUSIVE is "not decided".
+    pub fn verdict_meaning(&self) -> &'static str {
+        match self.verdict() {
+            Verdict::Pass => {
+                "certified: every condition the theorem's conclusion needs was evaluated with certified \
+                 numbers and holds"
+            }
+            Verdict::Fail => {
+                let check_fails = self
+                    .conditions
+                    .iter()
+                    .filter(|c| c.role == Role::Check)
+                    .map(Condition::effective_verdict)
+                    .chain(
+                        self.lmis
+                            .iter()
+                            .filter(|l| l.role == Role::Check)
+                            .map(LmiEntry::effective_verdict),
+                    )
+                    .any(|v| v == Verdict::Fail);
+                if check_fails {
+                    "not certified (a sufficient condition fails): the theorem does not apply with \
+                     these gains and bounds; the closed loop may still be stable"
+                } else {
+                    "unstable: evidence from the implementation or its simulation shows the loop \
+                     does not converge"
+                }
+            }
+            Verdict::Inconclusive => {
+                "not decided: a condition, an input or a conclusion the theorem needs could not be \
+                 evaluated or is decided only at rounding level"
+            }
+        }
+    }
+
+    /// The conclusion ids the report declares but does not back with a PASS check: missing from
+    /// the checks, or present but not PASS.
+    pub fn missing_conclusions(&self) -> Vec<String> {
+        missing_conclusions(&self.conditions, &self.lmis, &self.conclusions)
     }
 }
 
