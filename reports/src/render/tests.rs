@@ -516,7 +516,7 @@ fn inputs_and_figures_do_not_count_and_lmis_are_revalidated() {
     );
     let figure = lyapunov_entry().figure();
     assert_eq!(
-        overall_verdict(&[input()], &[figure.clone()], &[]),
+        overall_verdict(&[input()], std::slice::from_ref(&figure), &[]),
         Verdict::Inconclusive
     );
     // A failing input blocks PASS (the theorem's hypotheses on its inputs are not met).
@@ -531,7 +531,7 @@ fn inputs_and_figures_do_not_count_and_lmis_are_revalidated() {
     lmi.min_eig = Some(-1e-3);
     assert_eq!(lmi.effective_verdict(), Verdict::Inconclusive);
     assert_eq!(
-        overall_verdict(&[p.clone()], &[lmi.clone()], &[]),
+        overall_verdict(std::slice::from_ref(&p), std::slice::from_ref(&lmi), &[]),
         Verdict::Inconclusive
     );
     let mut no_p = lyapunov_entry();
@@ -556,7 +556,7 @@ fn a_missing_conclusion_is_inconclusive() {
     let p = cond("K_v condition", 0.0, 1.0, Verdict::Pass).concludes("kv");
     let needs = vec!["kv".to_string(), "kp".to_string()];
     assert_eq!(
-        overall_verdict(&[p.clone()], &[], &needs),
+        overall_verdict(std::slice::from_ref(&p), &[], &needs),
         Verdict::Inconclusive
     );
     let q = cond("K_p condition", 0.0, 1.0, Verdict::Pass).concludes("kp");
