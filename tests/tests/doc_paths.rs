@@ -153,7 +153,7 @@ fn text_files() -> Vec<PathBuf> {
                     walk(&p, out);
                 }
             } else if [
-                "rs", "md", "toml", "tera", "json", "txt", "in", "urdf", "sh", "py",
+                "rs", "md", "toml", "tera", "json", "txt", "in", "urdf", "sh", "py", "stderr",
             ]
             .iter()
             .any(|x| name.ends_with(&format!(".{x}")))
@@ -174,6 +174,8 @@ fn no_file_cites_documents_outside_the_repository() {
     let design = ["DES", "IGN"].concat();
     let shared = ["../", "shared"].concat();
     let reference = ["shared/", "reference"].concat();
+    // The outside reference document's section numbers, as theory strings used to cite them.
+    let reference_section = ["reference ", "§"].concat();
     let mut found = Vec::new();
     for p in text_files() {
         let Ok(text) = std::fs::read_to_string(&p) else {
@@ -181,14 +183,18 @@ fn no_file_cites_documents_outside_the_repository() {
         };
         let rel = p.strip_prefix(root()).unwrap_or(&p).display().to_string();
         for (n, line) in text.lines().enumerate() {
-            // `DESIGN` as a word (not part of an identifier such as `SLOW_DESIGN`).
+            // The word alone, not inside an identifier such as `SLOW_DES…` (checked by characters).
             let cites_design = line.match_indices(&design).any(|(i, _)| {
                 let before = line[..i].chars().next_back();
                 let after = line[i + design.len()..].chars().next();
                 let ident = |c: Option<char>| c.is_some_and(|c| c.is_alphanumeric() || c == '_');
                 !ident(before) && !ident(after)
             });
-            if cites_design || line.contains(&shared) || line.contains(&reference) {
+            if cites_design
+                || line.contains(&shared)
+                || line.contains(&reference)
+                || line.contains(&reference_section)
+            {
                 found.push(format!("{rel}:{}: {}", n + 1, line.trim()));
             }
         }
