@@ -12,6 +12,7 @@
 
 use super::common::{self, num};
 use super::model_error::{self, error_terms, theta_box, Terms};
+use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::checks::{Condition, LmiEntry, LmiKind, Relation, Theorem};
 use crate::scenario::Scenario;
@@ -299,6 +300,23 @@ impl Theory for ApproximateCt {
         }
     }
 
+    fn conclusions(&self, arm: &Arm) -> Vec<Conclusion> {
+        let mut c = vec![
+            needs("mu1", "μ1 > 0"),
+            needs("beta_hat", "β̂ = sup"),
+            needs("gamma", "γ < 1"),
+            needs("decrease", "δ − c d1 > 0"),
+            needs("annulus", "λ_max ρ₋²"),
+            needs("initial", "V(x(0))"),
+            needs("speed_room", "sup ‖ė‖ on the invariant set"),
+            needs("bounded_real", "bounded-real lemma of the error loop"),
+        ];
+        if !common::every_box_full_turn(arm) {
+            c.push(needs("containment", "sup ‖e‖ on the invariant set"));
+        }
+        c
+    }
+
     fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks {
         let n = ctx.n();
         let mut out = Checks {
@@ -578,6 +596,8 @@ pub fn analyse_at(
     let n2 = sys.states();
     let p = DMatrix::from_fn(n2, n2, |i, j| r.p.as_ref().map_or(f64::NAN, |p| p[i][j]));
     let entry = LmiEntry {
+        id: None,
+        role: crate::checks::Role::Check,
         gain: None,
         name: "bounded-real lemma of the error loop, C = [βK; δW]".into(),
         kind: LmiKind::L2Gain,

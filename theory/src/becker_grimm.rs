@@ -17,6 +17,7 @@
 use super::common::{self, num};
 use super::compensator::{self, compensators, loop_gains, small_gain, speed_room, LoopOutput};
 use super::model_error::{self, error_terms};
+use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::checks::{LmiEntry, LmiKind, Relation, Theorem};
 use crate::scenario::Scenario;
@@ -57,6 +58,8 @@ pub fn l2_gains(a: &[f64], c: &[f64]) -> Option<(L2Gains, Vec<LmiEntry>)> {
             let sys = k.loop_system(out)?;
             let r = certify_l2_gain(&sys).ok()?;
             entries.push(LmiEntry {
+                id: None,
+                role: crate::checks::Role::Check,
                 gain: None,
                 name: format!(
                     "H∞ norm (bounded-real lemma) of the closed loop, η → {} (a = {}, c = {})",
@@ -187,6 +190,25 @@ impl Theory for BeckerGrimm {
 
     fn scenario(&self, arm: &Arm) -> Scenario {
         compensator::scenario_for(arm, "v = C(s)e (the compensator of spong-vidyasagar)")
+    }
+
+    fn conclusions(&self, arm: &Arm) -> Vec<Conclusion> {
+        let mut c = vec![
+            needs("mu1", "μ1 > 0"),
+            needs("beta_hat", "β̂ = sup"),
+            needs("l2_small_gain", "βρ_v + d1ρ_ė < 1"),
+            needs("loop_gain", "b = √nβγ_v"),
+            needs("quadratic", "(1 − b)² > 4 q d0"),
+            needs("speed_room", "γ_ė h* ≤ room"),
+            needs("l2_on_set", "b2 = βρ_v"),
+        ];
+        if !common::every_box_full_turn(arm) {
+            c.push(needs(
+                "containment",
+                "√n γ_e h* ≤ room of q_d in the joint box",
+            ));
+        }
+        c
     }
 
     fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks {

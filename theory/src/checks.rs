@@ -2,9 +2,11 @@
 //! use and the LMI checks, each with its verdict. Plain serde structs: the theories fill them in,
 //! `armgen-reports` renders them, `controller!` turns failed ones into compile errors.
 //!
-//! Conventions: matrices are row-major `Vec<Vec<f64>>`. A condition's verdict is the stored one
-//! unless its own numbers contradict a PASS ([`Condition::effective_verdict`]); the overall
-//! verdict is computed by [`overall_verdict`], never stored.
+//! Conventions: matrices are row-major `Vec<Vec<f64>>`. A row's verdict is the stored one unless
+//! its own numbers contradict a PASS ([`Condition::effective_verdict`],
+//! [`LmiEntry::effective_verdict`]); each row has a [`Role`] (only checks and evidence count), and
+//! the conclusion conditions a theorem needs carry ids; the overall verdict is computed by
+//! [`overall_verdict`], never stored.
 
 use armgen_certify::verdict::Verdict;
 use serde::{Deserialize, Deserializer, Serialize};
@@ -70,9 +72,40 @@ fn default_relation() -> Relation {
     Relation::Lt
 }
 
+/// What a row of a report is, and so whether it counts toward the verdict.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Role {
+    /// A condition of the theorem evaluated with certified numbers: counts toward the verdict.
+    #[default]
+    Check,
+    /// Validation of an input (a gain's sign, a period matching the trajectory): shown in its own
+    /// "Inputs" table and not counted as a check. It cannot make a report PASS; one that is not
+    /// PASS makes the report INCONCLUSIVE (the theorem's hypotheses on its inputs are not met).
+    Input,
+    /// A computed number (a gain bound, a norm) that later checks use: shown, never counted.
+    Figure,
+    /// Evidence from simulating an implementation (not part of the theorem): counts, and a FAIL
+    /// of it reads "unstable", not "not certified".
+    Evidence,
+}
+
+impl Role {
+    fn is_check(r: &Role) -> bool {
+        *r == Role::Check
+    }
+}
+
 /// One scalar condition of a theorem, `lhs <relation> rhs`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Condition {
+    /// Identifier of a conclusion condition (one the theorem's conclusion needs, see
+    /// [`crate::Theory::conclusions`]); `None` for the others.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub id: Option<String>,
+    /// What the row is (a check, an input validation, …); default a check.
+    #[serde(default, skip_serializing_if = "Role::is_check")]
+    pub role: Role,
     /// Name, e.g. "Kv > 0 (damping)".
     pub name: String,
     /// Where the condition comes from (theorem, equation).
@@ -150,6 +183,13 @@ impl LmiKind {
 /// One LMI / SDP check with its system realization and certificate.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LmiEntry {
+    /// Identifier of a conclusion check, as for [`Condition::id`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub id: Option<String>,
+    /// What the row is: a check (re-validated from its numbers, see
+    /// [`LmiEntry::effective_verdict`]) or a figure (a computed gain, shown, not counted).
+    #[serde(default, skip_serializing_if = "Role::is_check")]
+    pub role: Role,
     /// Name of the check.
     pub name: String,
     /// Kind of the check.
@@ -225,27 +265,127 @@ impl Condition {
     }
 }
 
+impl Condition {
+    /// The condition as the conclusion condition `id` (see [`crate::Theory::conclusions`]).
+    pub fn concludes(mut self, id: &str) -> Condition {
+        self.id = Some(id.into());
+        self
+    }
+
+    /// The condition as an input validation ([`Role::Input`]).
+    pub fn input(mut self) -> Condition {
+        self.role = Role::Input;
+        self
+    }
+}
+
 impl LmiEntry {
     /// The check with `gain` as its deciding gain (see [`Condition::gain`]).
     pub fn decided_by(mut self, gain: &str) -> LmiEntry {
         self.gain = Some(gain.into());
         self
     }
+
+    /// The check as the conclusion check `id` (see [`crate::Theory::conclusions`]).
+    pub fn concludes(mut self, id: &str) -> LmiEntry {
+        self.id = Some(id.into());
+        self
+    }
+
+    /// The entry as a figure ([`Role::Figure`]): a computed gain bound, shown, not counted.
+    pub fn figure(mut self) -> LmiEntry {
+        self.role = Role::Figure;
+        self
+    }
+
+    /// Whether a stored PASS is backed by the entry's own numbers: a certificate `P` with a
+    /// positive smallest eigenvalue for the Lyapunov, SPR and L2-gain kinds, a positive decrease
+    /// (`value`) for the Lyapunov and SPR kinds, a finite `value` for the gain kinds.
+    pub fn pass_is_consistent(&self) -> bool {
+        let pos = |x: Option<f64>| x.is_some_and(|v| v > 0.0);
+        let finite = self.value.is_some_and(f64::is_finite);
+        match self.kind {
+            LmiKind::Lyapunov | LmiKind::Spr => {
+                self.p.is_some() && pos(self.min_eig) && pos(self.value)
+            }
+            LmiKind::L2Gain => self.p.is_some() && pos(self.min_eig) && finite,
+            LmiKind::LinfGain | LmiKind::Other => finite,
+        }
+    }
+
+    /// The verdict used for this entry: the stored one, except that a PASS contradicted by its
+    /// own numbers counts as INCONCLUSIVE.
+    pub fn effective_verdict(&self) -> Verdict {
+        if self.verdict.is_pass() && !self.pass_is_consistent() {
+            Verdict::Inconclusive
+        } else {
+            self.verdict
+        }
+    }
 }
 
-/// The overall verdict rule: FAIL if any condition or LMI is FAIL; PASS only if
-/// there is at least one and all are PASS; INCONCLUSIVE otherwise (including
-/// when there is nothing to check). Conditions count with their
-/// [`Condition::effective_verdict`].
-pub fn overall_verdict(conditions: &[Condition], lmis: &[LmiEntry]) -> Verdict {
+/// The ids of `conclusions` that no counted condition or LMI with that id backs with a PASS.
+pub fn missing_conclusions(
+    conditions: &[Condition],
+    lmis: &[LmiEntry],
+    conclusions: &[String],
+) -> Vec<String> {
+    conclusions
+        .iter()
+        .filter(|id| {
+            let c = conditions.iter().any(|c| {
+                c.role == Role::Check
+                    && c.id.as_deref() == Some(id.as_str())
+                    && c.effective_verdict().is_pass()
+            });
+            let l = lmis.iter().any(|l| {
+                l.role == Role::Check
+                    && l.id.as_deref() == Some(id.as_str())
+                    && l.effective_verdict().is_pass()
+            });
+            !(c || l)
+        })
+        .cloned()
+        .collect()
+}
+
+/// The overall verdict rule. Counted are the conditions and LMIs with [`Role::Check`] or
+/// [`Role::Evidence`], each with its effective verdict (re-validated from its numbers):
+/// * FAIL if any counted row is FAIL (for a theorem's condition: a sufficient condition is
+///   violated, so the property is *not certified*; for evidence: the implementation is unstable);
+/// * else INCONCLUSIVE if an input validation ([`Role::Input`]) is not PASS, if a conclusion id
+///   in `conclusions` is not backed by a PASS row, if any counted row is not PASS, or if nothing
+///   is counted;
+/// * else PASS.
+///
+/// Figures ([`Role::Figure`]) never count.
+pub fn overall_verdict(
+    conditions: &[Condition],
+    lmis: &[LmiEntry],
+    conclusions: &[String],
+) -> Verdict {
+    let counts = |r: Role| matches!(r, Role::Check | Role::Evidence);
     let all: Vec<Verdict> = conditions
         .iter()
+        .filter(|c| counts(c.role))
         .map(Condition::effective_verdict)
-        .chain(lmis.iter().map(|l| l.verdict))
+        .chain(
+            lmis.iter()
+                .filter(|l| counts(l.role))
+                .map(LmiEntry::effective_verdict),
+        )
         .collect();
+    let inputs_ok = conditions
+        .iter()
+        .filter(|c| c.role == Role::Input)
+        .all(|c| c.effective_verdict().is_pass());
     if all.contains(&Verdict::Fail) {
         Verdict::Fail
-    } else if !all.is_empty() && all.iter().all(|v| v.is_pass()) {
+    } else if !all.is_empty()
+        && all.iter().all(|v| v.is_pass())
+        && inputs_ok
+        && missing_conclusions(conditions, lmis, conclusions).is_empty()
+    {
         Verdict::Pass
     } else {
         Verdict::Inconclusive

@@ -16,6 +16,7 @@
 use super::common::{self, num};
 use super::model_error::{self, error_terms, theta_box};
 use super::small_gain::{fixed_point, loop_gains};
+use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::checks::{Relation, Theorem};
 use crate::scenario::Scenario;
@@ -138,6 +139,24 @@ impl Theory for CraigSmallGain {
         }
     }
 
+    fn conclusions(&self, arm: &Arm) -> Vec<Conclusion> {
+        let mut c = vec![
+            needs("mu1", "μ1 > 0"),
+            needs("beta_hat", "β̂ = sup"),
+            needs("small_gain", "√n β γ_K < 1"),
+            needs("loop_gain", "b = √nβγ_K"),
+            needs("quadratic", "(1 − b)² > 4ac"),
+            needs("speed_room", "γ_ė h* ≤ room"),
+        ];
+        if !common::every_box_full_turn(arm) {
+            c.push(needs(
+                "containment",
+                "√n γ_e h* ≤ room of q_d in the joint box",
+            ));
+        }
+        c
+    }
+
     fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks {
         let n = ctx.n();
         let mut out = Checks {
@@ -254,6 +273,20 @@ impl Theory for CraigSmallGain {
                     .decided_by("kv"),
                 );
                 let e_sup = g.e[1] * h * up;
+                // β, d0..d2 are certified over the q box: on an arm whose box is not a full turn,
+                // the bound on e must keep q in it (as for spong-vidyasagar).
+                if !common::every_box_full_turn(ctx.arm) {
+                    out.conditions.push(
+                        common::exact(
+                            "√n γ_e h* ≤ room of q_d in the joint box",
+                            SOURCE,
+                            (n as f64).sqrt() * e_sup,
+                            Relation::Le,
+                            common::trajectory_room(ctx.arm, &sc.trajectory),
+                        )
+                        .decided_by("kv"),
+                    );
+                }
                 out.certificates = format!(
                     "Model error over Θ (ε_θ = {}): β̂ ≤ {}, β ≤ {}; ‖M⁻¹ΔN‖ + β‖q̈_d‖ ≤ {} + {}‖ė‖ + {}‖ė‖². \
                      Certified L∞ gains of the error loop: γ_K ∈ [{}, {}], γ_ė ∈ [{}, {}], γ_e ∈ [{}, {}].\n\n\

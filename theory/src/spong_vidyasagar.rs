@@ -24,6 +24,7 @@ use super::compensator::{
     compensators, loop_gains, scenario_for, small_gain, smallest_a, speed_room,
 };
 use super::model_error::{self, error_terms};
+use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::checks::{Relation, Theorem};
 use crate::scenario::Scenario;
@@ -101,6 +102,24 @@ impl Theory for SpongVidyasagar {
 
     fn scenario(&self, arm: &Arm) -> Scenario {
         scenario_for(arm, "v = C(s)e")
+    }
+
+    fn conclusions(&self, arm: &Arm) -> Vec<Conclusion> {
+        let mut c = vec![
+            needs("mu1", "μ1 > 0"),
+            needs("beta_hat", "β̂ = sup"),
+            needs("small_gain", "√n β γ_v < 1"),
+            needs("loop_gain", "b = √nβγ_v"),
+            needs("quadratic", "(1 − b)² > 4 q d0"),
+            needs("speed_room", "γ_ė h* ≤ room"),
+        ];
+        if !common::every_box_full_turn(arm) {
+            c.push(needs(
+                "containment",
+                "√n γ_e h* ≤ room of q_d in the joint box",
+            ));
+        }
+        c
     }
 
     fn check(&self, ctx: &Context<'_>, gains: &Gains) -> Checks {
