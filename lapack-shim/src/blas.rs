@@ -12,7 +12,7 @@ use crate::util::{
 use core::ffi::c_char;
 use faer::linalg::matmul::matmul;
 use faer::linalg::matmul::triangular::{self, BlockStructure};
-use faer::prelude::ReborrowMut;
+use faer::reborrow::ReborrowMut;
 use faer::{Accum, MatRef, Par};
 
 fn is_trans(c: u8) -> bool {

@@ -19,7 +19,7 @@ use faer::linalg::triangular_solve::{
     solve_lower_triangular_in_place, solve_unit_lower_triangular_in_place,
     solve_upper_triangular_in_place,
 };
-use faer::prelude::{Reborrow, ReborrowMut};
+use faer::reborrow::{Reborrow, ReborrowMut};
 use faer::{Col, Mat, MatMut, MatRef, Par};
 
 fn is_uplo(c: u8) -> bool {

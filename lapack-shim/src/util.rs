@@ -2,11 +2,13 @@
 //! place where caller buffers are turned into slices.
 
 use core::ffi::c_char;
-use faer::traits::RealField;
 use faer::{MatMut, MatRef};
+use faer_traits::RealField;
 
 /// The two real scalar types of BLAS/LAPACK (`s` = `f32`, `d` = `f64`).
-pub(crate) trait Real: RealField + Copy + core::fmt::Debug + 'static {
+pub(crate) trait Real:
+    RealField + Copy + core::fmt::Debug + core::ops::DivAssign + core::ops::SubAssign + 'static
+{
     /// Routine name prefix used in error messages.
     const PREFIX: &'static str;
     fn abs_val(self) -> Self;

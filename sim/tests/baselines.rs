@@ -269,7 +269,7 @@ fn checked_in_reports_are_fresh() {
             assert!(
                 fresh,
                 "reports/out/{} is stale: run `cargo run --release` (the demo) to regenerate it \
-                 (or `ARMGEN_WRITE_REPORTS=1 cargo test -p armgen-sim --test baselines \
+                 (or `ARMGEN_WRITE_REPORTS=1 cargo test --workspace --test baselines \
                  checked_in_reports_are_fresh`)",
                 path.display()
             );

@@ -136,7 +136,7 @@ pub fn eigenvalues(a: &DMatrix<f64>) -> Vec<[f64; 2]> {
     // 12×12 frozen error system of the PUMA 560). faer's reports non-convergence instead.
     let n = a.nrows();
     let m = faer::Mat::<f64>::from_fn(n, n, |i, j| a[(i, j)]);
-    let mut ev: Vec<[f64; 2]> = match m.eigenvalues() {
+    let mut ev: Vec<[f64; 2]> = match m.eigenvalues_from_real() {
         Ok(v) => v.iter().map(|z| [z.re, z.im]).collect(),
         // NaN compares false everywhere, so no caller reads a verdict into it.
         Err(_) => vec![[f64::NAN, f64::NAN]; n],
