@@ -68,6 +68,31 @@ impl Pose {
         }
     }
 
+    /// Rotation by `angle` (rad) about the unit `axis` (Rodrigues), without snapping: the
+    /// numeric joint motion of a sampled configuration.
+    pub fn rot_axis(axis: [f64; 3], angle: f64) -> Pose {
+        let (s, c) = angle.sin_cos();
+        let [x, y, z] = axis;
+        let t = 1.0 - c;
+        Pose {
+            rot: [
+                [c + x * x * t, x * y * t - z * s, x * z * t + y * s],
+                [y * x * t + z * s, c + y * y * t, y * z * t - x * s],
+                [z * x * t - y * s, z * y * t + x * s, c + z * z * t],
+            ],
+            trans: [0.0; 3],
+        }
+    }
+
+    /// The joint motion `motion(q)` of a joint of `kind` with unit `axis` at coordinate `q`
+    /// (rad or m): a rotation about, or a translation along, the axis.
+    pub fn joint_motion(kind: JointKind, axis: [f64; 3], q: f64) -> Pose {
+        match kind {
+            JointKind::Revolute => Pose::rot_axis(axis, q),
+            JointKind::Prismatic => Pose::translation(axis[0] * q, axis[1] * q, axis[2] * q),
+        }
+    }
+
     /// URDF `origin`: translation `xyz` and fixed-axis roll-pitch-yaw `rpy`, R = Rz(y)·Ry(p)·Rx(r).
     pub fn from_xyz_rpy(xyz: [f64; 3], rpy: [f64; 3]) -> Pose {
         let (sr, cr) = snapped_sin_cos(rpy[0]);

@@ -24,25 +24,6 @@ fn mat(p: &Pose) -> (Matrix3<f64>, Vector3<f64>) {
     )
 }
 
-fn motion(kind: JointKind, axis: [f64; 3], q: f64) -> Pose {
-    match kind {
-        JointKind::Revolute => {
-            let (s, c) = q.sin_cos();
-            let [x, y, z] = axis;
-            let t = 1.0 - c;
-            Pose {
-                rot: [
-                    [c + x * x * t, x * y * t - z * s, x * z * t + y * s],
-                    [y * x * t + z * s, c + y * y * t, y * z * t - x * s],
-                    [z * x * t - y * s, z * y * t + x * s, c + z * z * t],
-                ],
-                trans: [0.0; 3],
-            }
-        }
-        JointKind::Prismatic => Pose::translation(axis[0] * q, axis[1] * q, axis[2] * q),
-    }
-}
-
 /// M(q) at parameters `theta` (SI units: kg·m² for revolute rows and columns, kg for prismatic),
 /// by the body-Jacobian sum; armature added on the diagonal.
 pub fn mass_matrix(arm: &Arm, theta: &[f64], q: &[f64]) -> DMatrix<f64> {
@@ -61,7 +42,7 @@ pub fn mass_matrix(arm: &Arm, theta: &[f64], q: &[f64]) -> DMatrix<f64> {
         });
         world.push(
             joint
-                .compose(&motion(b.kind, b.axis, q[i] + b.offset))
+                .compose(&Pose::joint_motion(b.kind, b.axis, q[i] + b.offset))
                 .compose(&b.post),
         );
     }

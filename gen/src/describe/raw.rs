@@ -459,31 +459,6 @@ pub(crate) fn translation_x(a: f64) -> Pose {
     Pose::translation(a, 0.0, 0.0)
 }
 
-/// Rotation by `angle` about the unit `axis` (Rodrigues).
-#[cfg(test)]
-pub(crate) fn rot_axis(axis: [f64; 3], angle: f64) -> Pose {
-    let (s, c) = angle.sin_cos();
-    let [x, y, z] = axis;
-    let t = 1.0 - c;
-    Pose {
-        rot: [
-            [c + x * x * t, x * y * t - z * s, x * z * t + y * s],
-            [y * x * t + z * s, c + y * y * t, y * z * t - x * s],
-            [z * x * t - y * s, z * y * t + x * s, c + z * z * t],
-        ],
-        trans: [0.0; 3],
-    }
-}
-
-/// The joint motion `motion(q)` of the model (rotation about / translation along `axis`).
-#[cfg(test)]
-pub(crate) fn motion(kind: JointKind, axis: [f64; 3], q: f64) -> Pose {
-    match kind {
-        JointKind::Revolute => rot_axis(axis, q),
-        JointKind::Prismatic => Pose::translation(axis[0] * q, axis[1] * q, axis[2] * q),
-    }
-}
-
 // ------------------------------------------------------------------------------------------------
 // Inertial parameters.
 

@@ -1,6 +1,5 @@
 //! Positive tests of the description readers (the malformed corpus is in `gen/tests/bad_input.rs`).
 
-use super::raw::motion;
 use super::*;
 use crate::model::{Affine, JointKind, ParamKind, Pose};
 
@@ -11,7 +10,7 @@ fn fk(arm: &Arm, q: &[f64]) -> Vec<Pose> {
         let parent = b.parent.map_or(Pose::IDENTITY, |p| out[p]);
         let f = parent
             .compose(&b.pre)
-            .compose(&motion(b.kind, b.axis, q[i] + b.offset))
+            .compose(&Pose::joint_motion(b.kind, b.axis, q[i] + b.offset))
             .compose(&b.post);
         out.push(f);
     }
