@@ -310,10 +310,13 @@ fn every_subcommand_help_has_examples() {
     }
 }
 
-/// The tutorial's claim: DCAL verifies on the starter arm, with the example gains and with the
-/// tuned ones (`docs/tutorial.md`, steps 4 and 6).
+/// The tutorial's claims (`docs/tutorial.md`, steps 4 to 6): with the example gains (chosen for
+/// the book's two-link arm) DCAL's conditions hold on the starter arm but its simulation
+/// diverges within a millisecond, so the report is FAIL ("unstable", the theorem's own verdict
+/// PASS beside it) and `--deny-fail` exits 1; with the tuned gains it is PASS and the run goes
+/// to its end.
 #[test]
-fn dcal_passes_on_the_starter_arm() {
+fn dcal_on_the_starter_arm_fails_with_the_example_gains_and_passes_tuned() {
     let sb = Sandbox::new("tutorial");
     assert!(armgen(sb.path(), &["new", "my_arm"]).status.success());
     for gains in [None, Some("kv=30,kp=20,ka=10,gamma=5")] {
@@ -330,12 +333,27 @@ fn dcal_passes_on_the_starter_arm() {
             args.extend(["--gains", g]);
         }
         let out = armgen(sb.path(), &args);
+        let md = std::fs::read_to_string(sb.path().join("reports/my_arm/dcal.md")).unwrap();
         assert!(
-            out.status.success(),
-            "{gains:?}: {}{}",
-            text(&out.stdout),
-            text(&out.stderr)
+            md.contains("| Theorem verdict | PASS (the conditions alone) |"),
+            "{gains:?}: {md}"
         );
-        assert!(text(&out.stdout).contains("PASS"));
+        if gains.is_none() {
+            assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
+            assert!(text(&out.stdout).contains("FAIL"), "{}", text(&out.stdout));
+            assert!(
+                md.contains("**Overall verdict: FAIL** — unstable: the simulation stopped at t = "),
+                "{md}"
+            );
+        } else {
+            assert!(
+                out.status.success(),
+                "{gains:?}: {}{}",
+                text(&out.stdout),
+                text(&out.stderr)
+            );
+            assert!(text(&out.stdout).contains("PASS"));
+            assert!(md.contains("| Simulation | ran to t = 20 s |"), "{md}");
+        }
     }
 }

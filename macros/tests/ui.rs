@@ -47,26 +47,25 @@ fn pinned_channel() -> String {
         .expect("rust-toolchain.toml names a channel")
 }
 
-/// The `armgen` rlib with the `macros` feature, from cargo: fresh (nothing compiled) after the
-/// workspace's own build, since this test links the same library.
+/// The `armgen` rlib with the `macros` feature, from cargo: the command is the one that built
+/// this test (`cargo test --workspace`), so it compiles nothing; with `-p armgen` instead, cargo
+/// would resolve other features and rebuild a dozen crates.
 fn armgen_rlib() -> PathBuf {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let out = Command::new(cargo)
         .current_dir(crate_dir().join(".."))
         .args([
-            "build",
+            "test",
+            "--workspace",
+            "--no-run",
             "--offline",
             "--message-format=json",
-            "-p",
-            "armgen",
-            "--features",
-            "macros",
         ])
         .output()
         .expect("run cargo");
     assert!(
         out.status.success(),
-        "cargo build -p armgen --features macros failed:\n{}",
+        "cargo test --workspace --no-run failed:\n{}",
         String::from_utf8_lossy(&out.stderr)
     );
     // Cargo names the rlib it copies to `<target>/debug/` and the metadata file in `deps/`; the
@@ -75,10 +74,16 @@ fn armgen_rlib() -> PathBuf {
     let rmeta = stdout
         .lines()
         .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
-        .filter(|m| m["reason"] == "compiler-artifact" && m["target"]["name"] == "armgen")
+        .filter(|m| {
+            m["reason"] == "compiler-artifact"
+                && m["target"]["name"] == "armgen"
+                && m["features"]
+                    .as_array()
+                    .is_some_and(|f| f.iter().any(|x| x == "macros"))
+        })
         .flat_map(|m| m["filenames"].as_array().cloned().unwrap_or_default())
         .filter_map(|f| f.as_str().map(PathBuf::from))
-        .find(|f| f.extension().is_some_and(|e| e == "rmeta"))
+        .find(|f| f.extension().is_some_and(|e| e == "rmeta" || e == "rlib"))
         .expect("cargo reports the armgen library");
     let rlib = rmeta.with_extension("rlib");
     assert!(rlib.exists(), "{} is missing", rlib.display());

@@ -81,9 +81,12 @@ pub fn read(
     if adaptive {
         description.push_str(" The example does not record the parameter estimates.");
     }
-    if let Some(ts) = v["stopped_at"].as_f64() {
+    let stopped_at = v["stopped_at"].as_f64();
+    let stop_cause =
+        stopped_at.map(|_| "M not positive definite or the state not finite".to_string());
+    if let (Some(ts), Some(why)) = (stopped_at, &stop_cause) {
         description.push_str(&format!(
-            "\n\n**The simulation stopped at t = {} s: M not positive definite or the state not finite.**",
+            "\n\n**The simulation stopped at t = {} s: {why}.**",
             fmt_num(ts)
         ));
     }
@@ -96,6 +99,8 @@ pub fn read(
         tau: get("tau")?,
         theta_hat: None,
         description,
+        stopped_at,
+        stop_cause,
     };
     sim.validate().map_err(bad)?;
     Ok(sim)

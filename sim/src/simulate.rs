@@ -106,6 +106,9 @@ pub struct Recorder {
     sim: Simulation,
     count: usize,
     every: usize,
+    /// The last step seen when it was not kept: a run that stops keeps it, so the samples end
+    /// at the last state before the stop.
+    skipped: Option<Simulation>,
 }
 
 impl Recorder {
@@ -121,40 +124,51 @@ impl Recorder {
                 tau: Vec::new(),
                 theta_hat: None,
                 description,
+                stopped_at: None,
+                stop_cause: None,
             },
             count: 0,
             every: every.max(1),
+            skipped: None,
         }
     }
 
     /// Records a step; `theta_hat` is the controller's estimate, if it has one.
     pub fn record<const N: usize>(&mut self, s: &Step<'_, N>, theta_hat: Option<&[f64]>) {
-        if self.count.is_multiple_of(self.every) {
-            let v = |x: &Vector<N>| x.iter().copied().collect::<Vec<f64>>();
-            self.sim.t.push(s.t);
-            self.sim.q.push(v(&s.state.q));
-            self.sim.q_des.push(v(&s.desired.q));
-            self.sim.qd_des.push(v(&s.desired.qd));
-            self.sim.e.push(v(&(s.desired.q - s.state.q)));
-            self.sim.tau.push(v(s.tau));
-            if let Some(th) = theta_hat {
-                self.sim
-                    .theta_hat
-                    .get_or_insert_with(Vec::new)
-                    .push(th.to_vec());
-            }
-        }
+        let keep = self.count.is_multiple_of(self.every);
         self.count += 1;
+        let sim = if keep {
+            self.skipped = None;
+            &mut self.sim
+        } else {
+            self.skipped.insert(self.sim.clone_empty())
+        };
+        let v = |x: &Vector<N>| x.iter().copied().collect::<Vec<f64>>();
+        sim.t.push(s.t);
+        sim.q.push(v(&s.state.q));
+        sim.q_des.push(v(&s.desired.q));
+        sim.qd_des.push(v(&s.desired.qd));
+        sim.e.push(v(&(s.desired.q - s.state.q)));
+        sim.tau.push(v(s.tau));
+        if let Some(th) = theta_hat {
+            sim.theta_hat.get_or_insert_with(Vec::new).push(th.to_vec());
+        }
     }
 
-    /// The samples, with the failure (if any) appended to the description.
+    /// The samples, with the failure (if any) recorded (`stopped_at`, `stop_cause`) and appended to
+    /// the description.
     pub fn finish(mut self, outcome: &Result<(), SimFailure>) -> Simulation {
         if let Err(f) = outcome {
+            if let Some(last) = self.skipped.take() {
+                self.sim.append(last);
+            }
             self.sim.description.push_str(&format!(
                 "\n\n**The simulation stopped at t = {} s: {}.**",
                 armgen_reports::render::fmt_num(f.t),
                 f.why
             ));
+            self.sim.stopped_at = Some(f.t);
+            self.sim.stop_cause = Some(f.why.clone());
         }
         self.sim
     }

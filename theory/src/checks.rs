@@ -111,13 +111,16 @@ pub struct Condition {
     /// Where the condition comes from (theorem, equation).
     pub source: String,
     /// Left side, evaluated with certified bounds.
+    #[serde(deserialize_with = "de_number")]
     pub lhs: f64,
     /// Right side, evaluated with certified bounds.
+    #[serde(deserialize_with = "de_number")]
     pub rhs: f64,
     /// Required relation between the sides (default `<`).
     #[serde(default = "default_relation")]
     pub relation: Relation,
     /// Margin, positive when the condition holds (as computed by the checker).
+    #[serde(deserialize_with = "de_number")]
     pub margin: f64,
     /// Verdict of this condition.
     #[serde(deserialize_with = "de_verdict")]
@@ -390,6 +393,13 @@ pub fn overall_verdict(
     } else {
         Verdict::Inconclusive
     }
+}
+
+/// A number of the JSON, where `null` is a value that was not computed (serde_json writes
+/// non-finite numbers as `null`): read back as NaN, so a report with an uncomputed condition
+/// reads back (into the index) as it was written.
+fn de_number<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
 fn de_verdict<'de, D: Deserializer<'de>>(d: D) -> Result<Verdict, D::Error> {

@@ -1,4 +1,5 @@
-//! The per-arm index page (`<arm>/index.md`).
+//! The per-arm index page (`<arm>/index.md`): per report the theorem's verdict (its conditions
+//! alone), the simulation's outcome and the overall verdict side by side.
 
 use super::{markdown::render_template, Report};
 use armgen_certify::verdict::Verdict;
@@ -16,6 +17,10 @@ pub struct ReportSummary {
     pub theorem: String,
     /// Overall verdict (computed).
     pub verdict: Verdict,
+    /// The verdict of the theorem's conditions alone.
+    pub theorem_verdict: Verdict,
+    /// The simulation's outcome in a few words (`ran to t = 10 s`, `stopped at t = … s`).
+    pub simulation: String,
     /// Number of counted checks (conditions and LMIs; not inputs, not figures) that PASS.
     pub passed: usize,
     /// Number of counted checks.
@@ -31,6 +36,8 @@ impl From<&Report> for ReportSummary {
             controller: r.controller.clone(),
             theorem: r.theorem.name.clone(),
             verdict: r.verdict(),
+            theorem_verdict: r.theorem_verdict(),
+            simulation: r.simulation_outcome(),
             passed: verdicts.clone().filter(|v| v.is_pass()).count(),
             total: verdicts.count(),
             link: format!("{}.md", r.file_stem()),
@@ -45,6 +52,8 @@ struct Row {
     passed: usize,
     total: usize,
     verdict: &'static str,
+    theorem_verdict: &'static str,
+    simulation: String,
     link: String,
 }
 
@@ -64,6 +73,8 @@ pub fn render_index(arm: &str, reports: &[ReportSummary]) -> String {
             passed: r.passed,
             total: r.total,
             verdict: r.verdict.as_str(),
+            theorem_verdict: r.theorem_verdict.as_str(),
+            simulation: super::markdown::cell(&r.simulation),
             link: r.link.clone(),
         })
         .collect();

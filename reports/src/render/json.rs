@@ -18,7 +18,7 @@ struct JsonView<'a> {
     gains: &'a BTreeMap<String, GainValue>,
     verdict: Verdict,
     /// What the verdict means, in words (see [`crate::verdict::Verdict::meaning`]).
-    verdict_meaning: &'static str,
+    verdict_meaning: String,
     /// Conclusion ids not backed by a PASS check (why a report is INCONCLUSIVE).
     missing_conclusions: Vec<String>,
     conclusions: &'a [String],

@@ -102,7 +102,7 @@ pub struct Report {
 }
 
 /// The version of the report's JSON layout; raised whenever a field changes meaning or is added.
-pub const SCHEMA_VERSION: u32 = 2;
+pub const SCHEMA_VERSION: u32 = 3;
 
 /// Where a report comes from.
 #[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -156,9 +156,45 @@ pub struct Simulation {
     /// What was simulated: plant, unmodelled effects, integrator, step.
     #[serde(default)]
     pub description: String,
+    /// Time (s) at which the run stopped before its end (a non-finite state, a singular mass
+    /// matrix); `null` in the JSON when it ran to the end. The samples go up to the stop.
+    #[serde(default)]
+    pub stopped_at: Option<f64>,
+    /// Why the run stopped, when it did.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stop_cause: Option<String>,
 }
 
 impl Simulation {
+    /// The same simulation without samples (description and outcome kept).
+    pub fn clone_empty(&self) -> Simulation {
+        Simulation {
+            t: Vec::new(),
+            q: Vec::new(),
+            q_des: Vec::new(),
+            qd_des: Vec::new(),
+            e: Vec::new(),
+            tau: Vec::new(),
+            theta_hat: self.theta_hat.as_ref().map(|_| Vec::new()),
+            description: self.description.clone(),
+            stopped_at: self.stopped_at,
+            stop_cause: self.stop_cause.clone(),
+        }
+    }
+
+    /// Appends `other`'s samples after this one's.
+    pub fn append(&mut self, other: Simulation) {
+        self.t.extend(other.t);
+        self.q.extend(other.q);
+        self.q_des.extend(other.q_des);
+        self.qd_des.extend(other.qd_des);
+        self.e.extend(other.e);
+        self.tau.extend(other.tau);
+        if let (Some(a), Some(b)) = (&mut self.theta_hat, other.theta_hat) {
+            a.extend(b);
+        }
+    }
+
     /// Checks that every signal has one row per sample time and rows of equal width.
     pub fn validate(&self) -> Result<(), String> {
         let n = self.t.len();
@@ -191,8 +227,41 @@ impl Simulation {
 impl Report {
     /// The overall verdict, computed from the conditions, LMIs and conclusions (see
     /// [`overall_verdict`]).
+    ///
+    /// A simulation that stopped (diverged, or left the set where the model is defined) is
+    /// evidence that the loop as implemented (sampled, on the simulated plant) is unstable, so
+    /// the report is FAIL whatever the theorem's conditions say: the theorem is continuous-time
+    /// and the run is not.
     pub fn verdict(&self) -> Verdict {
+        if self.simulation_stop().is_some() {
+            return Verdict::Fail;
+        }
+        self.theorem_verdict()
+    }
+
+    /// The verdict of the theorem's conditions alone (see [`overall_verdict`]), without the
+    /// simulation.
+    pub fn theorem_verdict(&self) -> Verdict {
         overall_verdict(&self.conditions, &self.lmis, &self.conclusions)
+    }
+
+    /// The simulation in a few words: `ran to t = 10 s`, `stopped at t = 0.001 s`, or `none`.
+    pub fn simulation_outcome(&self) -> String {
+        match (&self.simulation, self.simulation_stop()) {
+            (_, Some((t, _))) => format!("stopped at t = {} s", fmt_num(t)),
+            (Some(s), None) => match s.t.last() {
+                Some(&t) => format!("ran to t = {} s", fmt_num(t)),
+                None => "no samples".into(),
+            },
+            (None, None) => "none".into(),
+        }
+    }
+
+    /// When (s) and why the simulation stopped before its end, if it did.
+    pub fn simulation_stop(&self) -> Option<(f64, &str)> {
+        let s = self.simulation.as_ref()?;
+        let t = s.stopped_at?;
+        Some((t, s.stop_cause.as_deref().unwrap_or("the run stopped")))
     }
 
     /// File stem of this report's files (the controller name, made path-safe).
@@ -265,8 +334,15 @@ impl Report {
     /// The overall verdict in words: PASS is "certified"; FAIL is "not certified (a sufficient
     /// condition fails)" when a condition of the theorem fails, "unstable" when only evidence
     /// from an implementation or simulation does; INCONCLUSIVE is "not decided".
-    pub fn verdict_meaning(&self) -> &'static str {
-        match self.verdict() {
+    pub fn verdict_meaning(&self) -> String {
+        if let Some((t, why)) = self.simulation_stop() {
+            return format!(
+                "unstable: the simulation stopped at t = {} s ({why}), although it was to run \
+                 longer; the loop as implemented does not converge from this start",
+                fmt_num(t)
+            );
+        }
+        let words = match self.verdict() {
             Verdict::Pass => {
                 "certified: every condition the theorem's conclusion needs was evaluated with certified \
                  numbers and holds"
@@ -296,7 +372,8 @@ impl Report {
                 "not decided: a condition, an input or a conclusion the theorem needs could not be \
                  evaluated or is decided only at rounding level"
             }
-        }
+        };
+        words.to_string()
     }
 
     /// The conclusion ids the report declares but does not back with a PASS check: missing from

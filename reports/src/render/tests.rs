@@ -170,6 +170,8 @@ fn sample() -> Report {
             tau,
             theta_hat: None,
             description: "Generated two_link plant, RK4, h = 10 ms.".into(),
+            stopped_at: None,
+            stop_cause: None,
         }),
         conclusions: vec![],
         provenance: Provenance::new("two_link"),
@@ -428,9 +430,13 @@ fn render_index_table() {
     let rows = [ReportSummary::from(&a), ReportSummary::from(&b)];
     let (path, md) = index_file("two_link", &rows);
     assert_eq!(path, PathBuf::from("two_link/index.md"));
-    assert!(md.contains("| Controller | Theorem | Conditions passed | Verdict | Report |"));
-    assert!(md.contains("| `computed_torque` | Computed-torque tracking | 3 / 3 | **PASS** | [computed_torque.md](computed_torque.md) |"), "{md}");
-    assert!(md.contains("| `pd gravity` | Computed-torque tracking | 2 / 3 | **INCONCLUSIVE** | [pd-gravity.md](pd-gravity.md) |"), "{md}");
+    assert!(md.contains(
+        "| Controller | Theorem | Conditions passed | Theorem verdict | Simulation | Verdict | Report |"
+    ));
+    let ran = a.simulation_outcome();
+    assert!(ran.starts_with("ran to t = "), "{ran}");
+    assert!(md.contains(&format!("| `computed_torque` | Computed-torque tracking | 3 / 3 | PASS | {ran} | **PASS** | [computed_torque.md](computed_torque.md) |")), "{md}");
+    assert!(md.contains(&format!("| `pd gravity` | Computed-torque tracking | 2 / 3 | INCONCLUSIVE | {ran} | **INCONCLUSIVE** | [pd-gravity.md](pd-gravity.md) |")), "{md}");
     assert_eq!(slug("../x y"), "-x-y");
     assert_eq!(render_index("two_link", &rows), md);
 }
@@ -599,4 +605,71 @@ fn fail_says_what_it_knows() {
     assert!(md.contains("What the verdicts mean"));
     assert!(md.contains(&pass.provenance.description_hash));
     assert!(md.contains(&format!("report schema {SCHEMA_VERSION}")));
+}
+
+/// A run that stopped is evidence against the loop as implemented: the report is FAIL
+/// ("unstable", with the time and the cause) although every condition of the theorem holds, the
+/// theorem's own verdict stays PASS beside it, and the JSON says when the run stopped (`null`
+/// when it ran to the end).
+#[test]
+fn a_stopped_simulation_makes_a_certified_report_fail() {
+    let ran = sample();
+    assert_eq!(ran.verdict(), Verdict::Pass);
+    let json: serde_json::Value = serde_json::from_str(&render_json(&ran)).unwrap();
+    assert!(
+        json["simulation"]["stopped_at"].is_null(),
+        "{}",
+        json["simulation"]
+    );
+    assert!(ran.simulation_outcome().starts_with("ran to t = "));
+
+    let mut r = sample();
+    let sim = r.simulation.as_mut().unwrap();
+    sim.stopped_at = Some(0.001);
+    sim.stop_cause = Some("the state is not finite (the closed loop diverged)".into());
+    assert_eq!(r.theorem_verdict(), Verdict::Pass);
+    assert_eq!(r.verdict(), Verdict::Fail);
+    let meaning = r.verdict_meaning();
+    assert!(
+        meaning.starts_with(
+            "unstable: the simulation stopped at t = 0.001 s (the state is not finite"
+        ),
+        "{meaning}"
+    );
+    let md = render_markdown(&r);
+    assert!(md.contains("**Overall verdict: FAIL** — unstable"), "{md}");
+    assert!(
+        md.contains("| Theorem verdict | PASS (the conditions alone) |"),
+        "{md}"
+    );
+    assert!(
+        md.contains("| Simulation | stopped at t = 0.001 s |"),
+        "{md}"
+    );
+    let json: serde_json::Value = serde_json::from_str(&render_json(&r)).unwrap();
+    assert_eq!(json["simulation"]["stopped_at"], 0.001);
+    let index = render_index("two_link", &[ReportSummary::from(&r)]);
+    assert!(
+        index.contains("| PASS | stopped at t = 0.001 s | **FAIL** |"),
+        "{index}"
+    );
+}
+
+/// A condition that was not computed (NaN sides, written as `null`) reads back from the JSON, so
+/// the index, which is rebuilt from the JSON files, lists the report instead of dropping it.
+#[test]
+fn a_report_with_an_uncomputed_condition_reads_back_from_its_json() {
+    let mut r = sample();
+    r.conditions.push(cond(
+        "q stays in the region: not shown",
+        f64::NAN,
+        f64::NAN,
+        Verdict::Inconclusive,
+    ));
+    let json = render_json(&r);
+    assert!(json.contains("null"), "{json}");
+    let back: Report = serde_json::from_str(&json).unwrap();
+    assert!(back.conditions.last().unwrap().lhs.is_nan());
+    assert_eq!(back.verdict(), Verdict::Inconclusive);
+    assert_eq!(render_markdown(&back), render_markdown(&r));
 }
