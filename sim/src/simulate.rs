@@ -115,18 +115,7 @@ impl Recorder {
     /// A recorder keeping every `every`-th step.
     pub fn new(every: usize, description: String) -> Recorder {
         Recorder {
-            sim: Simulation {
-                t: Vec::new(),
-                q: Vec::new(),
-                q_des: Vec::new(),
-                qd_des: Vec::new(),
-                e: Vec::new(),
-                tau: Vec::new(),
-                theta_hat: None,
-                description,
-                stopped_at: None,
-                stop_cause: None,
-            },
+            sim: Simulation::empty(description),
             count: 0,
             every: every.max(1),
             skipped: None,

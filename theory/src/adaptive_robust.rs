@@ -247,16 +247,12 @@ impl Theory for AdaptiveRobust {
         let (mu, _) =
             common::mass_matrix_bounds(ctx, ThetaRange::Uncertain, "assumption 3", &mut out.bounds);
         out.conditions.push(mu);
-        out.conditions.push(
-            positive(KEPS_CONDITION, gains.scalar("keps"))
-                .decided_by("keps")
-                .input(),
-        );
-        out.conditions.push(
-            positive(EPS0_CONDITION, gains.scalar("eps0"))
-                .decided_by("eps0")
-                .input(),
-        );
+        // k_ε and ε(0) may be 0 (the catalogue accepts them ≥ 0), and then the theorem does not
+        // apply: these are conditions that can fail, so they count.
+        out.conditions
+            .push(positive(KEPS_CONDITION, gains.scalar("keps")).decided_by("keps"));
+        out.conditions
+            .push(positive(EPS0_CONDITION, gains.scalar("eps0")).decided_by("eps0"));
         if !global_bound(ctx.arm) {
             // The bounding constants use the q box (and the description's friction over the q̇
             // box); no level-set bound on the motion is derived for this controller, so the

@@ -166,8 +166,8 @@ pub struct Simulation {
 }
 
 impl Simulation {
-    /// The same simulation without samples (description and outcome kept).
-    pub fn clone_empty(&self) -> Simulation {
+    /// A simulation with no samples yet, described by `description`, that has not stopped.
+    pub fn empty(description: String) -> Simulation {
         Simulation {
             t: Vec::new(),
             q: Vec::new(),
@@ -175,10 +175,20 @@ impl Simulation {
             qd_des: Vec::new(),
             e: Vec::new(),
             tau: Vec::new(),
+            theta_hat: None,
+            description,
+            stopped_at: None,
+            stop_cause: None,
+        }
+    }
+
+    /// The same simulation without samples (description, estimates' presence and outcome kept).
+    pub fn clone_empty(&self) -> Simulation {
+        Simulation {
             theta_hat: self.theta_hat.as_ref().map(|_| Vec::new()),
-            description: self.description.clone(),
             stopped_at: self.stopped_at,
             stop_cause: self.stop_cause.clone(),
+            ..Simulation::empty(self.description.clone())
         }
     }
 
