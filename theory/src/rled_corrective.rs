@@ -146,8 +146,8 @@ impl Theory for RledCorrective {
                 Relation::Gt,
                 0.0,
             )
-            .decided_by("keta")
-            .input(),
+            // The catalogue accepts 0 for this gain, so the condition can fail: it counts.
+            .decided_by("keta"),
         );
         let (mu, mus) = common::mass_matrix_bounds(
             ctx,

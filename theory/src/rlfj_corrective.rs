@@ -150,8 +150,8 @@ impl Theory for RlfjCorrective {
                 Relation::Gt,
                 0.0,
             )
-            .decided_by("ks")
-            .input(),
+            // The catalogue accepts 0 for this gain, so the condition can fail: it counts.
+            .decided_by("ks"),
         );
         let (mu, mus) = common::mass_matrix_bounds(
             ctx,
