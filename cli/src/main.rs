@@ -120,6 +120,10 @@ enum Command {
         /// Simulated time, s (default: the report's).
         #[arg(long)]
         duration: Option<f64>,
+        /// Control period T, s: the controller runs every T, its command held (default: the
+        /// description's `control_period`, else 0.001).
+        #[arg(long)]
+        period: Option<f64>,
         /// Write `<arm>_<controller>.csv` (t, q, q_d, e, τ per joint) into this directory.
         #[arg(short, long)]
         out: Option<PathBuf>,
@@ -148,6 +152,10 @@ enum Command {
         /// Output directory; reports go to `<out>/<arm>/`.
         #[arg(short, long)]
         out: PathBuf,
+        /// Control period T, s: the controller runs every T, its command held, and the report
+        /// verifies that loop (default: the description's `control_period`, else 0.001).
+        #[arg(long)]
+        period: Option<f64>,
         /// Exit 1 when any verdict is not PASS.
         #[arg(long)]
         deny_fail: bool,
@@ -354,12 +362,14 @@ fn run(cli: Cli) -> Result<(), Failure> {
             controller,
             gains,
             duration,
+            period,
             out,
         }) => simulate::run(
             &file,
             &controller,
             gains.as_deref(),
             duration,
+            period,
             out.as_deref(),
         ),
         Some(Command::Report {
@@ -367,6 +377,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             controller,
             gains,
             out,
+            period,
             deny_fail,
             strict,
         }) => report_cmd(
@@ -374,6 +385,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             &controller,
             gains.as_deref(),
             &out,
+            period,
             deny_fail,
             strict,
         ),
@@ -401,12 +413,17 @@ fn report_cmd(
     controller: &str,
     gains: Option<&str>,
     out: &Path,
+    period: Option<f64>,
     deny_fail: bool,
     strict: bool,
 ) -> Result<(), Failure> {
     check_out_dir(out)?;
-    let (arm, text) = load(file)?;
+    let period = check_period(period)?;
+    let (mut arm, text) = load(file)?;
     warnings(&arm, &text, strict, &[])?;
+    if period.is_some() {
+        arm.control_period = period;
+    }
     let prep = armgen_sim::suite::Prepared::new(arm, &file.display().to_string(), &text);
     let slugs: Vec<&str> = if controller == "all" {
         armgen_gen::controllers::CATALOGUE
@@ -426,6 +443,21 @@ fn report_cmd(
         return Err(Failure::Other("a verdict is not PASS (--deny-fail)".into()));
     }
     Ok(())
+}
+
+/// `--period`, checked as the description's `control_period` is (bad input, exit 2).
+pub(crate) fn check_period(period: Option<f64>) -> Result<Option<f64>, Failure> {
+    use armgen_gen::model::{MAX_CONTROL_PERIOD, MIN_CONTROL_PERIOD};
+    match period {
+        Some(t) if !(MIN_CONTROL_PERIOD..=MAX_CONTROL_PERIOD).contains(&t) => Err(Failure::arg(
+            "--period",
+            format!(
+                "the control period {t:e} s is out of range: it must be between {MIN_CONTROL_PERIOD:e} and {MAX_CONTROL_PERIOD} s"
+            ),
+            "give the controller's sample period in seconds, e.g. `--period 0.001` for 1 kHz",
+        )),
+        other => Ok(other),
+    }
 }
 
 /// `-o` must name a directory or a path that can become one: no part of it may be an existing

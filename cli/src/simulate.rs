@@ -77,6 +77,7 @@ pub fn run(
     controller: &str,
     gains: Option<&str>,
     duration: Option<f64>,
+    period: Option<f64>,
     out: Option<&Path>,
 ) -> Result<(), Failure> {
     if let Some(out) = out {
@@ -98,8 +99,12 @@ pub fn run(
             ));
         }
     }
+    let period = crate::check_period(period)?;
     let given = gains.map(read_gains).transpose()?;
-    let (arm, text) = crate::load(file)?;
+    let (mut arm, text) = crate::load(file)?;
+    if period.is_some() {
+        arm.control_period = period;
+    }
     if !th.spec().applies_to(&arm) {
         return Err(Failure::arg(
             "--controller",
@@ -206,7 +211,7 @@ fn print_summary(prep: &Prepared, controller: &str, sc: &Scenario, o: &Outcome, 
         }
     };
     println!(
-        "simulated `{controller}` on `{}` with its generated code: {} s, step {} s, {} steps in {:.2} s",
+        "simulated `{controller}` on `{}` with its generated code: {} s, control period {} s, {} samples in {:.2} s",
         prep.arm.name, sc.duration, sc.dt, o.steps, elapsed
     );
     println!(

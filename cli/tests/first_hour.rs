@@ -311,12 +311,14 @@ fn every_subcommand_help_has_examples() {
 }
 
 /// The tutorial's claims (`docs/tutorial.md`, steps 4 to 6): with the example gains (chosen for
-/// the book's two-link arm) DCAL's conditions hold on the starter arm but its simulation
+/// the book's two-link arm) DCAL's conditions hold on the starter arm but its sampled loop is
+/// unstable at the arm's 0.1 ms period (the implementation check's evidence) and its simulation
 /// diverges within a millisecond, so the report is FAIL ("unstable", the theorem's own verdict
-/// PASS beside it) and `--deny-fail` exits 1; with the tuned gains it is PASS and the run goes
-/// to its end.
+/// PASS beside it) and `--deny-fail` exits 1; with the tuned gains the theorem holds and the run
+/// goes to its end, but the sampled loop of a PD design has no certificate over the arm's inertia
+/// range: INCONCLUSIVE, and `--deny-fail` still exits 1.
 #[test]
-fn dcal_on_the_starter_arm_fails_with_the_example_gains_and_passes_tuned() {
+fn dcal_on_the_starter_arm_fails_with_the_example_gains_and_is_undecided_tuned() {
     let sb = Sandbox::new("tutorial");
     assert!(armgen(sb.path(), &["new", "my_arm"]).status.success());
     for gains in [None, Some("kv=30,kp=20,ka=10,gamma=5")] {
@@ -346,13 +348,15 @@ fn dcal_on_the_starter_arm_fails_with_the_example_gains_and_passes_tuned() {
                 "{md}"
             );
         } else {
+            assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
             assert!(
-                out.status.success(),
-                "{gains:?}: {}{}",
-                text(&out.stdout),
-                text(&out.stderr)
+                md.contains("**Overall verdict: INCONCLUSIVE** — not decided: the theorem's conditions hold, but the implemented loop is not certified"),
+                "{md}"
             );
-            assert!(text(&out.stdout).contains("PASS"));
+            assert!(
+                md.contains("| Implementation verdict | INCONCLUSIVE |"),
+                "{md}"
+            );
             assert!(md.contains("| Simulation | ran to t = 20 s |"), "{md}");
         }
     }

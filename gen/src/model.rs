@@ -333,6 +333,15 @@ pub struct Region {
     pub trajectory: TrajectoryBounds,
 }
 
+/// The control period a report verifies when neither the description (`control_period`) nor
+/// the command line (`--period`) gives one, s: 1 kHz, the rate of common joint-torque interfaces.
+pub const DEFAULT_CONTROL_PERIOD: f64 = 1e-3;
+/// The shortest control period a description or `--period` may give, s (1 MHz; below it a
+/// simulated run would take hours).
+pub const MIN_CONTROL_PERIOD: f64 = 1e-6;
+/// The longest control period, s.
+pub const MAX_CONTROL_PERIOD: f64 = 1.0;
+
 /// A validated arm.
 #[derive(Clone, Debug)]
 pub struct Arm {
@@ -354,6 +363,9 @@ pub struct Arm {
     pub elasticity: Option<Vec<Elasticity>>,
     /// Operating region.
     pub region: Region,
+    /// The control period T the arm's controllers run at, s (`control_period`); `None`: not
+    /// declared, and reports use [`DEFAULT_CONTROL_PERIOD`].
+    pub control_period: Option<f64>,
     /// What the description reader accepted but flagged (physically inconsistent inertias,
     /// limits read as "unbounded", a floating base joint read as fixed, a mass matrix that is
     /// not positive definite at a sampled configuration), in file order. Every report of the arm
@@ -390,6 +402,11 @@ pub struct Warning {
 }
 
 impl Arm {
+    /// The control period the arm declares, or [`DEFAULT_CONTROL_PERIOD`], s.
+    pub fn period(&self) -> f64 {
+        self.control_period.unwrap_or(DEFAULT_CONTROL_PERIOD)
+    }
+
     /// Degrees of freedom.
     pub fn dof(&self) -> usize {
         self.bodies.len()

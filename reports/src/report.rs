@@ -102,6 +102,8 @@ pub fn report(
         bounds: checks.bounds,
         lmis: checks.lmis,
         certificates: checks.certificates,
+        control_period: Some(scenario.dt),
+        implementation: Some(theory::implementation(th, ctx, &gains, scenario.dt)),
         simulation,
         conclusions: th
             .conclusions(arm)
@@ -111,10 +113,11 @@ pub fn report(
         provenance: Provenance::new(&canonical_description(arm)),
         regenerate: format!(
             // The gains are names and JSON numbers: single quotes suffice; the path is quoted.
-            "armgen report {} --controller {} --gains '{}' -o reports/out",
+            "armgen report {} --controller {} --gains '{}' --period {} -o reports/out",
             armgen_gen::generate::shell_quote(source),
             spec.slug,
-            gain_arg(&gains)
+            gain_arg(&gains),
+            scenario.dt
         ),
         timing: Some(
             [
@@ -135,6 +138,8 @@ pub fn canonical_description(arm: &armgen_gen::model::Arm) -> String {
     let mut a = arm.clone();
     a.source = String::new();
     a.warnings.clear();
+    // The period is recorded beside the hash (`--period` may override the declared one).
+    a.control_period = None;
     format!("{a:?}")
 }
 

@@ -70,7 +70,7 @@ pub fn read(
         "{} The samples come from the compiled generated code: the `simulate` example of the \
          crate `armgen generate` writes for `{arm}` with this controller and these gains, built \
          by cargo (release).",
-        sc.description
+        sc.described_loop()
     );
     if slug == "adaptive-robust" {
         description.push_str(
@@ -82,8 +82,12 @@ pub fn read(
         description.push_str(" The example does not record the parameter estimates.");
     }
     let stopped_at = v["stopped_at"].as_f64();
-    let stop_cause =
-        stopped_at.map(|_| "M not positive definite or the state not finite".to_string());
+    let stop_cause = stopped_at.map(|_| {
+        v["stop_cause"]
+            .as_str()
+            .unwrap_or("the run stopped (no cause recorded)")
+            .to_string()
+    });
     if let (Some(ts), Some(why)) = (stopped_at, &stop_cause) {
         description.push_str(&format!(
             "\n\n**The simulation stopped at t = {} s: {why}.**",

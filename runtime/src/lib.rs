@@ -6,7 +6,8 @@
 //! * [`ActuatedController`]: the same for arms with actuator dynamics (RLED voltages, RLFJ motor
 //!   torques), reading the actuator state too.
 //! * [`State`], [`Desired`]: joint-space state and desired-trajectory samples.
-//! * [`integrate`]: fixed-step integrators for closed-loop simulation.
+//! * [`closed_loop`]: the sampled closed loop every simulation runs (controller at its period,
+//!   command held, plant integrated with error control in between).
 //! * [`math`]: the few scalar functions generated code needs in `no_std`.
 //! * [`arm!`](arm) (feature `macros`, default): generates an arm's module at compile time;
 //!   [`controller!`](controller): a controller instance checked against its theorem at compile time.
@@ -16,7 +17,7 @@
 #![no_std]
 #![forbid(unsafe_code)]
 
-pub mod integrate;
+pub mod closed_loop;
 pub mod math;
 
 pub use nalgebra;

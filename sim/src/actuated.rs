@@ -8,10 +8,11 @@
 //! * RLFJ: M(q)q̈ + C q̇ + G + F + τ_d = K(q_m − q), J q̈_m + B q̇_m + K(q_m − q) = τ
 //!   (state q, q̇, q_m, q̇_m).
 //!
-//! Same integration as [`crate::simulate::run`]: classical RK4 at step `dt` on the whole state,
-//! the controller's command held over each step.
+//! Same loop as [`crate::simulate::run`] ([`armgen::closed_loop`]): the controller at the period
+//! `dt`, its command held, the whole state integrated with error control in between.
 
 use crate::simulate::{desired, Recorder, SimFailure, Step};
+use armgen::closed_loop::{self, LoopOptions};
 use armgen::{ActuatedController, Desired, Dynamics, State, Vector};
 use armgen_reports::render::Simulation;
 use armgen_theory::scenario::Scenario;
@@ -54,7 +55,7 @@ pub struct ActuatedStep<'a, const N: usize, A> {
     pub actuator: &'a A,
     /// Desired sample at `t`.
     pub desired: &'a Desired<N>,
-    /// Command applied over [t, t + dt) (voltages, or motor torques).
+    /// Command held over [t, t + T) (voltages, or motor torques).
     pub u: &'a Vector<N>,
     /// Disturbance at `t` (link side).
     pub tau_d: &'a Vector<N>,
@@ -63,7 +64,8 @@ pub struct ActuatedStep<'a, const N: usize, A> {
 type Deriv<'a, const N: usize, const K: usize> =
     dyn Fn(&[Vector<N>; K], &Vector<N>, &Vector<N>) -> Option<[Vector<N>; K]> + 'a;
 
-/// RK4 on a state of `K` joint vectors; `split` gives the link and actuator states.
+/// The sampled loop ([`armgen::closed_loop`]) on a state of `K` joint vectors; `split` gives the
+/// link and actuator states.
 fn run_generic<const N: usize, const K: usize, C>(
     controller: &mut C,
     sc: &Scenario,
@@ -75,57 +77,32 @@ fn run_generic<const N: usize, const K: usize, C>(
 where
     C: ActuatedController<N>,
 {
-    let mut x = x0;
-    let steps = (sc.duration / sc.dt).round() as usize;
-    let h = sc.dt;
-    let add = |x: &[Vector<N>; K], k: &[Vector<N>; K], s: f64| -> [Vector<N>; K] {
-        core::array::from_fn(|i| x[i] + k[i] * s)
-    };
-    for k in 0..=steps {
-        let t = k as f64 * h;
-        let d: Desired<N> = desired(&sc.trajectory, t);
-        let (state, act) = split(&x);
-        let u = controller.step(t, h, &state, &act, &d);
-        if !u.iter().all(|v| v.is_finite()) {
-            return Err(SimFailure {
-                t,
-                why: "the controller's command is not finite".into(),
-            });
-        }
-        let tau_d = Vector::<N>::from_fn(|i, _| sc.tau_d(i, t));
-        observe(
-            &ActuatedStep {
-                t,
-                state: &state,
-                actuator: &act,
-                desired: &d,
-                u: &u,
-                tau_d: &tau_d,
-            },
-            controller,
-        );
-        if k == steps {
-            break;
-        }
-        let fail = |t: f64| SimFailure {
-            t,
-            why: "the mass matrix is not positive definite (or the state is not finite)".into(),
-        };
-        let k1 = f(&x, &u, &tau_d).ok_or_else(|| fail(t))?;
-        let k2 = f(&add(&x, &k1, 0.5 * h), &u, &tau_d).ok_or_else(|| fail(t))?;
-        let k3 = f(&add(&x, &k2, 0.5 * h), &u, &tau_d).ok_or_else(|| fail(t))?;
-        let k4 = f(&add(&x, &k3, h), &u, &tau_d).ok_or_else(|| fail(t))?;
-        x = core::array::from_fn(|i| {
-            x[i] + (k1[i] + k2[i] * 2.0 + k3[i] * 2.0 + k4[i]) * (h / 6.0)
-        });
-        if !x.iter().all(|v| v.iter().all(|c| c.is_finite())) {
-            return Err(SimFailure {
-                t: t + h,
-                why: "the state is not finite (the closed loop diverged)".into(),
-            });
-        }
-    }
-    Ok(())
+    let opts = LoopOptions::new(sc.dt, sc.duration);
+    let tau_d = |t: f64| Vector::<N>::from_fn(|i, _| sc.tau_d(i, t));
+    closed_loop::run(
+        x0,
+        &opts,
+        |_, t, x| {
+            let d: Desired<N> = desired(&sc.trajectory, t);
+            let (state, act) = split(x);
+            let u = controller.step(t, sc.dt, &state, &act, &d);
+            observe(
+                &ActuatedStep {
+                    t,
+                    state: &state,
+                    actuator: &act,
+                    desired: &d,
+                    u: &u,
+                    tau_d: &tau_d(t),
+                },
+                controller,
+            );
+            Some(u)
+        },
+        |t, x, u| f(x, u, &tau_d(t)),
+    )
+    .map(|_| ())
+    .map_err(SimFailure::from)
 }
 
 /// Runs an RLED closed loop from `(sc.q0, sc.qd0)` and motor currents `i0`.
@@ -238,7 +215,7 @@ pub fn rled_one_link(
         torque_constant: m.torque_constant,
     };
     let mut c = c0;
-    let mut rec = Recorder::new(sc.record_every, sc.description.clone());
+    let mut rec = Recorder::new(sc.record_every, sc.described_loop());
     let out = run_rled(&plant, &mut c, sc, Vector::zeros(), |s, _| {
         recorded(&mut rec, s)
     });
@@ -270,7 +247,7 @@ pub fn rlfj_one_link(
         damping: j.damping,
     };
     let mut c = c0;
-    let mut rec = Recorder::new(sc.record_every, sc.description.clone());
+    let mut rec = Recorder::new(sc.record_every, sc.described_loop());
     let motor0 = State {
         q: Vector::from_fn(|i, _| sc.q0[i]),
         qd: Vector::from_fn(|i, _| sc.qd0[i]),

@@ -3,12 +3,13 @@
 //!
 //! Plant: M(q, p) q̈ + f(q, q̇, p) = v + μC1 v̇ (6), μ²C2 v̈ + μC1 v̇ + v = u (7), with diagonal
 //! C1 = c1·I, C2 = c2·I (the numbers of `armgen_theory::campion_bastin::FLEX_C1/C2`). The
-//! controller runs once per step `dt` and its command u is held over the step (as in
-//! [`crate::simulate::run`]); the plant is integrated by RK4 with `m` sub-steps per step, m chosen
-//! so that ω h ≤ 0.25 for the parasitic mode ω = 1/(μ√c2). v(0) = u(0), v̇(0) = 0 (y(0) = 0 in the
-//! paper's variables), q(0), q̇(0) from the scenario.
+//! controller runs at the period `dt` and its command u is held over the period, the plant is
+//! integrated with error control in between (the kernel [`armgen::closed_loop`], as in
+//! [`crate::simulate::run`]; the step follows the parasitic mode ω = 1/(μ√c2) by itself).
+//! v(0) = u(0), v̇(0) = 0 (y(0) = 0 in the paper's variables), q(0), q̇(0) from the scenario.
 
 use crate::simulate::{desired, Scenario, SimFailure};
+use armgen::closed_loop::{self, LoopOptions};
 use armgen::{Controller, Desired, Dynamics, State, Vector};
 use armgen_reports::render::fmt_num;
 use armgen_theory::campion_bastin::{FLEX_C1, FLEX_C2};
@@ -54,112 +55,59 @@ where
     C: Controller<N>,
 {
     let (c1, c2) = (FLEX_C1, FLEX_C2);
-    let mut q = Vector::<N>::from_fn(|i, _| sc.q0[i]);
-    let mut qd = Vector::<N>::from_fn(|i, _| sc.qd0[i]);
-    let mut v = Vector::<N>::zeros();
-    let mut w = Vector::<N>::zeros();
-    let h = sc.dt;
-    let steps = (duration / h).round() as usize;
-    let omega = 1.0 / (mu * c2.sqrt());
-    let m = ((h * omega / 0.25).ceil() as usize).max(1);
-    let hs = h / m as f64;
+    let q0 = Vector::<N>::from_fn(|i, _| sc.q0[i]);
+    let qd0 = Vector::<N>::from_fn(|i, _| sc.qd0[i]);
     let mut out = FlexRun {
         mu,
         max_x: 0.0,
         tail_err: 0.0,
         failure: None,
     };
-    for k in 0..=steps {
-        let t = k as f64 * h;
-        let des: Desired<N> = desired(&sc.trajectory, t);
-        let state = State { q, qd };
-        let u = controller.step(t, h, &state, &des);
-        if k == 0 {
-            v = u;
-        }
-        observe(t, &state, &des, controller);
-        let e = des.q - q;
-        let ed = des.qd - qd;
-        out.max_x = out.max_x.max((e.norm_squared() + ed.norm_squared()).sqrt());
-        if t >= duration - tail - 1e-12 {
-            out.tail_err = out.tail_err.max(e.amax());
-        }
-        let bad = !u.iter().all(|x| x.is_finite()) || qd.amax() > 1e3;
-        if bad {
-            out.failure = Some(SimFailure {
-                t,
-                why: "the closed loop diverged (|q̇| > 1000 rad/s or a non-finite command)".into(),
-            });
-            return out;
-        }
-        if k == steps {
-            break;
-        }
-        let f = |q: &Vector<N>, qd: &Vector<N>, v: &Vector<N>, w: &Vector<N>| {
-            let qdd = plant.forward_dynamics(q, qd, &(v + w * (mu * c1)))?;
+    // The transmission starts at rest under the first command (v(0) = u(0), v̇(0) = 0), so the
+    // first sample is taken before the loop starts.
+    let d0: Desired<N> = desired(&sc.trajectory, 0.0);
+    let mut first = Some(controller.step(0.0, sc.dt, &State { q: q0, qd: qd0 }, &d0));
+    let v0 = first.unwrap_or_else(Vector::<N>::zeros);
+    let opts = LoopOptions::new(sc.dt, duration);
+    let mut why = None;
+    let result = closed_loop::run(
+        [q0, qd0, v0, Vector::<N>::zeros()],
+        &opts,
+        |_, t, x| {
+            let des: Desired<N> = desired(&sc.trajectory, t);
+            let state = State { q: x[0], qd: x[1] };
+            let u = match first.take() {
+                Some(u) => u,
+                None => controller.step(t, sc.dt, &state, &des),
+            };
+            observe(t, &state, &des, controller);
+            let e = des.q - state.q;
+            let ed = des.qd - state.qd;
+            out.max_x = out.max_x.max((e.norm_squared() + ed.norm_squared()).sqrt());
+            if t >= duration - tail - 1e-12 {
+                out.tail_err = out.tail_err.max(e.amax());
+            }
+            if !u.iter().all(|x| x.is_finite()) || state.qd.amax() > 1e3 {
+                why = Some(
+                    "the closed loop diverged (|q̇| > 1000 rad/s or a non-finite command)"
+                        .to_string(),
+                );
+                return None;
+            }
+            Some(u)
+        },
+        |_, x, u| {
+            let (v, w) = (x[2], x[3]);
+            let qdd = plant.forward_dynamics(&x[0], &x[1], &(v + w * (mu * c1)))?;
             let wd = (u - v - w * (mu * c1)) / (mu * mu * c2);
-            Some((qdd, wd))
-        };
-        for _ in 0..m {
-            let Some((a1, b1)) = f(&q, &qd, &v, &w) else {
-                out.failure = Some(SimFailure {
-                    t,
-                    why: "the mass matrix is not positive definite (or the state is not finite)"
-                        .into(),
-                });
-                return out;
-            };
-            let s2 = (
-                q + qd * (0.5 * hs),
-                qd + a1 * (0.5 * hs),
-                v + w * (0.5 * hs),
-                w + b1 * (0.5 * hs),
-            );
-            let Some((a2, b2)) = f(&s2.0, &s2.1, &s2.2, &s2.3) else {
-                out.failure = Some(SimFailure {
-                    t,
-                    why: "non-finite state".into(),
-                });
-                return out;
-            };
-            let s3 = (
-                q + s2.1 * (0.5 * hs),
-                qd + a2 * (0.5 * hs),
-                v + s2.3 * (0.5 * hs),
-                w + b2 * (0.5 * hs),
-            );
-            let Some((a3, b3)) = f(&s3.0, &s3.1, &s3.2, &s3.3) else {
-                out.failure = Some(SimFailure {
-                    t,
-                    why: "non-finite state".into(),
-                });
-                return out;
-            };
-            let s4 = (q + s3.1 * hs, qd + a3 * hs, v + s3.3 * hs, w + b3 * hs);
-            let Some((a4, b4)) = f(&s4.0, &s4.1, &s4.2, &s4.3) else {
-                out.failure = Some(SimFailure {
-                    t,
-                    why: "non-finite state".into(),
-                });
-                return out;
-            };
-            q += (qd + s2.1 * 2.0 + s3.1 * 2.0 + s4.1) * (hs / 6.0);
-            qd += (a1 + a2 * 2.0 + a3 * 2.0 + a4) * (hs / 6.0);
-            v += (w + s2.3 * 2.0 + s3.3 * 2.0 + s4.3) * (hs / 6.0);
-            w += (b1 + b2 * 2.0 + b3 * 2.0 + b4) * (hs / 6.0);
-        }
-        if !(q
-            .iter()
-            .chain(qd.iter())
-            .chain(v.iter())
-            .all(|x| x.is_finite()))
-        {
-            out.failure = Some(SimFailure {
-                t: t + h,
-                why: "the state is not finite (the closed loop diverged)".into(),
-            });
-            return out;
-        }
+            Some([x[1], qdd, w, wd])
+        },
+    );
+    if let Err(stop) = result {
+        out.failure = Some(SimFailure {
+            t: stop.t,
+            why: why.unwrap_or_else(|| stop.cause.describe().to_string()),
+        });
     }
     out
 }

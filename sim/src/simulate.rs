@@ -1,11 +1,15 @@
 //! Closed-loop simulation of a generated plant with a generated controller.
 //!
-//! The plant is integrated with classical RK4 at step `dt`; the controller runs once per step and
-//! its command is held over the step (zero-order hold, as a digital controller would). The plant
-//! sees the command minus a bounded disturbance τ_d (robot: M q̈ + C q̇ + G + F + τ_d = τ). A
-//! non-finite state or a singular mass matrix stops the run and says when and why.
+//! The controller runs at the scenario's control period T (`Scenario::dt`) and its command is
+//! held over the period (zero-order hold, as a digital controller runs); the plant is integrated
+//! in between with error control ([`armgen::closed_loop`], the kernel every armgen simulation
+//! shares). The plant sees the command minus a bounded disturbance τ_d (robot:
+//! M q̈ + C q̇ + G + F + τ_d = τ). A non-finite or diverging state, a non-finite command or a
+//! singular mass matrix stops the run and says when and why.
 
+use armgen::closed_loop::{self, LoopOptions, Stop};
 use armgen::{Controller, Desired, Dynamics, State, Vector};
+use armgen_gen::model::Region;
 use armgen_reports::render::Simulation;
 pub use armgen_theory::scenario::Scenario;
 use armgen_theory::trajectory::Trajectory;
@@ -28,77 +32,125 @@ pub struct Step<'a, const N: usize> {
     pub state: &'a State<N>,
     /// Desired sample at `t`.
     pub desired: &'a Desired<N>,
-    /// Command applied over [t, t + dt).
+    /// Command held over [t, t + T).
     pub tau: &'a Vector<N>,
     /// Disturbance at `t`.
     pub tau_d: &'a Vector<N>,
 }
 
-/// Runs the closed loop; `observe` sees every step together with the controller right after
-/// the `step` call that computed `tau` (so an adaptive controller's estimate is already θ̂(t + dt)).
+/// Runs the closed loop on [`armgen::closed_loop`]: the controller at the period `sc.dt`, its
+/// command held, the plant integrated with error control in between; `observe` sees every sample
+/// together with the controller right after the `step` call that computed `tau` (so an adaptive
+/// controller's estimate is already θ̂(t + T)). The disturbance acts continuously in time.
 pub fn run<const N: usize, const P: usize, D, C>(
     plant: &D,
     controller: &mut C,
     sc: &Scenario,
+    observe: impl FnMut(&Step<'_, N>, &C),
+) -> Result<(), SimFailure>
+where
+    D: Dynamics<N, P>,
+    C: Controller<N>,
+{
+    run_in_region(plant, controller, sc, None, observe)
+}
+
+/// [`run`], stopped at the first sample whose state leaves `region` (when given): q outside a
+/// joint's box (joints whose box is a full turn or more are not bounded in q) or |q̇ᵢ| above its
+/// speed bound. The region is where the report's certified bounds hold; a run that leaves it is
+/// not the loop the report verifies, and the stop says where and when.
+pub fn run_in_region<const N: usize, const P: usize, D, C>(
+    plant: &D,
+    controller: &mut C,
+    sc: &Scenario,
+    region: Option<&Region>,
     mut observe: impl FnMut(&Step<'_, N>, &C),
 ) -> Result<(), SimFailure>
 where
     D: Dynamics<N, P>,
     C: Controller<N>,
 {
-    let mut state = State {
-        q: Vector::<N>::from_fn(|i, _| sc.q0[i]),
-        qd: Vector::<N>::from_fn(|i, _| sc.qd0[i]),
-    };
-    let steps = (sc.duration / sc.dt).round() as usize;
-    let h = sc.dt;
-    for k in 0..=steps {
-        let t = k as f64 * h;
-        let desired: Desired<N> = desired(&sc.trajectory, t);
-        let tau = controller.step(t, h, &state, &desired);
-        if !tau.iter().all(|x| x.is_finite()) {
-            return Err(SimFailure {
-                t,
-                why: "the controller's command is not finite".into(),
-            });
-        }
-        let tau_d = Vector::<N>::from_fn(|i, _| sc.tau_d(i, t));
-        observe(
-            &Step {
-                t,
-                state: &state,
-                desired: &desired,
-                tau: &tau,
-                tau_d: &tau_d,
-            },
-            controller,
-        );
-        if k == steps {
-            break;
-        }
-        let u = tau - tau_d;
-        let f = |q: &Vector<N>, qd: &Vector<N>| plant.forward_dynamics(q, qd, &u);
-        let fail = |t: f64| SimFailure {
-            t,
-            why: "the mass matrix is not positive definite (or the state is not finite)".into(),
-        };
-        let a1 = f(&state.q, &state.qd).ok_or_else(|| fail(t))?;
-        let (q2, v2) = (state.q + state.qd * (0.5 * h), state.qd + a1 * (0.5 * h));
-        let a2 = f(&q2, &v2).ok_or_else(|| fail(t))?;
-        let (q3, v3) = (state.q + v2 * (0.5 * h), state.qd + a2 * (0.5 * h));
-        let a3 = f(&q3, &v3).ok_or_else(|| fail(t))?;
-        let (q4, v4) = (state.q + v3 * h, state.qd + a3 * h);
-        let a4 = f(&q4, &v4).ok_or_else(|| fail(t))?;
-        state.q += (state.qd + v2 * 2.0 + v3 * 2.0 + v4) * (h / 6.0);
-        state.qd += (a1 + a2 * 2.0 + a3 * 2.0 + a4) * (h / 6.0);
-        if !(state.q.iter().chain(state.qd.iter()).all(|x| x.is_finite())) {
-            return Err(SimFailure {
-                t: t + h,
-                why: "the state is not finite (the closed loop diverged)".into(),
-            });
+    let mut left: Option<String> = None;
+    let x0 = [
+        Vector::<N>::from_fn(|i, _| sc.q0[i]),
+        Vector::<N>::from_fn(|i, _| sc.qd0[i]),
+    ];
+    let opts = LoopOptions::new(sc.dt, sc.duration);
+    let tau_d = |t: f64| Vector::<N>::from_fn(|i, _| sc.tau_d(i, t));
+    closed_loop::run(
+        x0,
+        &opts,
+        |_, t, x| {
+            if let Some(why) = region.and_then(|r| outside(r, &x[0], &x[1])) {
+                left = Some(why);
+                return None;
+            }
+            let state = State { q: x[0], qd: x[1] };
+            let desired: Desired<N> = desired(&sc.trajectory, t);
+            let tau = controller.step(t, sc.dt, &state, &desired);
+            observe(
+                &Step {
+                    t,
+                    state: &state,
+                    desired: &desired,
+                    tau: &tau,
+                    tau_d: &tau_d(t),
+                },
+                controller,
+            );
+            Some(tau)
+        },
+        |t, x, tau| {
+            Some([
+                x[1],
+                plant.forward_dynamics(&x[0], &x[1], &(tau - tau_d(t)))?,
+            ])
+        },
+    )
+    .map(|_| ())
+    .map_err(|stop| SimFailure {
+        t: stop.t,
+        why: left
+            .take()
+            .unwrap_or_else(|| stop.cause.describe().to_string()),
+    })
+}
+
+/// Why the state `(q, qd)` is outside `region`, if it is (the first joint that is, q before q̇).
+pub fn outside<const N: usize>(region: &Region, q: &Vector<N>, qd: &Vector<N>) -> Option<String> {
+    let fmt = armgen_reports::render::fmt_num;
+    for (i, [lo, hi]) in region.q.iter().enumerate().take(N) {
+        let full_turn = hi - lo >= 2.0 * std::f64::consts::PI - 1e-9;
+        if !full_turn && !(*lo..=*hi).contains(&q[i]) {
+            return Some(format!(
+                "the state left the region: q{} = {} outside its box [{}, {}]",
+                i + 1,
+                fmt(q[i]),
+                fmt(*lo),
+                fmt(*hi)
+            ));
         }
     }
-    Ok(())
+    for (i, bound) in region.qd.iter().enumerate().take(N) {
+        if qd[i].abs() > *bound {
+            return Some(format!(
+                "the state left the region: |q̇{}| = {} above its speed bound {}",
+                i + 1,
+                fmt(qd[i].abs()),
+                fmt(*bound)
+            ));
+        }
+    }
+    None
+}
+
+impl From<Stop> for SimFailure {
+    fn from(s: Stop) -> SimFailure {
+        SimFailure {
+            t: s.t,
+            why: s.cause.describe().into(),
+        }
+    }
 }
 
 /// Collects the report's samples (every `record_every`-th step).
@@ -106,8 +158,8 @@ pub struct Recorder {
     sim: Simulation,
     count: usize,
     every: usize,
-    /// The last step seen when it was not kept: a run that stops keeps it, so the samples end
-    /// at the last state before the stop.
+    /// The last step seen when it was not kept: [`Recorder::finish`] keeps it, so the samples
+    /// end at the run's last state (the last state before a stop).
     skipped: Option<Simulation>,
 }
 
@@ -147,10 +199,11 @@ impl Recorder {
     /// The samples, with the failure (if any) recorded (`stopped_at`, `stop_cause`) and appended to
     /// the description.
     pub fn finish(mut self, outcome: &Result<(), SimFailure>) -> Simulation {
+        // The samples end at the run's last state, whether it ran to the end or stopped.
+        if let Some(last) = self.skipped.take() {
+            self.sim.append(last);
+        }
         if let Err(f) = outcome {
-            if let Some(last) = self.skipped.take() {
-                self.sim.append(last);
-            }
             self.sim.description.push_str(&format!(
                 "\n\n**The simulation stopped at t = {} s: {}.**",
                 armgen_reports::render::fmt_num(f.t),

@@ -10,7 +10,7 @@ use armgen::nalgebra::SVector;
 use armgen_gen::controllers::{GainInput, Gains};
 use armgen_gen::describe::{parse_toml, parse_urdf, UrdfOptions};
 use armgen_gen::dynamics::Dynamics;
-use armgen_gen::model::Arm;
+use armgen_gen::model::{Arm, Region};
 use armgen_reports::render::Report;
 use armgen_reports::report::SampleSource;
 use armgen_theory::{Checks, Context, Theory};
@@ -148,7 +148,7 @@ pub fn simulate_prepared(
     sc: &Scenario,
 ) -> Result<armgen_reports::render::Simulation, String> {
     match prep.bundled {
-        Some(b) => simulate_bundled(b.name, th, gains, sc)
+        Some(b) => simulate_bundled(b.name, th, gains, sc, Some(&prep.arm.region))
             .ok_or_else(|| format!("`{}` has no simulation on `{}`", th.spec().slug, b.name)),
         None => Err(
             "the closed loop is simulated with the compiled generated code, which this program \
@@ -207,7 +207,7 @@ impl SampleSource for WithFlexible<'_, '_> {
 
 /// Builds the generated controller `$ty` of arm module `$arm` from checked gains.
 macro_rules! dispatch {
-    ($arm:ident, $slug:expr, $gains:expr, $sc:expr, $adaptive:expr) => {{
+    ($arm:ident, $slug:expr, $gains:expr, $sc:expr, $region:expr, $adaptive:expr) => {{
         use armgen_arms::$arm as a;
         let theta_hat = SVector::<f64, { a::PARAMS }>::from_fn(|i, _| $sc.theta_hat[i]);
         let plant = a::Model {
@@ -220,7 +220,7 @@ macro_rules! dispatch {
                     a::controllers::computed_torque::Gains::from_fn(lookup),
                     theta_hat,
                 );
-                record(&plant, &mut c, $sc, $adaptive, |c| {
+                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
@@ -229,7 +229,7 @@ macro_rules! dispatch {
                     a::controllers::pd_gravity::Gains::from_fn(lookup),
                     theta_hat,
                 );
-                record(&plant, &mut c, $sc, $adaptive, |c| {
+                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
@@ -238,7 +238,7 @@ macro_rules! dispatch {
                     a::controllers::slotine_li::Gains::from_fn(lookup),
                     theta_hat,
                 );
-                record(&plant, &mut c, $sc, $adaptive, |c| {
+                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
@@ -247,7 +247,7 @@ macro_rules! dispatch {
                     a::controllers::spong_saturation::Gains::from_fn(lookup),
                     theta_hat,
                 );
-                record(&plant, &mut c, $sc, $adaptive, |c| {
+                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
@@ -256,7 +256,7 @@ macro_rules! dispatch {
                     a::controllers::dawson_saturation::Gains::from_fn(lookup),
                     theta_hat,
                 );
-                record(&plant, &mut c, $sc, $adaptive, |c| {
+                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
@@ -265,7 +265,7 @@ macro_rules! dispatch {
                     a::controllers::sliding_mode::Gains::from_fn(lookup),
                     theta_hat,
                 );
-                record(&plant, &mut c, $sc, $adaptive, |c| {
+                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
@@ -274,7 +274,7 @@ macro_rules! dispatch {
                     a::controllers::dcal::Gains::from_fn(lookup),
                     theta_hat,
                 );
-                record(&plant, &mut c, $sc, $adaptive, |c| {
+                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
@@ -284,7 +284,7 @@ macro_rules! dispatch {
                 >::new(
                     a::controllers::rcl::Gains::from_fn(lookup), theta_hat
                 ));
-                record(&plant, c.as_mut(), $sc, $adaptive, |c| {
+                record(&plant, c.as_mut(), $sc, $region, $adaptive, |c| {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
@@ -293,7 +293,7 @@ macro_rules! dispatch {
                     a::controllers::passive_spr::Gains::from_fn(lookup),
                     theta_hat,
                 );
-                record(&plant, &mut c, $sc, $adaptive, |c| {
+                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
@@ -302,7 +302,7 @@ macro_rules! dispatch {
                     a::controllers::adaptive_ct::Gains::from_fn(lookup),
                     theta_hat,
                 );
-                record(&plant, &mut c, $sc, $adaptive, |c| {
+                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
@@ -313,7 +313,7 @@ macro_rules! dispatch {
                 );
                 let (fv, fc) = armgen_theory::adaptive_robust::plant_friction(a::DOF);
                 let plant = crate::friction::WithFriction::<_, { a::DOF }>::new(plant, &fv, &fc);
-                record(&plant, &mut c, $sc, $adaptive, |c| {
+                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
                     c.delta_hat.as_slice().to_vec()
                 })
             }
@@ -322,7 +322,7 @@ macro_rules! dispatch {
                     a::controllers::approximate_ct::Gains::from_fn(lookup),
                     theta_hat,
                 );
-                record(&plant, &mut c, $sc, $adaptive, |c| {
+                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
@@ -331,7 +331,7 @@ macro_rules! dispatch {
                     a::controllers::lyapunov_spr::Gains::from_fn(lookup),
                     theta_hat,
                 );
-                record(&plant, &mut c, $sc, $adaptive, |c| {
+                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
@@ -340,7 +340,7 @@ macro_rules! dispatch {
                     a::controllers::craig_small_gain::Gains::from_fn(lookup),
                     theta_hat,
                 );
-                record(&plant, &mut c, $sc, $adaptive, |c| {
+                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
@@ -349,7 +349,7 @@ macro_rules! dispatch {
                     a::controllers::imaginary_robot::Gains::from_fn(lookup),
                     theta_hat,
                 );
-                record(&plant, &mut c, $sc, $adaptive, |c| {
+                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
@@ -358,7 +358,7 @@ macro_rules! dispatch {
                     a::controllers::spong_vidyasagar::Gains::from_fn(lookup),
                     theta_hat,
                 );
-                record(&plant, &mut c, $sc, $adaptive, |c| {
+                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
@@ -367,7 +367,7 @@ macro_rules! dispatch {
                     a::controllers::two_dof::Gains::from_fn(lookup),
                     theta_hat,
                 );
-                record(&plant, &mut c, $sc, $adaptive, |c| {
+                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
@@ -376,7 +376,7 @@ macro_rules! dispatch {
                     a::controllers::becker_grimm::Gains::from_fn(lookup),
                     theta_hat,
                 );
-                record(&plant, &mut c, $sc, $adaptive, |c| {
+                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
@@ -385,7 +385,7 @@ macro_rules! dispatch {
                     a::controllers::campion_bastin::Gains::from_fn(lookup),
                     theta_hat,
                 );
-                record(&plant, &mut c, $sc, $adaptive, |c| {
+                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
@@ -398,6 +398,7 @@ fn record<const N: usize, const P: usize, D, C>(
     plant: &D,
     c: &mut C,
     sc: &Scenario,
+    region: Option<&Region>,
     adaptive: bool,
     theta_hat: impl Fn(&C) -> Vec<f64>,
 ) -> Option<armgen_reports::render::Simulation>
@@ -405,8 +406,8 @@ where
     D: armgen::Dynamics<N, P>,
     C: armgen::Controller<N>,
 {
-    let mut rec = Recorder::new(sc.record_every, sc.description.clone());
-    let out = simulate::run(plant, c, sc, |s, c| {
+    let mut rec = Recorder::new(sc.record_every, sc.described_loop());
+    let out = simulate::run_in_region(plant, c, sc, region, |s, c| {
         let th = adaptive.then(|| theta_hat(c));
         rec.record(s, th.as_deref());
     });
@@ -414,19 +415,21 @@ where
 }
 
 /// Simulates the generated plant and controller of the bundled arm `arm` with checked gains, as
-/// the report does (`None` if the arm is not bundled or the controller does not apply to it).
+/// the report does (`None` if the arm is not bundled or the controller does not apply to it);
+/// with `region`, the run stops where the state leaves it ([`simulate::run_in_region`]).
 pub fn simulate_bundled(
     arm: &str,
     th: &dyn Theory,
     gains: &Gains,
     sc: &Scenario,
+    region: Option<&Region>,
 ) -> Option<armgen_reports::render::Simulation> {
     let slug = th.spec().slug;
     let adaptive = th.spec().adaptive;
     match arm {
-        "two_link" => dispatch!(two_link, slug, gains, sc, adaptive),
-        "puma560" => dispatch!(puma560, slug, gains, sc, adaptive),
-        "panda" => dispatch!(panda, slug, gains, sc, adaptive),
+        "two_link" => dispatch!(two_link, slug, gains, sc, region, adaptive),
+        "puma560" => dispatch!(puma560, slug, gains, sc, region, adaptive),
+        "panda" => dispatch!(panda, slug, gains, sc, region, adaptive),
         "rled_one_link" => crate::actuated::rled_one_link(slug, |n, i, j| gains.get(n, i, j), sc),
         "rlfj_one_link" => crate::actuated::rlfj_one_link(slug, |n, i, j| gains.get(n, i, j), sc),
         _ => None,

@@ -46,10 +46,18 @@ fn dcal_pass_converges_and_lyapunov_decreases() {
             c.margin
         );
     }
-    assert_eq!(report.verdict(), Verdict::Pass, "{:#?}", report.conditions);
+    assert_eq!(
+        report.theorem_verdict(),
+        Verdict::Pass,
+        "{:#?}",
+        report.conditions
+    );
 
     let gains = resolve(th, &p, &gi);
-    let sc = th.scenario(&p.arm);
+    // The theorem is continuous-time; at the default 1 ms period the sampled loop is unstable
+    // (T·K_v/μ1 ≈ 13, the report's implementation check FAILs), so the theorem's claims are
+    // checked on a loop sampled at 0.1 ms.
+    let sc = at_period(th.scenario(&p.arm), 1e-4);
     let an = theory::dcal::analyse(&ctx, &gains, &sc).unwrap();
     assert!(an.alpha > 0.0 && an.beta > 0.0);
     assert!(
@@ -234,9 +242,16 @@ fn rcl_pass_learns_and_lyapunov_functional_decreases() {
             c.margin
         );
     }
-    assert_eq!(report.verdict(), Verdict::Pass, "{:#?}", report.conditions);
+    assert_eq!(
+        report.theorem_verdict(),
+        Verdict::Pass,
+        "{:#?}",
+        report.conditions
+    );
     let gains = resolve(th, &p, &gi);
-    let sc = th.scenario(&p.arm);
+    // As for DCAL, on a loop sampled fast enough: 0.2 ms, one memory slot per sample (the
+    // learning law's discrete form stores one sample per slot).
+    let sc = at_period(th.scenario(&p.arm), 2.0 / theory::rcl::MEMORY_SLOTS as f64);
     let an = theory::rcl::analyse(&ctx, &gains, &sc).unwrap();
     let theta = V2::from_fn(|i, _| sc.theta_plant[i]);
     let plant = tl::Model { theta };
@@ -347,4 +362,12 @@ fn rcl_small_kv_fails_naming_the_kv_condition() {
         .map(|c| c.name.as_str())
         .collect();
     assert_eq!(failed, vec![theory::rcl::KV_CONDITION]);
+}
+
+/// `sc` sampled at `period` s (these tests check the continuous-time theorems on a loop fast
+/// enough for them).
+fn at_period(mut sc: theory::scenario::Scenario, period: f64) -> theory::scenario::Scenario {
+    sc.dt = period;
+    sc.record_every = theory::scenario::record_every(sc.duration, sc.dt);
+    sc
 }

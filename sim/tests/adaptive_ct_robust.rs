@@ -63,7 +63,12 @@ fn adaptive_ct_pass_converges_and_lyapunov_decreases() {
     let gi = th.default_gains(&p.arm);
     let report = suite::report(&p, &ctx, "adaptive-ct", Some(&gi)).unwrap();
     print_conditions(&report);
-    assert_eq!(report.verdict(), Verdict::Pass, "{:#?}", report.conditions);
+    assert_eq!(
+        report.theorem_verdict(),
+        Verdict::Pass,
+        "{:#?}",
+        report.conditions
+    );
 
     let gains = resolve(th, &p, &gi);
     let sc = th.scenario(&p.arm);
@@ -211,7 +216,12 @@ fn adaptive_robust_pass_converges_and_lyapunov_decreases() {
     let gi = th.default_gains(&p.arm);
     let report = suite::report(&p, &ctx, "adaptive-robust", Some(&gi)).unwrap();
     print_conditions(&report);
-    assert_eq!(report.verdict(), Verdict::Pass, "{:#?}", report.conditions);
+    assert_eq!(
+        report.theorem_verdict(),
+        Verdict::Pass,
+        "{:#?}",
+        report.conditions
+    );
 
     let gains = resolve(th, &p, &gi);
     let sc = th.scenario(&p.arm);

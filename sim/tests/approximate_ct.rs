@@ -28,7 +28,7 @@ fn approximate_ct() {
         );
     }
     eprintln!("{}", r.certificates);
-    assert_eq!(r.verdict(), Verdict::Pass);
+    assert_eq!(r.theorem_verdict(), Verdict::Pass);
 
     let spec = controllers::find("approximate-ct").unwrap();
     let g = Gains::resolve(spec, 2, p.arm.params.len(), &input).unwrap();

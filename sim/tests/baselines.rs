@@ -30,7 +30,7 @@ fn computed_torque_converges_inside_the_certified_envelope() {
     let p = prepared();
     let ctx = Context::new(&p.arm, &p.dynamics);
     let r = suite::report(&p, &ctx, "computed-torque", None).unwrap();
-    assert_eq!(r.verdict(), Verdict::Pass, "{:?}", r.conditions);
+    assert_eq!(r.theorem_verdict(), Verdict::Pass, "{:?}", r.conditions);
     let g = gains("computed-torque", &ctx);
     let (kp, kv) = (g.diagonal("kp"), g.diagonal("kv"));
     let (k, rate) = computed_torque::envelope(&kp, &kv).unwrap();
@@ -96,7 +96,7 @@ fn pd_gravity_regulates_and_its_lyapunov_function_never_increases() {
     let p = prepared();
     let ctx = Context::new(&p.arm, &p.dynamics);
     let r = suite::report(&p, &ctx, "pd-gravity", None).unwrap();
-    assert_eq!(r.verdict(), Verdict::Pass, "{:?}", r.conditions);
+    assert_eq!(r.theorem_verdict(), Verdict::Pass, "{:?}", r.conditions);
     let g = gains("pd-gravity", &ctx);
     let th = theory::theory("pd-gravity").unwrap();
     let sc = th.scenario(&p.arm);
@@ -137,7 +137,7 @@ fn slotine_li_tracks_learns_and_obeys_vdot_le_minus_rkvr() {
     let p = prepared();
     let ctx = Context::new(&p.arm, &p.dynamics);
     let r = suite::report(&p, &ctx, "slotine-li", None).unwrap();
-    assert_eq!(r.verdict(), Verdict::Pass, "{:?}", r.conditions);
+    assert_eq!(r.theorem_verdict(), Verdict::Pass, "{:?}", r.conditions);
     assert!(r.certificates.contains("Parameter convergence: expected"));
     let g = gains("slotine-li", &ctx);
     let th = theory::theory("slotine-li").unwrap();

@@ -23,7 +23,7 @@ fn becker_grimm() {
     let input = th.default_gains(&p.arm);
     let r = suite::report(&p, &ctx, "becker-grimm", Some(&input)).unwrap();
     eprintln!("{}", r.certificates);
-    assert_eq!(r.verdict(), Verdict::Pass);
+    assert_eq!(r.theorem_verdict(), Verdict::Pass);
 
     let spec = controllers::find("becker-grimm").unwrap();
     let g = Gains::resolve(spec, 2, p.arm.params.len(), &input).unwrap();

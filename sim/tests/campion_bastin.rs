@@ -44,7 +44,12 @@ fn rigid_pass_tracks_and_v1_decreases() {
             c.margin
         );
     }
-    assert_eq!(report.verdict(), Verdict::Pass, "{:#?}", report.conditions);
+    assert_eq!(
+        report.theorem_verdict(),
+        Verdict::Pass,
+        "{:#?}",
+        report.conditions
+    );
 
     let gains = resolve(&p, &gi);
     let sc = th.scenario(&p.arm);

@@ -146,10 +146,15 @@ fn rled_pass_tracks_and_its_lyapunov_function_decays_as_stated() {
     let p = prepared("rled_one_link");
     let ctx = Context::new(&p.arm, &p.dynamics);
     let r = suite::report(&p, &ctx, "rled-corrective", None).unwrap();
-    assert_eq!(r.verdict(), Verdict::Pass, "{:#?}", r.conditions);
+    assert_eq!(r.theorem_verdict(), Verdict::Pass, "{:#?}", r.conditions);
     let e_end = r.simulation.as_ref().expect("simulated").e.last().unwrap()[0].abs();
     let g = default_gains(&p, "rled-corrective");
-    let sc = theory::theory("rled-corrective").unwrap().scenario(&p.arm);
+    let report_sc = theory::theory("rled-corrective").unwrap().scenario(&p.arm);
+    // The Lyapunov identity of the continuous-time law, checked at a 0.1 ms period.
+    let sc = Scenario {
+        dt: 1e-4,
+        ..report_sc.clone()
+    };
     let (kv, keta) = (g.diagonal("kv")[0], g.diagonal("keta")[0]);
     let m = led::mass_matrix(&v(0.0), &SVector::zeros())[0];
     // The exponential rate the report certifies, λ = min(2k_v/μ2, 2k_η/L) ≈ 346 1/s.
@@ -162,7 +167,7 @@ fn rled_pass_tracks_and_its_lyapunov_function_decays_as_stated() {
     // e(0) = −0.2 decays through ė = −e + r at rate 1: 0.2 e^(−10) ≈ 9e-6, plus the 0.1 ms hold.
     assert!(run.e_last < 5e-5, "final |e| = {}", run.e_last);
     assert!(
-        (run.e_last - e_end).abs() < 1e-12,
+        (rled_run(&g, &report_sc).e_last - e_end).abs() < 1e-12,
         "report and direct run differ"
     );
     assert!(
@@ -293,7 +298,7 @@ fn rlfj_pass_tracks_and_its_lyapunov_function_decays_as_stated() {
     let p = prepared("rlfj_one_link");
     let ctx = Context::new(&p.arm, &p.dynamics);
     let r = suite::report(&p, &ctx, "rlfj-corrective", None).unwrap();
-    assert_eq!(r.verdict(), Verdict::Pass, "{:#?}", r.conditions);
+    assert_eq!(r.theorem_verdict(), Verdict::Pass, "{:#?}", r.conditions);
     let e_end = r.simulation.as_ref().unwrap().e.last().unwrap()[0].abs();
     let g = default_gains(&p, "rlfj-corrective");
     let sc = theory::theory("rlfj-corrective").unwrap().scenario(&p.arm);

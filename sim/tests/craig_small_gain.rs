@@ -19,7 +19,7 @@ fn craig_small_gain() {
     let input = th.default_gains(&p.arm);
     let r = suite::report(&p, &ctx, "craig-small-gain", Some(&input)).unwrap();
     eprintln!("{}", r.certificates);
-    assert_eq!(r.verdict(), Verdict::Pass);
+    assert_eq!(r.theorem_verdict(), Verdict::Pass);
 
     let spec = controllers::find("craig-small-gain").unwrap();
     let g = Gains::resolve(spec, 2, p.arm.params.len(), &input).unwrap();

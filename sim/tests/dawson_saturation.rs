@@ -63,7 +63,7 @@ fn dawson_saturation() {
         );
     }
     eprintln!("{}", r.certificates);
-    assert_eq!(r.verdict(), Verdict::Pass);
+    assert_eq!(r.theorem_verdict(), Verdict::Pass);
     let spec = controllers::find("dawson-saturation").unwrap();
     let g = Gains::resolve(spec, 2, p.arm.params.len(), &input).unwrap();
     let an = dawson_saturation::analysis(&g).expect("the analysis of a PASS report");

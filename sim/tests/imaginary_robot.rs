@@ -47,7 +47,7 @@ fn two_link_passes_alpha_is_certified_and_the_bound_holds() {
     let r = suite::report(&p, &ctx, "imaginary-robot", Some(&input)).unwrap();
     eprintln!("{}", r.certificates);
     assert!(r.certificates.contains("not decoupled"));
-    assert_eq!(r.verdict(), Verdict::Pass, "{:?}", failed(&r));
+    assert_eq!(r.theorem_verdict(), Verdict::Pass, "{:?}", failed(&r));
 
     // The certified α_M̄ against a grid of the generated M(q) (q2 every 0.01 rad from −π; M does not
     // depend on q1) and a 5×5 grid of Θ.
@@ -147,7 +147,7 @@ fn one_link_with_a_lighter_imaginary_robot_passes_and_the_bound_holds() {
     let r = suite::report(&p, &ctx, "imaginary-robot", Some(&input)).unwrap();
     eprintln!("{}", r.certificates);
     assert!(r.certificates.contains("**The arm is decoupled**"));
-    assert_eq!(r.verdict(), Verdict::Pass, "{:?}", failed(&r));
+    assert_eq!(r.theorem_verdict(), Verdict::Pass, "{:?}", failed(&r));
 
     let spec = controllers::find("imaginary-robot").unwrap();
     let g = Gains::resolve(spec, 1, 0, &input).unwrap();

@@ -36,7 +36,7 @@ fn lyapunov_spr() {
         );
     }
     eprintln!("{}", r.certificates);
-    assert_eq!(r.verdict(), Verdict::Pass);
+    assert_eq!(r.theorem_verdict(), Verdict::Pass);
 
     let spec = controllers::find("lyapunov-spr").unwrap();
     let g = Gains::resolve(spec, 2, p.arm.params.len(), &input).unwrap();

@@ -78,13 +78,17 @@ fn spong_saturation() {
         );
     }
     eprintln!("{}", r.certificates);
-    assert_eq!(r.verdict(), Verdict::Pass, "{:?}", failing(&r));
+    assert_eq!(r.theorem_verdict(), Verdict::Pass, "{:?}", failing(&r));
 
     // The solver's P of the frozen Lyapunov equation equals the closed form (5.3.12).
     let g = resolve(&p, "spong-saturation", &input);
     let (kv, lambda) = (g.diagonal("kv"), g.diagonal("lambda"));
     let (rho, eps) = (g.scalar("rho"), g.scalar("eps"));
-    let sc = th.scenario(&p.arm);
+    // The V̇ inequality of the continuous-time theorem, checked on a loop sampled at 0.2 ms (at
+    // 1 ms the hold error alone exceeds the inequality's slack).
+    let mut sc = th.scenario(&p.arm);
+    sc.dt = 2e-4;
+    sc.record_every = theory::scenario::record_every(sc.duration, sc.dt);
     for (q, theta) in [
         (vec![0.0, 0.0], p.arm.theta_nominal()),
         (vec![0.3, 2.0], sc.theta_plant.clone()),
@@ -219,11 +223,15 @@ fn sliding_mode() {
         );
     }
     eprintln!("{}", r.certificates);
-    assert_eq!(r.verdict(), Verdict::Pass, "{:?}", failing(&r));
+    assert_eq!(r.theorem_verdict(), Verdict::Pass, "{:?}", failing(&r));
 
     let g = resolve(&p, "sliding-mode", &input);
     let (kv, lambda, eps) = (g.diagonal("kv"), g.diagonal("lambda"), g.diagonal("eps"));
-    let sc = th.scenario(&p.arm);
+    // The V̇ inequality, checked on a loop sampled at 0.02 ms (the switching term is stiff:
+    // slope k_i²/ε_i inside the boundary layer).
+    let mut sc = th.scenario(&p.arm);
+    sc.dt = 2e-5;
+    sc.record_every = theory::scenario::record_every(sc.duration, sc.dt);
     assert!(
         sc.disturbance.iter().all(|d| *d > 0.0),
         "the scenario has a disturbance"

@@ -86,7 +86,12 @@ fn passive_spr_default_gains_pass_and_the_error_stays_in_the_ultimate_bound() {
     let p = prepared();
     let th = theory::theory("passive-spr").unwrap();
     let rep = report_for(&p, "passive-spr", None);
-    assert_eq!(rep.verdict(), Verdict::Pass, "{:#?}", rep.conditions);
+    assert_eq!(
+        rep.theorem_verdict(),
+        Verdict::Pass,
+        "{:#?}",
+        rep.conditions
+    );
     let spr = rep.lmis.iter().find(|l| l.name.contains("SPR")).unwrap();
     assert!(
         spr.note

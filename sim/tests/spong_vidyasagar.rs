@@ -27,7 +27,7 @@ fn spong_vidyasagar() {
     for c in &r.conditions {
         eprintln!("{:?} {} {} {}", c.verdict, c.name, c.lhs, c.rhs);
     }
-    assert_eq!(r.verdict(), Verdict::Pass);
+    assert_eq!(r.theorem_verdict(), Verdict::Pass);
 
     let spec = controllers::find("spong-vidyasagar").unwrap();
     let g = Gains::resolve(spec, 2, p.arm.params.len(), &input).unwrap();

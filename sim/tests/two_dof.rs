@@ -59,7 +59,7 @@ fn two_dof() {
     let input = th.default_gains(&p.arm);
     let r = suite::report(&p, &ctx, "two-dof", Some(&input)).unwrap();
     eprintln!("{}", r.certificates);
-    assert_eq!(r.verdict(), Verdict::Pass);
+    assert_eq!(r.theorem_verdict(), Verdict::Pass);
 
     let spec = controllers::find("two-dof").unwrap();
     let g = Gains::resolve(spec, 2, p.arm.params.len(), &input).unwrap();

@@ -103,6 +103,7 @@ pub fn arm(name: &str, gravity: [f64; 3], bodies: Vec<Body>, params: Vec<Param>)
         motors: None,
         elasticity: None,
         region: Region::default(),
+        control_period: None,
         warnings: Vec::new(),
     }
 }

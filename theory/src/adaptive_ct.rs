@@ -10,7 +10,7 @@ use super::common::{self, num};
 use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::checks::{LmiEntry, LmiKind, Relation, Theorem};
-use crate::scenario::Scenario;
+use crate::scenario::{record_every, Scenario};
 use crate::trajectory::Trajectory;
 use armgen_certify::bounds::ThetaRange;
 use armgen_certify::lmi::linalg::rows;
@@ -152,20 +152,19 @@ impl Theory for AdaptiveCt {
             .collect();
         Scenario {
             duration: 20.0,
-            dt: 1e-3,
+            dt: arm.period(),
             q0,
             qd0: vec![0.0; n],
             theta_plant: theta,
             theta_hat,
             disturbance: vec![0.0; n],
             disturbance_freq: 0.0,
-            record_every: 20,
+            record_every: record_every(20.0, arm.period()),
             description: format!(
                 "Plant: the generated dynamics of `{}` at the nominal θ; the controller starts from \
                  θ̂(0) = θ_min, the bottom of every parameter range ({}), and adapts with projection \
                  onto the box. q̈ for the update law: backward difference of q̇ over the 1 ms sample \
-                 period. Desired trajectory {}; q(0) = q_d(0), q̇(0) = 0. RK4, step 1 ms, command held \
-                 over each step, θ̂ updated by the explicit Euler rule and clamped to the box.",
+                 period. Desired trajectory {}; q(0) = q_d(0), q̇(0) = 0. Command held over each control period, θ̂ updated by the explicit Euler rule and clamped to the box.",
                 arm.name,
                 off.join(", "),
                 traj.describe()

@@ -10,7 +10,7 @@ use super::common::{self, num};
 use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::checks::{BoundEntry, Condition, Relation, Theorem};
-use crate::scenario::Scenario;
+use crate::scenario::{record_every, Scenario};
 use crate::trajectory::Trajectory;
 use armgen_certify::bounds::ThetaRange;
 use armgen_gen::controllers::{self, ControllerSpec, GainInput, GainValue, Gains};
@@ -198,21 +198,21 @@ impl Theory for AdaptiveRobust {
         let (fv, fc) = plant_friction(n);
         Scenario {
             duration: 20.0,
-            dt: 1e-3,
+            dt: arm.period(),
             q0,
             qd0: vec![0.0; n],
             theta_hat: arm.theta_nominal(),
             theta_plant,
             disturbance: (0..n).map(|i| if i < 3 { DIST } else { 0.1 * DIST }).collect(),
             disturbance_freq: 3.0,
-            record_every: 20,
+            record_every: record_every(20.0, arm.period()),
             description: format!(
                 "Plant: the generated dynamics of `{}` with every parameter at the top of its range \
                  (the controller uses no model), plus friction unknown to the controller, \
                  F_v,i q̇_i + F_c,i sgn(q̇_i) with F_v = {:?} N·m·s/rad, F_c = {:?} N·m, and the \
                  disturbance τ_d,i = d_i sin(3t + i), d_i = {} N·m ({} on a wrist), as in Example 7.3-1, \
                  which adds both. δ̂(0) = 0, ε(0) = eps0. The estimates plot shows δ̂₀, δ̂₁, δ̂₂. Desired \
-                 trajectory {}; q(0) = q_d(0), q̇(0) = 0. RK4, step 1 ms, command held over each step, \
+                 trajectory {}; q(0) = q_d(0), q̇(0) = 0. Command held over each control period, \
                  δ̂ by the explicit Euler rule, ε ← ε/(1 + k_ε dt).",
                 arm.name,
                 fv,

@@ -15,7 +15,7 @@ use super::model_error::{self, error_terms, theta_box, Terms};
 use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::checks::{Condition, LmiEntry, LmiKind, Relation, Theorem};
-use crate::scenario::Scenario;
+use crate::scenario::{record_every, Scenario};
 use crate::trajectory::Trajectory;
 use armgen_certify::lmi::l2gain::{certify_l2_gain, hinf_sweep};
 use armgen_certify::lmi::statespace::StateSpace;
@@ -279,25 +279,39 @@ impl Theory for ApproximateCt {
             .collect();
         Scenario {
             duration: 10.0,
-            dt: 1e-3,
+            dt: arm.period(),
             q0: (0..n).map(|i| traj.joint(i, 0.0)[0] - 0.05).collect(),
             qd0: (0..n).map(|i| traj.joint(i, 0.0)[1]).collect(),
             theta_plant,
             theta_hat,
             disturbance: vec![0.0; n],
             disturbance_freq: 0.0,
-            record_every: 10,
+            record_every: record_every(10.0, arm.period()),
             description: format!(
                 "Plant: the generated dynamics of `{}` with every parameter {} % above the nominal θ̂ the \
                  controller uses (a corner of Θ for ε_θ = 0.05). No disturbance. Desired trajectory {}; \
-                 q(0) = q_d(0) − 0.05 rad per joint, q̇(0) = q̇_d(0). RK4, step 1 ms, command held over \
-                 each step.",
+                 q(0) = q_d(0) − 0.05 rad per joint, q̇(0) = q̇_d(0). Command held over each control period.",
                 arm.name,
                 num(100.0 * eps),
                 traj.describe()
             ),
             trajectory: traj,
         }
+    }
+
+    fn sampled_loop(
+        &self,
+        ctx: &Context<'_>,
+        gains: &Gains,
+    ) -> Result<crate::sampled::SampledLoop, String> {
+        let beta = crate::sampled::model_error_beta(ctx, &self.scenario(ctx.arm), gains)?;
+        Ok(crate::sampled::SampledLoop::through_model(
+            &gains.diagonal("kp"),
+            &gains.diagonal("kv"),
+            beta,
+            "Computed torque with the model θ̂: K_p e + K_v ė acts through M̂ = M(q, θ̂), with \
+             ‖M⁻¹M̂ − I‖ ≤ β certified over the region and Θ(ε_θ).",
+        ))
     }
 
     fn conclusions(&self, arm: &Arm) -> Vec<Conclusion> {

@@ -13,7 +13,7 @@ use super::common::{self, num};
 use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::checks::{BoundEntry, Condition, LmiEntry, Relation, Theorem};
-use crate::scenario::Scenario;
+use crate::scenario::{record_every, Scenario};
 use crate::trajectory::Trajectory;
 use armgen_certify::bounds::{
     bound_matrix_norm, region_box, Bound, Interval, Options, ThetaRange, VarBox,
@@ -225,18 +225,18 @@ impl Theory for CampionBastin {
             .collect();
         Scenario {
             duration: 20.0,
-            dt: 1e-3,
+            dt: arm.period(),
             q0,
             qd0,
             theta_plant: theta,
             theta_hat,
             disturbance: vec![0.0; n],
             disturbance_freq: 0.0,
-            record_every: 20,
+            record_every: record_every(20.0, arm.period()),
             description: format!(
                 "Rigid plant (μ = 0): the generated dynamics of `{}` at the nominal p; the controller starts from \
                  p̂(0) = {}·p ({} % off, clipped to the box) and adapts with projection. Desired trajectory {}; \
-                 q(0) = q_d(0) − {} rad (every joint), q̇(0) = q̇_d(0). RK4, step 1 ms, command held over each step, q̈ in (19) by the \
+                 q(0) = q_d(0) − {} rad (every joint), q̇(0) = q̇_d(0). Command held over each control period, q̈ in (19) by the \
                  backward difference of q̇, p̂ by the explicit Euler rule, clipped to the box.",
                 arm.name,
                 num(1.0 + ESTIMATE_ERROR),

@@ -96,6 +96,42 @@ impl Role {
     }
 }
 
+/// The check of the implemented (sampled) loop: the controller at its control period with its
+/// command held, apart from the continuous-time theorem (see `armgen_theory::sampled`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Implementation {
+    /// The control period T, s.
+    pub period: f64,
+    /// PASS: a sampled-data certificate holds; FAIL: evidence the sampled loop is unstable;
+    /// INCONCLUSIVE otherwise.
+    #[serde(deserialize_with = "de_verdict")]
+    pub verdict: Verdict,
+    /// One sentence: what decided the verdict.
+    pub summary: String,
+    /// The sampled model the check uses and what it leaves out (Markdown).
+    pub model: String,
+    /// The evidence and certificate rows.
+    #[serde(default)]
+    pub rows: Vec<ImplementationRow>,
+    /// The certificate P (in the scaled state [e; T ė]), when one was found.
+    #[serde(rename = "P", default, skip_serializing_if = "Option::is_none")]
+    pub p: Option<Matrix>,
+}
+
+/// One row of an [`Implementation`] check.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ImplementationRow {
+    /// What is checked.
+    pub name: String,
+    /// The number(s) found.
+    pub value: String,
+    /// Verdict of the row.
+    #[serde(deserialize_with = "de_verdict")]
+    pub verdict: Verdict,
+    /// How it was computed.
+    pub note: String,
+}
+
 /// One scalar condition of a theorem, `lhs <relation> rhs`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Condition {

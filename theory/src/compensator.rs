@@ -5,7 +5,7 @@
 use crate::checks::{LmiEntry, LmiKind};
 use crate::common::num;
 use crate::model_error::theta_box;
-use crate::scenario::Scenario;
+use crate::scenario::{record_every, Scenario};
 use crate::small_gain::fixed_point;
 use crate::trajectory::Trajectory;
 use armgen_certify::lmi::linf::linf_gain;
@@ -287,19 +287,19 @@ pub fn scenario_for(arm: &Arm, what: &str) -> Scenario {
         .collect();
     Scenario {
         duration: 10.0,
-        dt: 1e-3,
+        dt: arm.period(),
         q0: (0..n).map(|i| traj.joint(i, 0.0)[0]).collect(),
         qd0: (0..n).map(|i| traj.joint(i, 0.0)[1]).collect(),
         theta_plant,
         theta_hat,
         disturbance: vec![0.0; n],
         disturbance_freq: 0.0,
-        record_every: 10,
+        record_every: record_every(10.0, arm.period()),
         description: format!(
             "Plant: the generated dynamics of `{}` with every parameter {} % above the nominal θ̂ the \
              controller uses (a corner of Θ for ε_θ = 0.05). No disturbance. Desired trajectory {}; \
              zero initial error (q(0) = q_d(0), q̇(0) = q̇_d(0)) and the compensator at rest, {}. \
-             RK4, step 1 ms, command held over each step; the compensator state is advanced by \
+             Command held over each control period; the compensator state is advanced by \
              the exact zero-order-hold rule.",
             arm.name,
             num(100.0 * eps),

@@ -6,7 +6,7 @@ use super::common::{self, num};
 use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::checks::Theorem;
-use crate::scenario::Scenario;
+use crate::scenario::{record_every, Scenario};
 use crate::trajectory::Trajectory;
 use armgen_certify::bounds::ThetaRange;
 use armgen_gen::controllers::{self, ControllerSpec, GainInput, GainValue, Gains};
@@ -63,23 +63,37 @@ impl Theory for ComputedTorque {
         let theta = arm.theta_nominal();
         Scenario {
             duration: 5.0,
-            dt: 1e-3,
+            dt: arm.period(),
             q0: d0.iter().map(|x| x - 0.1).collect(),
             qd0: vec![0.0; arm.dof()],
             theta_plant: theta.clone(),
             theta_hat: theta,
             disturbance: vec![0.0; arm.dof()],
             disturbance_freq: 0.0,
-            record_every: 10,
+            record_every: record_every(5.0, arm.period()),
             description: format!(
                 "Plant: the generated dynamics of `{}` at the nominal θ, which the controller also uses \
                  (the theorem's exact-model case). Desired trajectory {}; initial error 0.1 rad per \
-                 joint, q̇(0) = 0. RK4, step 1 ms, command held over each step.",
+                 joint, q̇(0) = 0. Command held over each control period.",
                 arm.name,
                 traj.describe()
             ),
             trajectory: traj,
         }
+    }
+
+    fn sampled_loop(
+        &self,
+        _ctx: &Context<'_>,
+        gains: &Gains,
+    ) -> Result<crate::sampled::SampledLoop, String> {
+        Ok(crate::sampled::SampledLoop::through_model(
+            &gains.diagonal("kp"),
+            &gains.diagonal("kv"),
+            0.0,
+            "Computed torque: the feedback K_p e + K_v ė acts through M̂, which the theorem assumes \
+             exact (θ̂ = θ, β = 0).",
+        ))
     }
 
     fn conclusions(&self, _arm: &Arm) -> Vec<Conclusion> {

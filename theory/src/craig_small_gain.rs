@@ -19,7 +19,7 @@ use super::small_gain::{fixed_point, loop_gains};
 use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::checks::{Relation, Theorem};
-use crate::scenario::Scenario;
+use crate::scenario::{record_every, Scenario};
 use crate::trajectory::Trajectory;
 use armgen_certify::verdict::Verdict;
 use armgen_gen::controllers::{self, ControllerSpec, GainInput, GainValue, Gains};
@@ -118,25 +118,39 @@ impl Theory for CraigSmallGain {
             .collect();
         Scenario {
             duration: 10.0,
-            dt: 1e-3,
+            dt: arm.period(),
             q0: (0..n).map(|i| traj.joint(i, 0.0)[0]).collect(),
             qd0: (0..n).map(|i| traj.joint(i, 0.0)[1]).collect(),
             theta_plant,
             theta_hat,
             disturbance: vec![0.0; n],
             disturbance_freq: 0.0,
-            record_every: 10,
+            record_every: record_every(10.0, arm.period()),
             description: format!(
                 "Plant: the generated dynamics of `{}` with every parameter {} % above the nominal θ̂ the \
                  controller uses (a corner of Θ for ε_θ = 0.05). No disturbance. Desired trajectory {}; \
-                 zero initial error (q(0) = q_d(0), q̇(0) = q̇_d(0)), as the theorem assumes. RK4, step \
-                 1 ms, command held over each step.",
+                 zero initial error (q(0) = q_d(0), q̇(0) = q̇_d(0)), as the theorem assumes. Command held over each control period.",
                 arm.name,
                 num(100.0 * eps),
                 traj.describe()
             ),
             trajectory: traj,
         }
+    }
+
+    fn sampled_loop(
+        &self,
+        ctx: &Context<'_>,
+        gains: &Gains,
+    ) -> Result<crate::sampled::SampledLoop, String> {
+        let beta = crate::sampled::model_error_beta(ctx, &self.scenario(ctx.arm), gains)?;
+        Ok(crate::sampled::SampledLoop::through_model(
+            &gains.diagonal("kp"),
+            &gains.diagonal("kv"),
+            beta,
+            "Computed torque with the model θ̂: K_p e + K_v ė acts through M̂ = M(q, θ̂), with \
+             ‖M⁻¹M̂ − I‖ ≤ β certified over the region and Θ(ε_θ).",
+        ))
     }
 
     fn conclusions(&self, arm: &Arm) -> Vec<Conclusion> {

@@ -15,7 +15,7 @@ use super::model_error::{self, error_terms, theta_box, Terms};
 use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::checks::{Relation, Theorem};
-use crate::scenario::Scenario;
+use crate::scenario::{record_every, Scenario};
 use crate::trajectory::Trajectory;
 use armgen_gen::controllers::{self, ControllerSpec, GainInput, GainValue, Gains};
 use armgen_gen::model::Arm;
@@ -242,19 +242,18 @@ impl Theory for DawsonSaturation {
             .collect();
         Scenario {
             duration: 10.0,
-            dt: 5e-4,
+            dt: arm.period(),
             q0: (0..n).map(|i| traj.joint(i, 0.0)[0] - 0.1).collect(),
             qd0: (0..n).map(|i| traj.joint(i, 0.0)[1]).collect(),
             theta_plant,
             theta_hat,
             disturbance: vec![DIST; n],
             disturbance_freq: 3.0,
-            record_every: 20,
+            record_every: record_every(10.0, arm.period()),
             description: format!(
                 "Plant: the generated dynamics of `{}` with every parameter {} % above the nominal θ̂ the \
                  controller uses (a corner of Θ for ε_θ = {}), and the disturbance τ_d,i = {} sin(3t + i) \
-                 N·m. Desired trajectory {}; q(0) = q_d(0) − 0.1 rad per joint, q̇(0) = q̇_d(0). RK4, \
-                 step 0.5 ms, command held over each step.",
+                 N·m. Desired trajectory {}; q(0) = q_d(0) − 0.1 rad per joint, q̇(0) = q̇_d(0). Command held over each control period.",
                 arm.name,
                 num(100.0 * SCENARIO_EPS),
                 num(SCENARIO_EPS),

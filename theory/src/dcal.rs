@@ -16,7 +16,7 @@ use super::common::{self, num};
 use super::zeta::{zeta_bounds, ZetaBounds};
 use super::{needs, Checks, Conclusion, Context, Theory};
 use crate::checks::{BoundEntry, Condition, Relation, Theorem};
-use crate::scenario::Scenario;
+use crate::scenario::{record_every, Scenario};
 use crate::trajectory::Trajectory;
 use armgen_certify::bounds::{Interval, ThetaRange};
 use armgen_gen::controllers::{self, ControllerSpec, GainInput, GainValue, Gains};
@@ -240,19 +240,18 @@ impl Theory for Dcal {
         let theta_hat = theta.iter().map(|t| t * (1.0 + ESTIMATE_ERROR)).collect();
         Scenario {
             duration: 20.0,
-            dt: 1e-4,
+            dt: arm.period(),
             q0,
             qd0,
             theta_plant: theta,
             theta_hat,
             disturbance: vec![0.0; n],
             disturbance_freq: 0.0,
-            record_every: 200,
+            record_every: record_every(20.0, arm.period()),
             description: format!(
                 "Plant: the generated dynamics of `{}` at the nominal θ; the controller starts from \
                  θ̂(0) = {}·θ ({} % off) and adapts. Desired trajectory {}; q(0) = q_d(0) − {} rad per \
-                 joint, q̇(0) = q̇_d(0). RK4, step 0.1 ms (the large K_v over the small inertia needs it), \
-                 command held over each step, θ̂ updated by the explicit Euler rule per step. Y_d is \
+                 joint, q̇(0) = q̇_d(0). Command held over each control period, θ̂ updated by the explicit Euler rule per step. Y_d is \
                  computed on line from the desired sample (it depends on nothing else; the generated \
                  `step_with_regressor` takes a precomputed one).",
                 arm.name,
@@ -263,6 +262,22 @@ impl Theory for Dcal {
             ),
             trajectory: traj,
         }
+    }
+
+    fn sampled_loop(
+        &self,
+        _ctx: &Context<'_>,
+        gains: &Gains,
+    ) -> Result<crate::sampled::SampledLoop, String> {
+        // K_v r + K_p e with r = ė + e: (K_v + K_p) on e, K_v on ė.
+        let (kp, kv) = (gains.diagonal("kp"), gains.diagonal("kv"));
+        let ke: Vec<f64> = kp.iter().zip(&kv).map(|(p, v)| p + v).collect();
+        Ok(crate::sampled::SampledLoop::as_torque(
+            &ke,
+            &kv,
+            "DCAL: K_v r + K_p e (r = ė + e) is applied as torque; the feedforward Y_d θ̂ + τ₀ depends \
+             on the desired trajectory only, and k_a‖e‖²r vanishes to first order at e = 0.",
+        ))
     }
 
     fn conclusions(&self, arm: &Arm) -> Vec<Conclusion> {

@@ -30,7 +30,7 @@ use super::small_gain::{fixed_point, loop_gains, LoopGains};
 use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::checks::{LmiEntry, Relation, Theorem};
-use crate::scenario::Scenario;
+use crate::scenario::{record_every, Scenario};
 use crate::trajectory::Trajectory;
 use armgen_certify::bounds::{
     bound_eigs_sym, region_box, Bound, ModelErrorBounds, Options, ThetaRange, VarBox,
@@ -712,21 +712,19 @@ impl Theory for ImaginaryRobot {
             .collect();
         Scenario {
             duration: 10.0,
-            // The example's loop has poles near −1000/s (K_v up to ~2× through M⁻¹M̄): 0.1 ms keeps
-            // the held command well inside RK4's stability.
-            dt: 1e-4,
+            dt: arm.period(),
             q0: (0..n).map(|i| traj.joint(i, 0.0)[0]).collect(),
             qd0: (0..n).map(|i| traj.joint(i, 0.0)[1]).collect(),
             theta_plant,
             theta_hat,
             disturbance: vec![0.0; n],
             disturbance_freq: 0.0,
-            record_every: 100,
+            record_every: record_every(10.0, arm.period()),
             description: format!(
                 "Plant: the generated dynamics of `{}` with every parameter {} % above the nominal θ̂ of N̂ \
                  (a corner of Θ for ε_θ = 0.05); the controller's inertia is the constant M̄. No disturbance. \
                  Desired trajectory {}; zero initial error (q(0) = q_d(0), q̇(0) = q̇_d(0)), as the theorem \
-                 assumes. RK4, step 0.1 ms, command held over each step.",
+                 assumes; command held over each control period.",
                 arm.name,
                 num(100.0 * EPS),
                 traj.describe()

@@ -19,6 +19,8 @@
 //! * [`trajectory`], [`scenario`]: desired trajectories and what a report simulates (the crate
 //!   `armgen-sim` runs it with the generated code: this crate does not depend on the runtime, so
 //!   that the `armgen::controller!` proc-macro can use it).
+//! * [`sampled`]: the check of the implemented loop (the controller at its control period, the
+//!   command held), apart from the theorem.
 //! * [`macro_api`]: the library side of `armgen::controller!` (compile-time checked controllers).
 
 pub mod checks;
@@ -46,6 +48,7 @@ pub mod pd_gravity;
 pub mod rcl;
 pub mod rled_corrective;
 pub mod rlfj_corrective;
+pub mod sampled;
 pub mod sliding_mode;
 pub mod slotine_li;
 pub mod small_gain;
@@ -173,6 +176,19 @@ pub trait Theory: Sync {
     /// Declared apart from [`Theory::check`] so that a path of `check` that skips a condition
     /// cannot also skip its requirement.
     fn conclusions(&self, arm: &Arm) -> Vec<Conclusion>;
+    /// The law's linear feedback near e = 0 as the sampled-loop check models it
+    /// ([`sampled::SampledLoop`]), or why the law is outside that model (its states, switching
+    /// or memory): then the implemented loop is not certified.
+    fn sampled_loop(
+        &self,
+        ctx: &Context<'_>,
+        gains: &Gains,
+    ) -> Result<sampled::SampledLoop, String> {
+        let _ = (ctx, gains);
+        Err("the law has dynamics of its own (filter or compensator states, learning memory, \
+             adaptation through its model, or switching) that the sampled-loop check does not model"
+            .into())
+    }
 }
 
 /// One condition the conclusion of a theorem needs: its id in the report and the start of the
@@ -196,6 +212,20 @@ pub fn run_check(th: &dyn Theory, ctx: &Context<'_>, gains: &Gains) -> Checks {
     let mut out = th.check(ctx, gains);
     tag_conclusions(&mut out, &th.conclusions(ctx.arm));
     out
+}
+
+/// The check of `th`'s implemented loop with `gains` at the control period `period` s
+/// ([`sampled`]).
+pub fn implementation(
+    th: &dyn Theory,
+    ctx: &Context<'_>,
+    gains: &Gains,
+    period: f64,
+) -> checks::Implementation {
+    match th.sampled_loop(ctx, gains) {
+        Ok(lp) => sampled::check(ctx, &lp, period),
+        Err(why) => sampled::not_modelled(period, &why),
+    }
 }
 
 /// Gives every counted row whose name starts with a conclusion's prefix that conclusion's id.

@@ -10,7 +10,7 @@ use super::common::{self, num};
 use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::checks::{LmiEntry, LmiKind, Relation, Theorem};
-use crate::scenario::Scenario;
+use crate::scenario::{record_every, Scenario};
 use crate::trajectory::Trajectory;
 use armgen_certify::bounds::ThetaRange;
 use armgen_certify::lmi::linalg::rows;
@@ -257,7 +257,7 @@ impl Theory for PassiveSpr {
             .collect();
         Scenario {
             duration: 10.0,
-            dt: 1e-3,
+            dt: arm.period(),
             q0,
             qd0: vec![0.0; n],
             theta_plant,
@@ -265,12 +265,12 @@ impl Theory for PassiveSpr {
             // 0.5 N·m on the first three joints, 0.05 N·m on a wrist.
             disturbance: (0..n).map(|i| if i < 3 { 0.5 } else { 0.05 }).collect(),
             disturbance_freq: 3.0,
-            record_every: 10,
+            record_every: record_every(10.0, arm.period()),
             description: format!(
                 "Plant: the generated dynamics of `{}` with every parameter {} % of the way from its \
                  nominal value (the controller's θ̂) to the top of its range ({}); disturbance \
                  τ_d,i = d_i sin(3t + i), d_i = 0.5 N·m (joints 1-3), 0.05 N·m (wrist). Desired trajectory {}; q(0) = q_d(0), q̇(0) = 0, \
-                 filter at rest. RK4, step 1 ms, command held over each step.",
+                 filter at rest. Command held over each control period.",
                 arm.name,
                 num(MODEL_ERROR * 100.0),
                 off.join(", "),

@@ -7,7 +7,7 @@ use super::common::{self, num};
 use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::checks::{Relation, Theorem};
-use crate::scenario::Scenario;
+use crate::scenario::{record_every, Scenario};
 use crate::trajectory::Trajectory;
 use armgen_certify::bounds::ThetaRange;
 use armgen_gen::controllers::{self, ControllerSpec, GainInput, GainValue, Gains};
@@ -93,23 +93,36 @@ impl Theory for PdGravity {
         let theta = arm.theta_nominal();
         Scenario {
             duration: 10.0,
-            dt: 1e-3,
+            dt: arm.period(),
             q0: centre,
             qd0: vec![0.0; n],
             theta_plant: theta.clone(),
             theta_hat: theta,
             disturbance: vec![0.0; n],
             disturbance_freq: 0.0,
-            record_every: 10,
+            record_every: record_every(10.0, arm.period()),
             description: format!(
                 "Plant: the generated dynamics of `{}` at the nominal θ; the controller's gravity model \
                  uses the same θ (the theorem's case). Regulation from rest at the centre of the \
-                 trajectory box to the {}. RK4, step 1 ms, command held over each step.",
+                 trajectory box to the {}. Command held over each control period.",
                 arm.name,
                 traj.describe()
             ),
             trajectory: traj,
         }
+    }
+
+    fn sampled_loop(
+        &self,
+        _ctx: &Context<'_>,
+        gains: &Gains,
+    ) -> Result<crate::sampled::SampledLoop, String> {
+        Ok(crate::sampled::SampledLoop::as_torque(
+            &gains.diagonal("kp"),
+            &gains.diagonal("kv"),
+            "PD with gravity compensation: K_p e + K_v ė is applied as torque, Ĝ(q) taken to cancel \
+             gravity over each period.",
+        ))
     }
 
     fn conclusions(&self, _arm: &Arm) -> Vec<Conclusion> {

@@ -13,7 +13,7 @@ use super::common::{self, num};
 use super::zeta::{self, desired_box, zeta_bounds};
 use super::{needs, Checks, Conclusion, Context, Theory};
 use crate::checks::{BoundEntry, Condition, Relation, Theorem};
-use crate::scenario::Scenario;
+use crate::scenario::{record_every, Scenario};
 use crate::trajectory::Trajectory;
 use armgen_certify::bounds::{bound_expr, region_box, Interval, Options, Sense, ThetaRange};
 use armgen_gen::controllers::{self, ControllerSpec, GainInput, GainValue, Gains};
@@ -274,22 +274,21 @@ impl Theory for Rcl {
         let theta = arm.theta_nominal();
         Scenario {
             duration: 15.0 * period,
-            dt: period / MEMORY_SLOTS as f64,
+            dt: arm.period(),
             q0,
             qd0,
             theta_plant: theta.clone(),
             theta_hat: theta,
             disturbance: vec![0.0; n],
             disturbance_freq: 0.0,
-            record_every: 100,
+            record_every: record_every(15.0 * period, arm.period()),
             description: format!(
                 "Plant: the generated dynamics of `{}` at the nominal θ (the controller uses no model: it \
                  learns u_d). Desired trajectory {}; q(0) = q_d(0) − {} rad per joint, q̇(0) = q̇_d(0); 15 \
-                 periods. RK4, step T/{} (one memory slot per step), command held over each step.",
+                 periods. Command held over each control period.",
                 arm.name,
                 traj.describe(),
                 num(E0),
-                MEMORY_SLOTS
             ),
             trajectory: traj,
         }

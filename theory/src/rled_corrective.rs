@@ -13,7 +13,7 @@ use super::common::{self, num};
 use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::checks::{Relation, Theorem};
-use crate::scenario::Scenario;
+use crate::scenario::{record_every, Scenario};
 use crate::trajectory::Trajectory;
 use armgen_certify::bounds::ThetaRange;
 use armgen_gen::controllers::{self, ControllerSpec, GainInput, GainValue, Gains};
@@ -98,20 +98,20 @@ impl Theory for RledCorrective {
         let theta = arm.theta_nominal();
         Scenario {
             duration: 10.0,
-            dt: 1e-4,
+            dt: arm.period(),
             q0: vec![0.2; n],
             qd0: vec![0.0; n],
             theta_plant: theta.clone(),
             theta_hat: theta,
             disturbance: vec![0.0; n],
             disturbance_freq: 0.0,
-            record_every: 100,
+            record_every: record_every(10.0, arm.period()),
             description: format!(
                 "Plant: the generated rigid-body dynamics of `{}` plus the armature circuit \
                  L İ + R I + K_B q̇ = u_E of its description, with exactly the parameters the \
                  controller uses (the theorem's known-parameter case). q_d = sin t (the reference \
                  simulation's trajectory); q(0) = 0.2 rad (e(0) = −0.2 rad), q̇(0) = 0, I(0) = 0. \
-                 RK4 on (q, q̇, I), step 0.1 ms, voltage held over each step. The `tau` signal \
+                 Voltage held over each control period. The `tau` signal \
                  of this report is the armature voltage u_E, V.",
                 arm.name
             ),

@@ -12,7 +12,7 @@ use super::common::{self, num};
 use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::checks::{Relation, Theorem};
-use crate::scenario::Scenario;
+use crate::scenario::{record_every, Scenario};
 use crate::trajectory::Trajectory;
 use armgen_certify::bounds::ThetaRange;
 use armgen_gen::controllers::{self, ControllerSpec, GainInput, GainValue, Gains};
@@ -102,21 +102,20 @@ impl Theory for RlfjCorrective {
         let theta = arm.theta_nominal();
         Scenario {
             duration: 10.0,
-            dt: 1e-3,
+            dt: arm.period(),
             q0: vec![0.2; n],
             qd0: vec![0.0; n],
             theta_plant: theta.clone(),
             theta_hat: theta,
             disturbance: vec![0.0; n],
             disturbance_freq: 0.0,
-            record_every: 10,
+            record_every: record_every(10.0, arm.period()),
             description: format!(
                 "Plant: the generated rigid-body dynamics of `{}` plus the joint spring and rotor \
                  J q̈_m + B q̇_m + K(q_m − q) = τ of its description, with exactly the parameters \
                  the controller uses (the theorem's known-parameter case). q_d = sin t (the \
                  reference simulation's trajectory); q(0) = q_m(0) = 0.2 rad (e(0) = −0.2 rad, \
-                 spring unloaded), q̇(0) = q̇_m(0) = 0. RK4 on (q, q̇, q_m, q̇_m), step 1 ms, motor \
-                 torque held over each step. The `tau` signal of this report is the motor torque τ.",
+                 spring unloaded), q̇(0) = q̇_m(0) = 0. Motor torque held over each control period. The `tau` signal of this report is the motor torque τ.",
                 arm.name
             ),
             trajectory: traj,

@@ -10,7 +10,9 @@ use serde::Serialize;
 pub struct Scenario {
     /// Simulated time, s.
     pub duration: f64,
-    /// Step (controller period and RK4 step), s.
+    /// The control period T, s: the controller runs at t = kT and its command is held over the
+    /// period; the plant is integrated with error control in between (`armgen::closed_loop`).
+    /// The arm's `control_period`, or `--period`, or 1 ms.
     pub dt: f64,
     /// The desired trajectory.
     pub trajectory: Trajectory,
@@ -26,13 +28,36 @@ pub struct Scenario {
     pub disturbance: Vec<f64>,
     /// Disturbance angular frequency ω_d, rad/s.
     pub disturbance_freq: f64,
-    /// Keep every k-th step in the report's samples.
+    /// Keep every k-th sample in the report's samples ([`record_every`]).
     pub record_every: usize,
     /// One paragraph: what is simulated and what differs from the controller's model.
     pub description: String,
 }
 
+/// How many samples of a run of `duration` s at period `period` s a report keeps: every k-th, so
+/// that about [`RECORDED_SAMPLES`] are kept (all of them for a short run).
+pub fn record_every(duration: f64, period: f64) -> usize {
+    ((duration / period) / RECORDED_SAMPLES as f64)
+        .round()
+        .max(1.0) as usize
+}
+
+/// The number of samples a report's simulation keeps, about.
+pub const RECORDED_SAMPLES: usize = 1000;
+
 impl Scenario {
+    /// The scenario's description followed by one sentence on the loop (control period, hold,
+    /// plant integration), as a report prints it.
+    pub fn described_loop(&self) -> String {
+        format!(
+            "{} The loop: the controller runs every T = {} s (the control period) and its command is \
+             held over the period; between samples the plant is integrated by the Dormand–Prince 5(4) \
+             method with error control (relative tolerance 1e-9, absolute 1e-10).",
+            self.description,
+            crate::format::fmt_num(self.dt)
+        )
+    }
+
     /// The disturbance of joint `i` at time `t`, N·m.
     pub fn tau_d(&self, i: usize, t: f64) -> f64 {
         self.disturbance.get(i).copied().unwrap_or(0.0)

@@ -11,7 +11,7 @@ use super::common::{self, num};
 use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::checks::{Relation, Theorem};
-use crate::scenario::Scenario;
+use crate::scenario::{record_every, Scenario};
 use crate::trajectory::Trajectory;
 use armgen_certify::bounds::ThetaRange;
 use armgen_gen::controllers::{self, ControllerSpec, GainInput, GainValue, Gains};
@@ -153,19 +153,18 @@ impl Theory for SlidingMode {
             .collect();
         Scenario {
             duration: 10.0,
-            dt: 2e-5,
+            dt: arm.period(),
             q0,
             qd0,
             theta_plant,
             theta_hat,
             disturbance: vec![DISTURBANCE; n],
             disturbance_freq: DISTURBANCE_FREQ,
-            record_every: 500,
+            record_every: record_every(10.0, arm.period()),
             description: format!(
                 "Plant: the generated dynamics of `{}` with θ_plant = θ̂ + {}·(θ_max − θ̂) (model error {}{}); \
                  the controller uses the nominal θ̂. Disturbance τ_d,i = {} sin({} t + i) N·m. Desired \
-                 trajectory {}; q(0) = q_d(0) − 0.05 rad per joint, q̇(0) = q̇_d(0). RK4, step 0.02 ms (the switching term is stiff: slope k_i²/ε_i inside the layer), \
-                 command held over each step, 10 s.",
+                 trajectory {}; q(0) = q_d(0) − 0.05 rad per joint, q̇(0) = q̇_d(0). Command held over each control period, 10 s.",
                 arm.name,
                 num(PLANT_OFFSET),
                 off.join(", "),

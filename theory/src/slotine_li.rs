@@ -7,7 +7,7 @@ use super::common::{self, num};
 use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::checks::{BoundEntry, Theorem};
-use crate::scenario::Scenario;
+use crate::scenario::{record_every, Scenario};
 use crate::trajectory::Trajectory;
 use armgen_certify::bounds::ThetaRange;
 use armgen_gen::controllers::{self, ControllerSpec, GainInput, GainValue, Gains};
@@ -94,18 +94,18 @@ impl Theory for SlotineLi {
         let theta_hat = theta.iter().map(|t| t * (1.0 + ESTIMATE_ERROR)).collect();
         Scenario {
             duration: 20.0,
-            dt: 1e-3,
+            dt: arm.period(),
             q0,
             qd0: vec![0.0; n],
             theta_plant: theta,
             theta_hat,
             disturbance: vec![0.0; n],
             disturbance_freq: 0.0,
-            record_every: 20,
+            record_every: record_every(20.0, arm.period()),
             description: format!(
                 "Plant: the generated dynamics of `{}` at the nominal θ; the controller starts from \
                  θ̂(0) = {}·θ ({} % off) and adapts. Desired trajectory {}; q(0) = q_d(0), q̇(0) = 0. \
-                 RK4, step 1 ms, command held over each step, θ̂ updated by the explicit Euler rule \
+                 Command held over each control period, θ̂ updated by the explicit Euler rule \
                  per step.",
                 arm.name,
                 num(1.0 + ESTIMATE_ERROR),

@@ -12,7 +12,7 @@ use super::common::{self, num};
 use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::checks::{Relation, Theorem};
-use crate::scenario::Scenario;
+use crate::scenario::{record_every, Scenario};
 use crate::trajectory::Trajectory;
 use armgen_certify::bounds::ThetaRange;
 use armgen_gen::controllers::{self, ControllerSpec, GainInput, GainValue, Gains};
@@ -265,19 +265,18 @@ impl Theory for SpongSaturation {
             .collect();
         Scenario {
             duration: 20.0,
-            dt: 2e-4,
+            dt: arm.period(),
             q0,
             qd0,
             theta_plant,
             theta_hat,
             disturbance: vec![0.0; n],
             disturbance_freq: 0.0,
-            record_every: 50,
+            record_every: record_every(20.0, arm.period()),
             description: format!(
                 "Plant: the generated dynamics of `{}` with θ_plant = θ̂ + {}·(θ_max − θ̂) (model error \
                  {}{}); the controller uses the nominal θ̂. No disturbance. Desired trajectory {}; \
-                 q(0) = q_d(0) − 0.1 rad per joint, q̇(0) = q̇_d(0). RK4, step 0.2 ms, command held over \
-                 each step, 20 s.",
+                 q(0) = q_d(0) − 0.1 rad per joint, q̇(0) = q̇_d(0). Command held over each control period, 20 s.",
                 arm.name,
                 num(PLANT_OFFSET),
                 off.join(", "),

@@ -20,7 +20,7 @@ use super::small_gain::fixed_point;
 use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
 use crate::checks::{LmiEntry, LmiKind, Relation, Theorem};
-use crate::scenario::Scenario;
+use crate::scenario::{record_every, Scenario};
 use crate::trajectory::Trajectory;
 use armgen_certify::lmi::linf::linf_gain;
 use armgen_certify::lmi::statespace::StateSpace;
@@ -353,19 +353,19 @@ impl Theory for TwoDof {
             .collect();
         Scenario {
             duration: 10.0,
-            dt: 1e-3,
+            dt: arm.period(),
             q0: (0..n).map(|i| traj.joint(i, 0.0)[0]).collect(),
             qd0: vec![0.0; n],
             theta_plant,
             theta_hat,
             disturbance: vec![0.0; n],
             disturbance_freq: 0.0,
-            record_every: 10,
+            record_every: record_every(10.0, arm.period()),
             description: format!(
                 "Plant: the generated dynamics of `{}` with every parameter {} % above the nominal θ̂ the \
                  controller uses (a corner of Θ for ε_θ = 0.05). No disturbance. Desired trajectory {}; the arm \
                  starts at rest at q_d(0) and the prefilter starts from the measured state (e_f(0) = ė_f(0) = 0, \
-                 as the theorem assumes). RK4, step 1 ms, command held over each step.",
+                 as the theorem assumes). Command held over each control period.",
                 arm.name,
                 num(100.0 * EPS),
                 traj.describe()

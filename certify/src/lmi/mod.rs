@@ -11,6 +11,8 @@
 //!   the frequency domain.
 //! * [`l2gain`] — the H∞ norm (L2 gain) via the bounded-real lemma, bracketed
 //!   by a frequency sweep.
+//! * [`sampled`] — the sampled (zero-order-hold) error loop of a joint-space law and a
+//!   quadratic certificate robust to the inertia range and the model error.
 //! * [`linf`] — the L∞ (peak-to-peak) gain, i.e. the L1 norm of the impulse
 //!   response, as a certified interval.
 //! * [`linalg`], [`statespace`] — dense helpers and LTI systems.
@@ -32,6 +34,7 @@ pub mod linalg;
 pub mod linf;
 pub mod lyapunov;
 pub mod problem;
+pub mod sampled;
 pub mod spr;
 pub mod statespace;
 

@@ -160,6 +160,8 @@ pub(crate) struct RawArm {
     pub name: String,
     pub description: String,
     pub gravity: [f64; 3],
+    /// `control_period`, s, checked ([`check_period`]).
+    pub control_period: Option<f64>,
     pub links: Vec<RawLink>,
     pub region: RawRegion,
     /// Where to point "no moving joint" and similar whole-arm errors.
@@ -168,6 +170,20 @@ pub(crate) struct RawArm {
 
 // ------------------------------------------------------------------------------------------------
 // Shared per-value checks.
+
+/// `control_period` itself, or a diagnostic at `span` with the fix.
+pub(crate) fn check_period(ctx: &Ctx, t: f64, span: Span) -> Result<f64, Diagnostic> {
+    use crate::model::{MAX_CONTROL_PERIOD as MAX_PERIOD, MIN_CONTROL_PERIOD as MIN_PERIOD};
+    if (MIN_PERIOD..=MAX_PERIOD).contains(&t) {
+        return Ok(t);
+    }
+    Err(ctx
+        .err(
+            span,
+            format!("`control_period` is {t:e} s: it must be between {MIN_PERIOD:e} and {MAX_PERIOD} s"),
+        )
+        .help("give the controller's sample period in seconds, e.g. `control_period = 0.001` for 1 kHz"))
+}
 
 /// The largest magnitude a quantity may have in a description (see [`MAX_MAGNITUDE`] and the
 /// other limits in `describe`): beyond it the products the derivation forms (m·c², sums over a
@@ -917,6 +933,7 @@ pub(crate) fn build(ctx: &Ctx, raw: RawArm, source_label: &str) -> Result<Arm, D
         motors,
         elasticity,
         region,
+        control_period: raw.control_period,
         warnings: Vec::new(),
     };
     if let Some((b, q, lambda)) = super::mass_check::first_singular_sample(&arm) {

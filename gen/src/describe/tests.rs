@@ -731,3 +731,28 @@ mass = 1
     .unwrap_err();
     assert!(e.message.contains("`<armature>` has no `value`"), "{e}");
 }
+
+/// `control_period` is read from the TOML top level and from `<armgen control_period>`; without
+/// it the arm reports the 1 ms default.
+#[test]
+fn control_period_is_read_from_both_formats_and_defaults_to_one_millisecond() {
+    let plain = parse_toml("t.toml", DH2).unwrap();
+    assert_eq!(plain.control_period, None);
+    assert_eq!(plain.period(), crate::model::DEFAULT_CONTROL_PERIOD);
+    assert_eq!(crate::model::DEFAULT_CONTROL_PERIOD, 1e-3);
+    let with = DH2.replace(
+        "kinematics = \"dh\"",
+        "control_period = 2.5e-4\nkinematics = \"dh\"",
+    );
+    let arm = parse_toml("t.toml", &with).unwrap();
+    assert_eq!(arm.control_period, Some(2.5e-4));
+    assert_eq!(arm.period(), 2.5e-4);
+    let urdf = r#"<robot name="r">
+  <link name="base"/>
+  <link name="l1"><inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="j1" type="continuous"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/></joint>
+  <armgen control_period="0.004"/>
+</robot>"#;
+    let arm = parse_urdf("r.urdf", urdf, &UrdfOptions::default()).unwrap();
+    assert_eq!(arm.period(), 0.004);
+}

@@ -239,6 +239,7 @@ const TOP_KEYS: &[&str] = &[
     "name",
     "description",
     "gravity",
+    "control_period",
     "kinematics",
     "link",
     "region",
@@ -319,6 +320,13 @@ pub fn parse_toml(file_label: &str, source: &str) -> Result<Arm, Diagnostic> {
         "[x, y, z]",
         Limit::GRAVITY,
     )?;
+    let control_period = match top.get("control_period") {
+        Some(v) => {
+            let t = finite(&ctx, v, "`control_period`")?;
+            Some(raw::check_period(&ctx, t, sp(&v.span()))?)
+        }
+        None => None,
+    };
     let kin_help = "write `kinematics = \"dh\"` (standard Denavit–Hartenberg), `\"mdh\"` (modified DH, Craig) or \
                     `\"origin\"` (URDF-style `origin` + `axis`)";
     let kin_v = top.require(&ctx, "kinematics", kin_help)?;
@@ -385,6 +393,7 @@ pub fn parse_toml(file_label: &str, source: &str) -> Result<Arm, Diagnostic> {
         name,
         description,
         gravity,
+        control_period,
         links,
         region,
         span,

@@ -368,11 +368,15 @@ pub fn parse_urdf(file_label: &str, source: &str, opts: &UrdfOptions) -> Result<
     }
 
     let mut gravity = URDF_GRAVITY;
+    let mut control_period = None;
     let mut description = String::new();
     let mut region = RawRegion::default();
     if let Some(ext) = ext {
-        check_attrs(&ctx, ext, &["gravity"])?;
+        check_attrs(&ctx, ext, &["gravity", "control_period"])?;
         gravity = vec_attr(&ctx, ext, "gravity", gravity, Limit::GRAVITY)?;
+        if let Some(t) = num_attr(&ctx, ext, "control_period")? {
+            control_period = Some(raw::check_period(&ctx, t, el_span(ext))?);
+        }
         apply_extension(
             &ctx,
             ext,
@@ -408,6 +412,7 @@ pub fn parse_urdf(file_label: &str, source: &str, opts: &UrdfOptions) -> Result<
         name,
         description,
         gravity,
+        control_period,
         links,
         region,
         span: el_span(robot),

@@ -49,6 +49,7 @@ pub(crate) fn two_link() -> Arm {
         motors: None,
         elasticity: None,
         warnings: Vec::new(),
+        control_period: None,
         region: Region {
             q: vec![[-3.2, 3.2]; 2],
             qd: vec![5.0; 2],

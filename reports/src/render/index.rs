@@ -1,5 +1,6 @@
 //! The per-arm index page (`<arm>/index.md`): per report the theorem's verdict (its conditions
-//! alone), the simulation's outcome and the overall verdict side by side.
+//! alone), the implemented loop's verdict, the simulation's outcome and the overall verdict side
+//! by side.
 
 use super::{markdown::render_template, Report};
 use armgen_certify::verdict::Verdict;
@@ -19,6 +20,8 @@ pub struct ReportSummary {
     pub verdict: Verdict,
     /// The verdict of the theorem's conditions alone.
     pub theorem_verdict: Verdict,
+    /// The verdict of the implemented loop at the control period.
+    pub implementation_verdict: Verdict,
     /// The simulation's outcome in a few words (`ran to t = 10 s`, `stopped at t = … s`).
     pub simulation: String,
     /// Number of counted checks (conditions and LMIs; not inputs, not figures) that PASS.
@@ -37,6 +40,7 @@ impl From<&Report> for ReportSummary {
             theorem: r.theorem.name.clone(),
             verdict: r.verdict(),
             theorem_verdict: r.theorem_verdict(),
+            implementation_verdict: r.implementation_verdict(),
             simulation: r.simulation_outcome(),
             passed: verdicts.clone().filter(|v| v.is_pass()).count(),
             total: verdicts.count(),
@@ -53,6 +57,7 @@ struct Row {
     total: usize,
     verdict: &'static str,
     theorem_verdict: &'static str,
+    implementation_verdict: &'static str,
     simulation: String,
     link: String,
 }
@@ -74,6 +79,7 @@ pub fn render_index(arm: &str, reports: &[ReportSummary]) -> String {
             total: r.total,
             verdict: r.verdict.as_str(),
             theorem_verdict: r.theorem_verdict.as_str(),
+            implementation_verdict: r.implementation_verdict.as_str(),
             simulation: super::markdown::cell(&r.simulation),
             link: r.link.clone(),
         })

@@ -3,8 +3,8 @@
 //! is the only non-deterministic content and is kept under its own key.
 
 use super::{
-    svg, BoundEntry, Condition, GainValue, LmiEntry, Provenance, Report, SimSummary, Simulation,
-    Theorem,
+    svg, BoundEntry, Condition, GainValue, Implementation, LmiEntry, Provenance, Report,
+    SimSummary, Simulation, Theorem,
 };
 use armgen_certify::verdict::Verdict;
 use serde::Serialize;
@@ -29,6 +29,8 @@ struct JsonView<'a> {
     bounds: &'a BTreeMap<String, BoundEntry>,
     lmis: &'a [LmiEntry],
     certificates: &'a str,
+    control_period: Option<f64>,
+    implementation: Option<&'a Implementation>,
     simulation: Option<&'a Simulation>,
     simulation_summary: Option<SimSummary>,
     plots: Vec<String>,
@@ -60,6 +62,8 @@ pub fn render_json(report: &Report) -> String {
         bounds: &report.bounds,
         lmis: &report.lmis,
         certificates: &report.certificates,
+        control_period: report.control_period,
+        implementation: report.implementation.as_ref(),
         simulation: report.simulation.as_ref(),
         simulation_summary: report.simulation.as_ref().map(Simulation::summary),
         plots: svg::plot_specs(report)

@@ -136,6 +136,15 @@ struct SimView {
     plots: Vec<PlotLink>,
 }
 
+/// One implementation row, as rendered.
+#[derive(Serialize)]
+struct ImplRow {
+    name: String,
+    value: String,
+    verdict: &'static str,
+    note: String,
+}
+
 #[derive(Serialize)]
 struct View<'a> {
     arm: &'a str,
@@ -145,6 +154,11 @@ struct View<'a> {
     verdict_meaning: String,
     theorem_verdict: &'static str,
     simulation_outcome: String,
+    control_period: String,
+    implementation_verdict: &'static str,
+    implementation_summary: String,
+    implementation_model: String,
+    implementation_rows: Vec<ImplRow>,
     verdict_counts: String,
     non_pass: Vec<String>,
     inputs: Vec<CondRow>,
@@ -372,6 +386,38 @@ fn view(report: &Report) -> View<'_> {
         verdict_meaning: report.verdict_meaning(),
         theorem_verdict: report.theorem_verdict().as_str(),
         simulation_outcome: cell(&report.simulation_outcome()),
+        control_period: match report.control_period {
+            Some(t) => format!(
+                "T = {} s: the controller runs every T and its command is held (zero-order hold)",
+                fmt_num(t)
+            ),
+            None => "not recorded".into(),
+        },
+        implementation_verdict: report.implementation_verdict().as_str(),
+        implementation_summary: report.implementation.as_ref().map_or_else(
+            || "the report has no check of the implemented loop (written before schema 4)".into(),
+            |i| i.summary.clone(),
+        ),
+        implementation_model: report
+            .implementation
+            .as_ref()
+            .map(|i| i.model.clone())
+            .unwrap_or_default(),
+        implementation_rows: report
+            .implementation
+            .as_ref()
+            .map(|i| {
+                i.rows
+                    .iter()
+                    .map(|r| ImplRow {
+                        name: cell(&r.name),
+                        value: cell(&r.value),
+                        verdict: r.verdict.as_str(),
+                        note: r.note.clone(),
+                    })
+                    .collect()
+            })
+            .unwrap_or_default(),
         verdict_counts: counts(report),
         non_pass,
         inputs,

@@ -40,8 +40,8 @@ use std::path::PathBuf;
 // The check data and the number formatting live beside the theories (`armgen-theory`), which
 // fill them in without depending on rendering; re-exported here as part of a report's model.
 pub use armgen_theory::checks::{
-    missing_conclusions, overall_verdict, BoundEntry, Condition, GainValue, LmiEntry, LmiKind,
-    Matrix, Relation, Role, Theorem,
+    missing_conclusions, overall_verdict, BoundEntry, Condition, GainValue, Implementation,
+    ImplementationRow, LmiEntry, LmiKind, Matrix, Relation, Role, Theorem,
 };
 pub use armgen_theory::format::{
     fmt_gain, fmt_interval, fmt_interval_outward, fmt_num, fmt_num_dir, fmt_side, fmt_vec, Round,
@@ -83,6 +83,14 @@ pub struct Report {
     /// Free text (Markdown) describing the certificates and how they were re-checked.
     #[serde(default)]
     pub certificates: String,
+    /// The control period T the report verifies, s: the controller runs every T with its command
+    /// held, in the simulation as on the robot (`None` in reports older than schema 4).
+    #[serde(default)]
+    pub control_period: Option<f64>,
+    /// The check of the implemented loop at that period (`None` in reports older than schema 4,
+    /// which read as not verified).
+    #[serde(default)]
+    pub implementation: Option<Implementation>,
     /// Closed-loop simulation, if one was run.
     #[serde(default)]
     pub simulation: Option<Simulation>,
@@ -102,7 +110,7 @@ pub struct Report {
 }
 
 /// The version of the report's JSON layout; raised whenever a field changes meaning or is added.
-pub const SCHEMA_VERSION: u32 = 3;
+pub const SCHEMA_VERSION: u32 = 4;
 
 /// Where a report comes from.
 #[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -242,11 +250,42 @@ impl Report {
     /// evidence that the loop as implemented (sampled, on the simulated plant) is unstable, so
     /// the report is FAIL whatever the theorem's conditions say: the theorem is continuous-time
     /// and the run is not.
+    ///
+    /// The overall verdict combines the three parts: FAIL if the simulation stopped, the
+    /// implementation is unstable or the theorem is not certified; PASS only when the theorem, the
+    /// implementation and the simulation all PASS; INCONCLUSIVE otherwise.
     pub fn verdict(&self) -> Verdict {
-        if self.simulation_stop().is_some() {
+        if self.simulation_stop().is_some() || self.implementation_verdict() == Verdict::Fail {
             return Verdict::Fail;
         }
-        self.theorem_verdict()
+        match (self.theorem_verdict(), self.implementation_verdict()) {
+            (Verdict::Fail, _) => Verdict::Fail,
+            (Verdict::Pass, Verdict::Pass) => Verdict::Pass,
+            _ => Verdict::Inconclusive,
+        }
+    }
+
+    /// The verdict of the implemented loop at the control period (INCONCLUSIVE when the report
+    /// has no implementation check).
+    pub fn implementation_verdict(&self) -> Verdict {
+        self.implementation
+            .as_ref()
+            .map_or(Verdict::Inconclusive, |i| i.verdict)
+    }
+
+    /// Which part decided a verdict that is not PASS: "theorem", "implementation" or
+    /// "simulation" (the first that is not PASS, simulation first when it stopped).
+    pub fn deciding_part(&self) -> Option<&'static str> {
+        if self.simulation_stop().is_some() {
+            return Some("simulation");
+        }
+        if self.implementation_verdict() == Verdict::Fail {
+            return Some("implementation");
+        }
+        if self.theorem_verdict() != Verdict::Pass {
+            return Some("theorem");
+        }
+        (self.implementation_verdict() != Verdict::Pass).then_some("implementation")
     }
 
     /// The verdict of the theorem's conditions alone (see [`overall_verdict`]), without the
@@ -352,10 +391,26 @@ impl Report {
                 fmt_num(t)
             );
         }
+        if let Some(imp) = &self.implementation {
+            if imp.verdict == Verdict::Fail {
+                return format!("unstable: the implemented loop is {}", imp.summary);
+            }
+            if self.theorem_verdict() == Verdict::Pass && imp.verdict != Verdict::Pass {
+                return format!(
+                    "not decided: the theorem's conditions hold, but the implemented loop is {}",
+                    imp.summary
+                );
+            }
+        } else if self.theorem_verdict() == Verdict::Pass {
+            return "not decided: the theorem's conditions hold, but the report has no check of the \
+                    implemented (sampled) loop"
+                .into();
+        }
         let words = match self.verdict() {
             Verdict::Pass => {
                 "certified: every condition the theorem's conclusion needs was evaluated with certified \
-                 numbers and holds"
+                 numbers and holds, the implemented loop at its control period is certified, and the \
+                 simulation ran to its end in the region"
             }
             Verdict::Fail => {
                 let check_fails = self

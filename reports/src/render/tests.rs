@@ -161,6 +161,8 @@ fn sample() -> Report {
         bounds,
         lmis: vec![lyapunov_entry()],
         certificates: "P ≻ 0 with -(AᵀP + PA) = I; eigenvalues recomputed.".into(),
+        control_period: Some(0.01),
+        implementation: Some(implementation(Verdict::Pass)),
         simulation: Some(Simulation {
             t,
             q,
@@ -431,12 +433,12 @@ fn render_index_table() {
     let (path, md) = index_file("two_link", &rows);
     assert_eq!(path, PathBuf::from("two_link/index.md"));
     assert!(md.contains(
-        "| Controller | Theorem | Conditions passed | Theorem verdict | Simulation | Verdict | Report |"
+        "| Controller | Theorem | Conditions passed | Theorem verdict | Implementation | Simulation | Verdict | Report |"
     ));
     let ran = a.simulation_outcome();
     assert!(ran.starts_with("ran to t = "), "{ran}");
-    assert!(md.contains(&format!("| `computed_torque` | Computed-torque tracking | 3 / 3 | PASS | {ran} | **PASS** | [computed_torque.md](computed_torque.md) |")), "{md}");
-    assert!(md.contains(&format!("| `pd gravity` | Computed-torque tracking | 2 / 3 | INCONCLUSIVE | {ran} | **INCONCLUSIVE** | [pd-gravity.md](pd-gravity.md) |")), "{md}");
+    assert!(md.contains(&format!("| `computed_torque` | Computed-torque tracking | 3 / 3 | PASS | PASS | {ran} | **PASS** | [computed_torque.md](computed_torque.md) |")), "{md}");
+    assert!(md.contains(&format!("| `pd gravity` | Computed-torque tracking | 2 / 3 | INCONCLUSIVE | PASS | {ran} | **INCONCLUSIVE** | [pd-gravity.md](pd-gravity.md) |")), "{md}");
     assert_eq!(slug("../x y"), "-x-y");
     assert_eq!(render_index("two_link", &rows), md);
 }
@@ -611,6 +613,59 @@ fn fail_says_what_it_knows() {
 /// ("unstable", with the time and the cause) although every condition of the theorem holds, the
 /// theorem's own verdict stays PASS beside it, and the JSON says when the run stopped (`null`
 /// when it ran to the end).
+/// An implementation check with verdict `v` (its summary says which).
+fn implementation(v: Verdict) -> Implementation {
+    Implementation {
+        period: 0.01,
+        verdict: v,
+        summary: match v {
+            Verdict::Pass => "certified at T = 0.01 s: test".into(),
+            Verdict::Fail => "unstable at T = 0.01 s: spectral radius 1.5 > 1".into(),
+            Verdict::Inconclusive => "not certified at T = 0.01 s: test".into(),
+        },
+        model: "test model".into(),
+        rows: vec![ImplementationRow {
+            name: "frozen, discretised error dynamics: spectral radius < 1".into(),
+            value: "max ρ = 0.9".into(),
+            verdict: v,
+            note: "test".into(),
+        }],
+        p: None,
+    }
+}
+
+/// The overall verdict is PASS only when the theorem, the implementation and the simulation
+/// all PASS: an implementation that is unstable makes a certified theorem FAIL ("unstable"), one
+/// that is not certified makes it INCONCLUSIVE, and a report without the check (older than
+/// schema 4) cannot PASS either.
+#[test]
+fn the_implemented_loop_decides_beside_the_theorem() {
+    let mut r = sample();
+    assert_eq!(r.verdict(), Verdict::Pass);
+    r.implementation = Some(implementation(Verdict::Fail));
+    assert_eq!(r.theorem_verdict(), Verdict::Pass);
+    assert_eq!(r.verdict(), Verdict::Fail);
+    assert_eq!(r.deciding_part(), Some("implementation"));
+    assert!(
+        r.verdict_meaning()
+            .starts_with("unstable: the implemented loop is unstable at T = 0.01 s"),
+        "{}",
+        r.verdict_meaning()
+    );
+    let md = render_markdown(&r);
+    assert!(md.contains("| Implementation verdict | FAIL |"), "{md}");
+    assert!(md.contains("## Implementation (the sampled loop)"), "{md}");
+    r.implementation = Some(implementation(Verdict::Inconclusive));
+    assert_eq!(r.verdict(), Verdict::Inconclusive);
+    assert!(r
+        .verdict_meaning()
+        .starts_with("not decided: the theorem's conditions hold"));
+    r.implementation = None;
+    assert_eq!(r.verdict(), Verdict::Inconclusive);
+    let back: Report = serde_json::from_str(&render_json(&sample())).unwrap();
+    assert_eq!(back.implementation_verdict(), Verdict::Pass);
+}
+
 #[test]
 fn a_stopped_simulation_makes_a_certified_report_fail() {
     let ran = sample();
@@ -650,7 +705,7 @@ fn a_stopped_simulation_makes_a_certified_report_fail() {
     assert_eq!(json["simulation"]["stopped_at"], 0.001);
     let index = render_index("two_link", &[ReportSummary::from(&r)]);
     assert!(
-        index.contains("| PASS | stopped at t = 0.001 s | **FAIL** |"),
+        index.contains("| PASS | PASS | stopped at t = 0.001 s | **FAIL** |"),
         "{index}"
     );
 }

@@ -1,0 +1,10 @@
+<!-- expect: `control_period` is 2e0 s: it must be between 1e-6 and 1 s @ 9:3 -->
+<robot name="bad">
+  <link name="base"/>
+  <link name="l1"><inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="j1" type="revolute">
+    <parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="10" velocity="1"/>
+  </joint>
+  <armgen control_period="2"/>
+</robot>

@@ -1,0 +1,86 @@
+//! The implementation check (the loop sampled at the control period) against the simulation of
+//! the same loop: a certified implementation must converge when simulated at its period from the
+//! scenario's start and from worst-case starts at the edge of the error the scenario allows; an
+//! implementation the evidence calls unstable must diverge in simulation. A contradiction either
+//! way is a bug in the check.
+
+use armgen_certify::verdict::Verdict;
+use armgen_sim::suite::{self, BundledArm, Prepared};
+use armgen_theory::Context;
+
+fn prepared(period: f64) -> Prepared {
+    let mut p = Prepared::bundled(BundledArm::find("two_link").unwrap());
+    p.arm.control_period = Some(period);
+    p
+}
+
+/// The largest |e_i| over the last second of a report's simulation.
+fn tail_error(r: &armgen_reports::render::Report) -> f64 {
+    let s = r.simulation.as_ref().expect("simulated");
+    let t_end = *s.t.last().unwrap();
+    s.t.iter()
+        .zip(&s.e)
+        .filter(|(t, _)| **t >= t_end - 1.0)
+        .flat_map(|(_, e)| e.iter().map(|x| x.abs()))
+        .fold(0.0, f64::max)
+}
+
+/// Computed torque (K_p = 100, K_v = 20) on two_link: certified at 1 ms, and the simulation at
+/// 1 ms converges; at 150 ms the frozen loop has a spectral radius above 1 (T·K_v = 3 > 2), the
+/// implementation is FAIL, and the simulation at 150 ms indeed stops (or leaves the region).
+#[test]
+fn computed_torque_certified_period_converges_and_the_unstable_period_diverges() {
+    let p = prepared(1e-3);
+    let ctx = Context::new(&p.arm, &p.dynamics);
+    let r = suite::report(&p, &ctx, "computed-torque", None).unwrap();
+    let imp = r.implementation.as_ref().unwrap();
+    assert_eq!(imp.verdict, Verdict::Pass, "{}", imp.summary);
+    assert_eq!(r.verdict(), Verdict::Pass, "{}", r.verdict_meaning());
+    assert!(r.simulation_stop().is_none());
+    // The scenario starts 0.1 rad off; at 1 ms the sampled loop tracks to the order of T.
+    assert!(tail_error(&r) < 1e-3, "tail error {}", tail_error(&r));
+
+    let p = prepared(0.15);
+    let ctx = Context::new(&p.arm, &p.dynamics);
+    let r = suite::report(&p, &ctx, "computed-torque", None).unwrap();
+    let imp = r.implementation.as_ref().unwrap();
+    assert_eq!(imp.verdict, Verdict::Fail, "{}", imp.summary);
+    assert_eq!(r.theorem_verdict(), Verdict::Pass);
+    assert_eq!(r.verdict(), Verdict::Fail);
+    assert!(
+        r.simulation_stop().is_some(),
+        "the evidence says unstable but the simulation at 150 ms ran to its end"
+    );
+}
+
+/// The boundary of the evidence for computed torque: per joint the frozen map is that of
+/// ë = −K_p e_k − K_v ė_k held over T, with characteristic polynomial z² + a1 z + a0,
+/// a1 = −(2 − T k_v − T² k_p/2), a0 = 1 − T k_v + T² k_p/2 (worked out by hand). Jury's test:
+/// 1 + a1 + a0 = T² k_p > 0 always, 1 − a1 + a0 = 4 − 2T k_v > 0 iff T < 2/k_v, and |a0| < 1
+/// holds there; so the boundary is T = 2/k_v = 0.1 s. Periods just below and above it must get
+/// PASS-or-INCONCLUSIVE and FAIL.
+#[test]
+fn computed_torque_evidence_flips_at_the_jury_boundary() {
+    let kv = 20.0;
+    let boundary = 2.0 / kv;
+    for (t, unstable) in [(0.95 * boundary, false), (1.05 * boundary, true)] {
+        let p = prepared(t);
+        let ctx = Context::new(&p.arm, &p.dynamics);
+        let r = suite::report(&p, &ctx, "computed-torque", None).unwrap();
+        let v = r.implementation_verdict();
+        assert_eq!(v == Verdict::Fail, unstable, "T = {t}: {v:?}");
+    }
+}
+
+/// DCAL's example gains at 1 ms: T·K_v/μ1 ≈ 13, the evidence is FAIL and the simulation at 1 ms
+/// leaves the region: the two agree.
+#[test]
+fn dcal_example_gains_at_one_millisecond_are_unstable_in_both() {
+    let p = prepared(1e-3);
+    let ctx = Context::new(&p.arm, &p.dynamics);
+    let r = suite::report(&p, &ctx, "dcal", None).unwrap();
+    assert_eq!(r.theorem_verdict(), Verdict::Pass);
+    assert_eq!(r.implementation_verdict(), Verdict::Fail);
+    assert!(r.simulation_stop().is_some());
+    assert_eq!(r.verdict(), Verdict::Fail);
+}

@@ -1,0 +1,314 @@
+//! The implemented loop: the controller runs at the control period T with its command held, not
+//! in continuous time as the theorems assume. This module checks that sampled loop, apart from the
+//! theorem, for the laws whose feedback near e = 0 is linear in [e; ė] (the theory declares it,
+//! [`crate::Theory::sampled_loop`]):
+//!
+//! * **evidence** (FAIL, "unstable"): the spectral radius of the frozen, discretised error
+//!   dynamics, with the model exact and M(q) at the nominal θ, above 1 at a sampled configuration
+//!   of the region (the centre and the corners of the q box);
+//! * **certificate** (PASS): a quadratic Lyapunov function that decreases at every sample for
+//!   every inertia in the certified range [μ1, μ2] over the region and the declared parameter box,
+//!   and every model error up to the theory's certified β ([`armgen_certify::lmi::sampled`]),
+//!   found by clarabel and re-checked;
+//! * otherwise INCONCLUSIVE, and for a law with states or switching the check does not model
+//!   (filters, compensators, learning memory, adaptation through the model, sliding terms).
+
+use crate::checks::{Implementation, ImplementationRow};
+use crate::format::fmt_num;
+use crate::scenario::Scenario;
+use crate::Context;
+use armgen_certify::bounds::ThetaRange;
+use armgen_certify::lmi::sampled::SampledErrorLoop;
+use armgen_certify::verdict::Verdict;
+use armgen_gen::controllers::Gains;
+use nalgebra::DMatrix;
+
+/// How a law's linear feedback reaches the arm, as the sampled check models it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SampledLoop {
+    /// Feedback the law applies through its inertia model M̂ (N × 2N on [e; ė]): the error
+    /// acceleration it commands is M⁻¹M̂ K_model x.
+    pub k_model: DMatrix<f64>,
+    /// Feedback applied as torque (N × 2N): the error acceleration is M⁻¹ K_torque x.
+    pub k_torque: DMatrix<f64>,
+    /// Certified bound β on ‖M⁻¹M̂ − I‖ over the region (0: the theorem assumes the model exact).
+    pub beta: f64,
+    /// What the law's model terms are taken to do over a period, for the report (one sentence).
+    pub note: String,
+}
+
+impl SampledLoop {
+    /// A law whose only feedback is `[K_p, K_v]` through an exact model (computed torque).
+    pub fn through_model(kp: &[f64], kv: &[f64], beta: f64, note: &str) -> SampledLoop {
+        let n = kp.len();
+        SampledLoop {
+            k_model: pd(kp, kv),
+            k_torque: DMatrix::zeros(n, 2 * n),
+            beta,
+            note: note.into(),
+        }
+    }
+
+    /// A law whose only feedback is the torque `K_e e + K_ė ė` (PD designs).
+    pub fn as_torque(ke: &[f64], ked: &[f64], note: &str) -> SampledLoop {
+        let n = ke.len();
+        SampledLoop {
+            k_model: DMatrix::zeros(n, 2 * n),
+            k_torque: pd(ke, ked),
+            beta: 0.0,
+            note: note.into(),
+        }
+    }
+}
+
+/// The certified β = sup ‖M⁻¹ΔM‖ of a model-error design (the model θ̂ of `sc`, the set
+/// Θ(ε_θ) of the gain `theta_error`), or why there is none (β̂ ≥ 1, bounds failed).
+pub fn model_error_beta(ctx: &Context<'_>, sc: &Scenario, gains: &Gains) -> Result<f64, String> {
+    let (_, t) = crate::model_error::error_terms(ctx, sc, gains.scalar("theta_error"))?;
+    if t.bh < 1.0 && t.beta.is_finite() {
+        Ok(t.beta)
+    } else {
+        Err(format!(
+            "the model error is not bounded (β̂ = {} is not below 1)",
+            fmt_num(t.bh)
+        ))
+    }
+}
+
+/// `[diag(ke), diag(ked)]`, N × 2N.
+pub fn pd(ke: &[f64], ked: &[f64]) -> DMatrix<f64> {
+    let n = ke.len();
+    let mut k = DMatrix::zeros(n, 2 * n);
+    for i in 0..n {
+        k[(i, i)] = ke[i];
+        k[(i, n + i)] = ked.get(i).copied().unwrap_or(0.0);
+    }
+    k
+}
+
+/// What the check assumes, whatever the law (Markdown, for the report).
+const MODEL: &str = "The controller samples e and ė every T and holds its command until the next \
+    sample (zero-order hold; q̇ measured, no computation delay). Over one period the check freezes \
+    the inertia M(q) and lets the law's model terms cancel the plant's, so the commanded error \
+    acceleration is constant over the period: ë = −M⁻¹M̂ K_model x_k − M⁻¹ K_torque x_k, x = [e; ė]. \
+    The certificate holds for every M(q)⁻¹ with its spectrum in [1/μ2, 1/μ1] (certified over the \
+    region and the declared parameter box) and every model error ‖M⁻¹M̂ − I‖ ≤ β, also when they \
+    change from one sample to the next. Not covered: the change of M(q) and of the model terms \
+    within a period, the Coriolis and centrifugal terms, the variation of q̈_d within a period \
+    (which leaves a tracking error of order T), saturations, and estimates that adapt.";
+
+/// The implementation check of a law with no [`SampledLoop`].
+pub fn not_modelled(period: f64, why: &str) -> Implementation {
+    Implementation {
+        period,
+        verdict: Verdict::Inconclusive,
+        summary: format!("not certified at T = {} s: {why}", fmt_num(period)),
+        model: MODEL.into(),
+        rows: Vec::new(),
+        p: None,
+    }
+}
+
+/// Checks the sampled loop `lp` at period `period` s on `ctx`'s arm.
+pub fn check(ctx: &Context<'_>, lp: &SampledLoop, period: f64) -> Implementation {
+    let n = ctx.n();
+    let mut rows = Vec::new();
+    let (w_range, mu_note) = match ctx.bounds(ThetaRange::Uncertain) {
+        Ok(mb) if mb.mu1.certified[0] > 0.0 && mb.mu2.certified[1].is_finite() => (
+            Some([1.0 / mb.mu2.certified[1], 1.0 / mb.mu1.certified[0]]),
+            format!(
+                "μ1 ≥ {}, μ2 ≤ {} over the region and the declared parameter box",
+                fmt_num(mb.mu1.certified[0]),
+                fmt_num(mb.mu2.certified[1])
+            ),
+        ),
+        Ok(mb) => (
+            None,
+            format!(
+                "the inertia bounds are not usable (μ1 ≥ {}, μ2 ≤ {})",
+                fmt_num(mb.mu1.certified[0]),
+                fmt_num(mb.mu2.certified[1])
+            ),
+        ),
+        Err(e) => (None, format!("the inertia bounds failed: {e}")),
+    };
+    let lp_w = |w: [f64; 2]| SampledErrorLoop {
+        period,
+        k_model: lp.k_model.clone(),
+        k_torque: lp.k_torque.clone(),
+        beta: lp.beta,
+        w_range: w,
+    };
+
+    // Evidence: the frozen map at configurations of the region, nominal θ, exact model.
+    let probe = lp_w([0.0, 0.0]);
+    let mut worst: Option<(f64, Vec<f64>)> = None;
+    for q in probe_points(ctx) {
+        let w = inverse_mass(ctx, &q);
+        let rho = match &w {
+            Some(w) => probe.frozen_radius(w),
+            None => f64::NAN,
+        };
+        if worst.as_ref().is_none_or(|(r, _)| rho > *r || rho.is_nan()) {
+            worst = Some((rho, q));
+        }
+    }
+    let (rho, q_worst) = worst.unwrap_or((f64::NAN, Vec::new()));
+    let unstable = rho > 1.0 + 1e-12;
+    let q_text = q_worst
+        .iter()
+        .map(|x| fmt_num(*x))
+        .collect::<Vec<_>>()
+        .join(", ");
+    rows.push(ImplementationRow {
+        name: "frozen, discretised error dynamics: spectral radius < 1".into(),
+        value: format!("max ρ = {} (at q = [{q_text}])", fmt_num(rho)),
+        verdict: if unstable {
+            Verdict::Fail
+        } else if rho.is_finite() {
+            Verdict::Pass
+        } else {
+            Verdict::Inconclusive
+        },
+        note: format!(
+            "the one-period map of ë = −(K_model + M(q)⁻¹K_torque)x_k held over T, M(q) at the nominal θ, \
+             at the centre and the corners of the q box ({} configurations); ρ > 1 is evidence that the \
+             loop as implemented is unstable there",
+            probe_points(ctx).len()
+        ),
+    });
+    if unstable {
+        return Implementation {
+            period,
+            verdict: Verdict::Fail,
+            summary: format!(
+                "unstable at T = {} s: the frozen, discretised error dynamics have spectral radius {} > 1 \
+                 at q = [{q_text}]",
+                fmt_num(period),
+                fmt_num(rho)
+            ),
+            model: format!("{MODEL} {}", lp.note),
+            rows,
+            p: None,
+        };
+    }
+
+    // Certificate over the whole inertia range.
+    let Some(w) = w_range else {
+        return Implementation {
+            period,
+            verdict: Verdict::Inconclusive,
+            summary: format!("not certified at T = {} s: {mu_note}", fmt_num(period)),
+            model: format!("{MODEL} {}", lp.note),
+            rows,
+            p: None,
+        };
+    };
+    let cert = lp_w(w).certify();
+    let (verdict, value, note, p) = match cert {
+        Ok(c) => (
+            c.verdict,
+            format!(
+                "λ_min(P) = {}, λ_min(−ΔV form) = {} (re-check tolerance {})",
+                fmt_num(c.min_eigs[0]),
+                fmt_num(c.min_eigs[1]),
+                fmt_num(c.tolerance)
+            ),
+            format!(
+                "{}; {mu_note}, β = {}; λ₁ = {}, λ₂ = {}",
+                c.note,
+                fmt_num(lp.beta),
+                fmt_num(c.lambdas[0]),
+                fmt_num(c.lambdas[1])
+            ),
+            c.p,
+        ),
+        Err(e) => (
+            Verdict::Inconclusive,
+            "not computed".into(),
+            format!("the certificate search failed: {e}"),
+            None,
+        ),
+    };
+    rows.push(ImplementationRow {
+        name: "quadratic certificate of the sampled error loop over [μ1, μ2] and the model error"
+            .into(),
+        value,
+        verdict,
+        note,
+    });
+    let summary = match verdict {
+        Verdict::Pass => format!(
+            "certified at T = {} s: the sampled error loop is quadratically stable for every inertia in \
+             [μ1, μ2] and model error up to β = {}",
+            fmt_num(period),
+            fmt_num(lp.beta)
+        ),
+        _ => format!(
+            "not certified at T = {} s: no quadratic certificate over the inertia range was found (the \
+             frozen loop is stable at the configurations tried, max ρ = {})",
+            fmt_num(period),
+            fmt_num(rho)
+        ),
+    };
+    let _ = n;
+    Implementation {
+        period,
+        verdict,
+        summary,
+        model: format!("{MODEL} {}", lp.note),
+        rows,
+        p,
+    }
+}
+
+/// The configurations the evidence is sought at: the centre of the q box and its corners (a
+/// full-turn joint contributes −π/2, 0 and π/2 instead of its two ends, which are the same
+/// configuration), at most 3⁷ points.
+fn probe_points(ctx: &Context<'_>) -> Vec<Vec<f64>> {
+    let values: Vec<Vec<f64>> = ctx
+        .arm
+        .region
+        .q
+        .iter()
+        .map(|[lo, hi]| {
+            let c = 0.5 * (lo + hi);
+            if hi - lo >= 2.0 * std::f64::consts::PI - 1e-9 {
+                vec![
+                    c,
+                    c - std::f64::consts::FRAC_PI_2,
+                    c + std::f64::consts::FRAC_PI_2,
+                ]
+            } else {
+                vec![c, *lo, *hi]
+            }
+        })
+        .collect();
+    let mut points = vec![Vec::new()];
+    for v in &values {
+        let mut next = Vec::with_capacity(points.len() * v.len());
+        for p in &points {
+            for x in v {
+                let mut q = p.clone();
+                q.push(*x);
+                next.push(q);
+            }
+        }
+        points = next;
+        if points.len() > 2187 {
+            points.truncate(2187);
+        }
+    }
+    points
+}
+
+/// M(q)⁻¹ at the nominal θ, `None` if M is not positive definite there.
+fn inverse_mass(ctx: &Context<'_>, q: &[f64]) -> Option<DMatrix<f64>> {
+    let d = ctx.dynamics;
+    let mut env = armgen_gen::sym::eval::Env::zeros(d.n, d.p);
+    env.q.copy_from_slice(q);
+    env.theta = ctx.arm.theta_nominal();
+    let m = d.graph.eval_all(&d.mass_matrix, &env);
+    let m = DMatrix::from_row_slice(d.n, d.n, &m);
+    m.cholesky().map(|c| c.inverse())
+}
