@@ -1,13 +1,15 @@
 //! The build graph compiles each heavy dependency once: every package outside the workspace
 //! resolves to one feature set for the proc-macro (host) side and the normal side, which
-//! `workspace-hack/` arranges. Where the two sides differ, cargo compiles that crate and everything
-//! above it (clarabel, faer, nalgebra, ...) twice; the message names the fix.
+//! `workspace-hack/` arranges, and to the same one with and without dev-dependencies (the doc
+//! build resolves without them). Where two of these differ, cargo compiles that crate and
+//! everything above it (clarabel, faer, nalgebra, ...) twice; the message names the fix.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::process::Command;
 
-#[test]
-fn each_dependency_resolves_to_one_feature_set() {
+/// Each package outside the workspace and the feature sets cargo resolves for it, from
+/// `cargo tree` with the given extra arguments.
+fn feature_sets(extra: &[&str]) -> BTreeMap<String, BTreeSet<String>> {
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let out = Command::new(cargo)
@@ -19,6 +21,7 @@ fn each_dependency_resolves_to_one_feature_set() {
             "--locked",
             "--no-dedupe",
         ])
+        .args(extra)
         .args(["--prefix", "none", "--format", "{p}|{f}"])
         .output()
         .expect("cargo tree runs");
@@ -27,7 +30,7 @@ fn each_dependency_resolves_to_one_feature_set() {
         "cargo tree failed: {}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let mut features: BTreeMap<String, std::collections::BTreeSet<String>> = BTreeMap::new();
+    let mut features: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
     for line in String::from_utf8_lossy(&out.stdout).lines() {
         let Some((package, f)) = line.split_once('|') else {
             continue;
@@ -45,6 +48,12 @@ fn each_dependency_resolves_to_one_feature_set() {
         "cargo tree listed only {} packages",
         features.len()
     );
+    features
+}
+
+#[test]
+fn each_dependency_resolves_to_one_feature_set() {
+    let features = feature_sets(&[]);
     let split: Vec<String> = features
         .iter()
         .filter(|(_, sets)| sets.len() > 1)
@@ -56,6 +65,27 @@ fn each_dependency_resolves_to_one_feature_set() {
          so they and everything above them compile twice; add the union of their features to \
          workspace-hack/Cargo.toml:\n{}",
         split.join("\n")
+    );
+}
+
+/// `cargo doc` resolves features without dev-dependencies (`-e no-dev`); where a dependency then
+/// gets other features than in the clippy and test builds, the doc step of `.ci/run` compiles it
+/// and everything above it (the verifier stack of the proc-macro) once more.
+#[test]
+fn the_doc_build_resolves_the_features_of_the_test_build() {
+    let full = feature_sets(&[]);
+    let no_dev = feature_sets(&["-e", "no-dev"]);
+    let differ: Vec<String> = no_dev
+        .iter()
+        .filter(|(p, sets)| full.get(*p).is_some_and(|f| f != *sets))
+        .map(|(p, sets)| format!("{p}: {sets:?} without dev-dependencies, {:?} with", full[p]))
+        .collect();
+    assert!(
+        differ.is_empty(),
+        "these dependencies get other features without dev-dependencies (as `cargo doc` resolves \
+         them), so the doc step compiles them and everything above them again; add the features \
+         the dev-dependencies bring to workspace-hack/Cargo.toml:\n{}",
+        differ.join("\n")
     );
 }
 
