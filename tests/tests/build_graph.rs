@@ -148,3 +148,70 @@ fn the_proc_macros_workspace_dependencies_have_one_profile() {
         missing.join(", ")
     );
 }
+
+/// `[profile.dev.package.<spec>] opt-level = 0` entries (the third-party proc-macros, the
+/// libraries only they use, the build scripts' dependencies) must name packages of the graph
+/// (after a version bump a stale `syn@1` would silently match nothing) and none that is linked
+/// into a test, the CLI or the verifier: those stay at `package."*"`'s opt-level 2.
+#[test]
+fn unoptimised_dependencies_run_only_inside_the_compiler() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let packages = |edges: &str| -> BTreeSet<(String, String)> {
+        let out = Command::new(&cargo)
+            .current_dir(root)
+            .args(["tree", "--workspace", "--offline", "--locked", "-e", edges])
+            .args(["--prefix", "none", "--format", "{p}"])
+            .output()
+            .expect("cargo tree runs");
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .filter(|l| !l.contains(" (/"))
+            .filter_map(|l| {
+                let mut words = l.split(' ');
+                let name = words.next()?.to_string();
+                let version = words.next()?.strip_prefix('v')?.to_string();
+                Some((name, version))
+            })
+            .collect()
+    };
+    let all = packages("normal,build,dev");
+    let linked = packages("normal,dev,no-proc-macro");
+    let matches = |spec: &str, (name, version): &(String, String)| match spec.split_once('@') {
+        None => spec == name,
+        Some((n, v)) => n == name && (version == v || version.starts_with(&format!("{v}."))),
+    };
+    let manifest = std::fs::read_to_string(format!("{root}/Cargo.toml")).unwrap();
+    let manifest: toml::Table = manifest.parse().expect("the workspace manifest parses");
+    let overrides = manifest["profile"]["dev"]["package"]
+        .as_table()
+        .expect("[profile.dev.package.*] entries");
+    let mut problems = Vec::new();
+    let mut unoptimised = 0;
+    for (spec, settings) in overrides {
+        if settings.get("opt-level").and_then(|v| v.as_integer()) != Some(0) {
+            continue;
+        }
+        unoptimised += 1;
+        if !all.iter().any(|p| matches(spec, p)) {
+            problems.push(format!("`{spec}` matches no package of the graph"));
+        }
+        for p in linked.iter().filter(|p| matches(spec, p)) {
+            problems.push(format!(
+                "`{spec}` is opt-level 0 but {} {} is linked into the workspace's code",
+                p.0, p.1
+            ));
+        }
+    }
+    assert!(unoptimised > 0, "no opt-level 0 entries found");
+    assert!(
+        problems.is_empty(),
+        "fix these [profile.dev.package] entries in the workspace Cargo.toml:\n{}",
+        problems.join("\n")
+    );
+}
