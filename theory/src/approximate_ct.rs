@@ -304,14 +304,8 @@ impl Theory for ApproximateCt {
         ctx: &Context<'_>,
         gains: &Gains,
     ) -> Result<crate::sampled::SampledLoop, String> {
-        let beta = crate::sampled::model_error_beta(ctx, &self.scenario(ctx.arm), gains)?;
-        Ok(crate::sampled::SampledLoop::through_model(
-            &gains.diagonal("kp"),
-            &gains.diagonal("kv"),
-            beta,
-            "Computed torque with the model θ̂: K_p e + K_v ė acts through M̂ = M(q, θ̂), with \
-             ‖M⁻¹M̂ − I‖ ≤ β certified over the region and Θ(ε_θ).",
-        ))
+        let (kp, kv) = (gains.diagonal("kp"), gains.diagonal("kv"));
+        crate::sampled::model_error_ct(ctx, &self.scenario(ctx.arm), gains, &kp, &kv)
     }
 
     fn conclusions(&self, arm: &Arm) -> Vec<Conclusion> {

@@ -389,16 +389,11 @@ impl Theory for LyapunovSpr {
         ctx: &Context<'_>,
         gains: &Gains,
     ) -> Result<crate::sampled::SampledLoop, String> {
-        let beta = crate::sampled::model_error_beta(ctx, &self.scenario(ctx.arm), gains)?;
+        // K_v = 2aI, K_p = 4aI.
         let a = gains.scalar("a");
         let n = ctx.n();
-        Ok(crate::sampled::SampledLoop::through_model(
-            &vec![4.0 * a; n],
-            &vec![2.0 * a; n],
-            beta,
-            "Computed torque with K_v = 2aI, K_p = 4aI through M̂ = M(q, θ̂), with ‖M⁻¹M̂ − I‖ ≤ β \
-             certified over the region and Θ(ε_θ).",
-        ))
+        let sc = self.scenario(ctx.arm);
+        crate::sampled::model_error_ct(ctx, &sc, gains, &vec![4.0 * a; n], &vec![2.0 * a; n])
     }
 
     fn conclusions(&self, arm: &Arm) -> Vec<Conclusion> {

@@ -75,6 +75,25 @@ pub fn model_error_beta(ctx: &Context<'_>, sc: &Scenario, gains: &Gains) -> Resu
     }
 }
 
+/// A computed-torque law with the model θ̂ of `sc` (the model-error designs): `[K_p, K_v]`
+/// through M̂ = M(q, θ̂), with β certified over the region and Θ(ε_θ).
+pub fn model_error_ct(
+    ctx: &Context<'_>,
+    sc: &Scenario,
+    gains: &Gains,
+    kp: &[f64],
+    kv: &[f64],
+) -> Result<SampledLoop, String> {
+    let beta = model_error_beta(ctx, sc, gains)?;
+    Ok(SampledLoop::through_model(
+        kp,
+        kv,
+        beta,
+        "Computed torque with the model θ̂: K_p e + K_v ė acts through M̂ = M(q, θ̂), with \
+         ‖M⁻¹M̂ − I‖ ≤ β certified over the region and Θ(ε_θ).",
+    ))
+}
+
 /// `[diag(ke), diag(ked)]`, N × 2N.
 pub fn pd(ke: &[f64], ked: &[f64]) -> DMatrix<f64> {
     let n = ke.len();
