@@ -1,7 +1,9 @@
 //! The whole journey of a user who instantiates a checked controller in their own code, in one file: describe an arm (here the
 //! book's two-link arm, `generated/src/two_link/arm.toml`), generate its code at compile time,
-//! instantiate a DCAL and a Slotine-Li controller whose gains are checked against their theorems
-//! by the compiler, and run each against the generated plant for a few seconds.
+//! instantiate a computed-torque controller verified by the compiler at the loop's period (its
+//! theorem and its sampled loop), and a DCAL and a Slotine-Li controller whose gains are checked
+//! against their theorems (armgen does not model their sampled loops: `continuous_only`), and
+//! run each against the generated plant for a few seconds.
 //!
 //! `cargo run -p armgen-macros --example journey`
 
@@ -46,17 +48,23 @@ fn run(ctl: &mut impl Controller<2>, seconds: f64) -> f64 {
 }
 
 fn main() {
-    // Both instances are verified at compile time (certified bounds of this arm, the theorem's
-    // gain conditions); a too-small gain would be a compile error at that gain.
+    // Every instance is checked at compile time against its theorem (certified bounds of this
+    // arm, the gain conditions): a too-small gain would be a compile error at that gain. The
+    // computed-torque loop is also certified sampled at `period`, the step `run` uses; the
+    // adaptive laws' sampled loops are not modelled, which `continuous_only` says.
+    let mut ct = armgen::controller!(crate::two_link @ "../generated/src/two_link/arm.toml",
+        computed_torque { kp: 100.0, kv: 20.0 }, period = 0.0001);
     let mut dcal = armgen::controller!(crate::two_link @ "../generated/src/two_link/arm.toml",
-        dcal { kv: 1000.0, kp: 200.0, ka: 10.0, gamma: 5.0 });
+        dcal { kv: 1000.0, kp: 200.0, ka: 10.0, gamma: 5.0 }, continuous_only);
     let mut sl = armgen::controller!(crate::two_link @ "../generated/src/two_link/arm.toml",
-        slotine_li { kv: 20.0, lambda: 5.0, gamma: 10.0 });
+        slotine_li { kv: 20.0, lambda: 5.0, gamma: 10.0 }, continuous_only);
     // Start the estimates 30 % low, as in the reports.
     dcal.theta_hat *= 0.7;
     sl.theta_hat *= 0.7;
+    let e_ct = run(&mut ct, 5.0);
     let e_dcal = run(&mut dcal, 5.0);
     let e_sl = run(&mut sl, 5.0);
+    println!("after 5 s: computed torque ‖e‖ = {e_ct:.3e} rad");
     println!(
         "after 5 s: DCAL ‖e‖ = {e_dcal:.3e} rad, θ̂ = {:?}",
         dcal.theta_hat.as_slice()
@@ -65,5 +73,8 @@ fn main() {
         "after 5 s: Slotine-Li ‖e‖ = {e_sl:.3e} rad, θ̂ = {:?}",
         sl.theta_hat.as_slice()
     );
-    assert!(e_dcal < 1e-2 && e_sl < 1e-2, "tracking failed");
+    assert!(
+        e_ct < 1e-2 && e_dcal < 1e-2 && e_sl < 1e-2,
+        "tracking failed"
+    );
 }

@@ -37,7 +37,7 @@ pub fn arm(input: TokenStream) -> TokenStream {
 /// armgen::arm!(pub mod two_link = "arms/two_link.toml");
 ///
 /// let mut ctl = armgen::controller!(crate::two_link @ "arms/two_link.toml",
-///     slotine_li { kv: 20.0, lambda: [5.0, 5.0], gamma: 10.0 });
+///     computed_torque { kp: 100.0, kv: 20.0 }, period = 0.0005);
 /// let tau = armgen::Controller::step(&mut ctl, t, dt, &state, &desired);
 /// ```
 ///
@@ -49,9 +49,13 @@ pub fn arm(input: TokenStream) -> TokenStream {
 /// Refuses to compile, with the error at the offending gain, when a gain is unknown, missing, of
 /// the wrong shape or sign, or when a stability condition of the controller's theorem fails or
 /// cannot be verified for this arm (the same checks, certified bounds and LMIs as `armgen
-/// report`). `, unverified` after the gains keeps the shape and sign checks and skips the
-/// stability ones. A passing instance expands to the controller's constructor with the gains as
-/// literals and θ̂ = the nominal parameters.
+/// report`); and, with the error at the period (or the controller's name), when the loop sampled
+/// at the control period is not certified: the arm's `control_period`, 1 ms when it declares
+/// none, or `period = SECONDS` after the gains. Options after the gains: `continuous_only`
+/// checks the theorem and skips the sampled loop (armgen models the sampled loops of the
+/// computed-torque and PD designs, not those of the adaptive laws); `unverified` keeps the shape
+/// and sign checks and skips every stability check. A passing instance expands to the
+/// controller's constructor with the gains as literals and θ̂ = the nominal parameters.
 #[proc_macro]
 pub fn controller(input: TokenStream) -> TokenStream {
     let manifest_dir = std::env::var("CARGO_MANIFEST_DIR").ok();

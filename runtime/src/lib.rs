@@ -26,7 +26,7 @@ pub use nalgebra;
 #[cfg(feature = "macros")]
 pub use armgen_macros::arm;
 /// `armgen::controller!(ARM @ "arm.toml", NAME { gains.. })`: a catalogue controller whose gains
-/// are checked against its theorem at compile time.
+/// are checked against its theorem, and its sampled loop at the control period, at compile time.
 #[cfg(feature = "macros")]
 pub use armgen_macros::controller;
 use nalgebra::{SMatrix, SVector};

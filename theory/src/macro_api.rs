@@ -4,7 +4,8 @@
 //! the tokens that decide the failure.
 //!
 //! ```text
-//! armgen::controller!(crate::two_link @ "arm.toml", slotine_li { kv: 20.0, lambda: [5.0, 5.0], gamma: 10.0 })
+//! armgen::controller!(crate::two_link @ "arm.toml", computed_torque { kp: 100.0, kv: 20.0 }, period = 0.0005)
+//! armgen::controller!(crate::two_link @ "arm.toml", slotine_li { kv: 20.0, lambda: [5.0, 5.0], gamma: 10.0 }, continuous_only)
 //! armgen::controller!(crate::two_link @ "arm.toml", dcal { .. }, unverified)
 //! ```
 //!
@@ -12,10 +13,17 @@
 //! its description (relative to the crate's `Cargo.toml`), then the controller's module name and
 //! its gains: numbers, `[..]` lists (diagonals, per-parameter lists) or `[[..], ..]` matrices.
 //! The expansion is `ARM::controllers::MODULE::TYPE::new(Gains { .. }, θ_nominal)` with the gains
-//! as literals: no run-time cost. `unverified` keeps the shape and sign checks and skips the
-//! stability ones, visibly.
+//! as literals: no run-time cost.
+//!
+//! A verified instance needs what a report's PASS needs of the theorem and of the implementation:
+//! every condition of the theorem holds, and the sampled loop at the control period (the arm's
+//! `control_period`, 1 ms when it declares none, or `period = SECONDS`) is certified. The
+//! simulation is the report's and is not run here. Options after the gains, visible in the
+//! expansion: `continuous_only` checks the theorem and skips the sampled loop (for the
+//! controllers whose sampled loop armgen does not model, or a loop verified elsewhere);
+//! `unverified` keeps the shape and sign checks and skips every stability check.
 
-use crate::checks::{Condition, LmiEntry};
+use crate::checks::{Condition, Implementation, LmiEntry};
 use crate::Context;
 use armgen_certify::verdict::Verdict;
 use armgen_gen::controllers::{
@@ -23,7 +31,7 @@ use armgen_gen::controllers::{
 };
 use armgen_gen::describe::{self, UrdfOptions};
 use armgen_gen::macro_api::MacroError;
-use armgen_gen::model::Arm;
+use armgen_gen::model::{Arm, MAX_CONTROL_PERIOD, MIN_CONTROL_PERIOD};
 use proc_macro2::{Span, TokenStream};
 use quote::{format_ident, quote};
 use std::collections::BTreeMap;
@@ -53,6 +61,10 @@ pub struct ControllerInput {
     pub gains: Vec<GainArg>,
     /// `unverified` was given.
     pub unverified: Option<Ident>,
+    /// `continuous_only` was given.
+    pub continuous_only: Option<Ident>,
+    /// `period = SECONDS`: the control period and the span of its value.
+    pub period: Option<(f64, Span)>,
 }
 
 fn number(input: ParseStream) -> syn::Result<(f64, Span)> {
@@ -149,22 +161,53 @@ impl Parse for ControllerInput {
             }
             content.parse::<Token![,]>()?;
         }
-        let mut unverified = None;
-        if input.peek(Token![,]) {
+        let (mut unverified, mut continuous_only, mut period) = (None, None, None);
+        while input.peek(Token![,]) {
             input.parse::<Token![,]>()?;
-            if !input.is_empty() {
-                let flag: Ident = input.parse()?;
-                if flag != "unverified" {
-                    return Err(syn::Error::new(
-                        flag.span(),
-                        "unknown option (the only option is `unverified`)",
-                    ));
-                }
-                unverified = Some(flag);
-                if input.peek(Token![,]) {
-                    input.parse::<Token![,]>()?;
-                }
+            if input.is_empty() {
+                break;
             }
+            let flag: Ident = input.parse()?;
+            let seen = if flag == "unverified" {
+                unverified.replace(flag.clone()).is_some()
+            } else if flag == "continuous_only" {
+                continuous_only.replace(flag.clone()).is_some()
+            } else if flag == "period" {
+                input.parse::<Token![=]>().map_err(|e| {
+                    syn::Error::new(
+                        e.span(),
+                        "expected `period = SECONDS`, e.g. `period = 0.001`",
+                    )
+                })?;
+                period.replace(number(input)?).is_some()
+            } else {
+                return Err(syn::Error::new(
+                    flag.span(),
+                    "unknown option (the options are `period = SECONDS`, `continuous_only` and `unverified`)",
+                ));
+            };
+            if seen {
+                return Err(syn::Error::new(
+                    flag.span(),
+                    format!("option `{flag}` is given twice"),
+                ));
+            }
+            // An option that another makes meaningless is refused, at the later of the two, so
+            // that what is checked is what the invocation says.
+            if unverified.is_some() && continuous_only.is_some() {
+                return Err(syn::Error::new(
+                    flag.span(),
+                    "`unverified` and `continuous_only` exclude each other (help: `unverified` skips every stability check, `continuous_only` only the sampled loop's)",
+                ));
+            }
+        }
+        if let (Some((_, span)), Some(skip)) =
+            (&period, unverified.as_ref().or(continuous_only.as_ref()))
+        {
+            return Err(syn::Error::new(
+                *span,
+                format!("`period` is used only by the check of the sampled loop, which `{skip}` skips (help: remove one of them)"),
+            ));
         }
         if !input.is_empty() {
             return Err(syn::Error::new(
@@ -178,6 +221,8 @@ impl Parse for ControllerInput {
             controller,
             gains,
             unverified,
+            continuous_only,
+            period,
         })
     }
 }
@@ -247,6 +292,20 @@ pub fn check(input: &ControllerInput, manifest_dir: Option<&str>) -> Result<Chec
     let (arm, absolute) =
         load(manifest_dir, &path).map_err(|e| at(input.description.span(), e.message))?;
     let (n, p) = (arm.dof(), arm.params.len());
+    let period = match input.period {
+        Some((t, span)) if !(MIN_CONTROL_PERIOD..=MAX_CONTROL_PERIOD).contains(&t) => {
+            return Err(at(
+                span,
+                format!(
+                    "the control period {t:e} s is out of range: it must be between \
+                     {MIN_CONTROL_PERIOD:e} and {MAX_CONTROL_PERIOD} s (help: the controller's \
+                     sample period in seconds, e.g. `period = 0.001` for 1 kHz)"
+                ),
+            ))
+        }
+        Some((t, _)) => t,
+        None => arm.period(),
+    };
     let mut seen = BTreeMap::new();
     let mut problems = Vec::new();
     let mut gin = GainInput::new();
@@ -316,6 +375,19 @@ pub fn check(input: &ControllerInput, manifest_dir: Option<&str>) -> Result<Chec
                          the stability checks)",
                         spec.slug
                     ),
+                });
+            }
+        }
+        if problems.is_empty() && input.continuous_only.is_none() {
+            let imp = crate::implementation(th, &ctx, &gains, period);
+            if imp.verdict != Verdict::Pass {
+                let span = input
+                    .period
+                    .map(|p| p.1)
+                    .unwrap_or_else(|| input.controller.span());
+                problems.push(Problem {
+                    span,
+                    message: implementation_message(spec, &imp, input.period.is_some()),
                 });
             }
         }
@@ -401,6 +473,39 @@ fn condition_message(spec: &ControllerSpec, c: &Condition, cite: &str) -> String
     m
 }
 
+fn implementation_message(spec: &ControllerSpec, imp: &Implementation, given: bool) -> String {
+    let source = if given {
+        "`period`"
+    } else {
+        "the arm's `control_period`, 1 ms when it declares none"
+    };
+    let skip = "`continuous_only` after the gains checks the theorem alone, `unverified` skips \
+                every stability check";
+    let (what, help) = match imp.verdict {
+        Verdict::Fail => (
+            "is unstable",
+            "shorten the period with `period = SECONDS` or lower the gains".to_string(),
+        ),
+        // No rows: the law's sampled loop is not modelled, so no period or gain would help.
+        _ if imp.rows.is_empty() => ("is not modelled", skip.to_string()),
+        _ => (
+            "is not certified",
+            format!("shorten the period or lower the gains; {skip}"),
+        ),
+    };
+    // The summary restates the period ("unstable at T = … s: why"): keep the why.
+    let why = imp
+        .summary
+        .split_once(": ")
+        .map_or(imp.summary.as_str(), |(_, w)| w);
+    format!(
+        "the sampled loop of `{}` at the control period T = {} s ({source}) {what}: {} (help: {help})",
+        spec.slug,
+        crate::format::fmt_side(imp.period),
+        why.trim_end_matches('.'),
+    )
+}
+
 fn lmi_message(spec: &ControllerSpec, l: &LmiEntry, cite: &str) -> String {
     format!(
         "stability check `{}` ({}) of `{}` is {}: {}; theorem: {cite} (help: change the gains, or write `unverified` to skip the stability checks)",
@@ -448,6 +553,9 @@ fn constructor(
     let marker = input.unverified.as_ref().map(|u| {
         quote! { #[doc = "`unverified`: the stability conditions of this instance were not checked."] const _: () = { let #u = (); let _ = #u; }; }
     });
+    let marker = marker.or_else(|| input.continuous_only.as_ref().map(|c| {
+        quote! { #[doc = "`continuous_only`: the sampled loop of this instance was not checked, only the theorem's conditions."] const _: () = { let #c = (); let _ = #c; }; }
+    }));
     quote! {
         {
             // Rebuild when the description changes; refuse a module of another size.
@@ -475,7 +583,7 @@ mod tests {
     #[test]
     fn a_passing_instance_expands_to_a_constructor() {
         let out = expand(
-            "crate::two_link @ \"arm.toml\", slotine_li { kv: 20.0, lambda: [5, 5], gamma: 10 }",
+            "crate::two_link @ \"arm.toml\", slotine_li { kv: 20.0, lambda: [5, 5], gamma: 10 }, continuous_only",
         );
         assert!(!out.contains("compile_error"), "{out}");
         assert!(
@@ -514,6 +622,58 @@ mod tests {
         assert!(out.contains("were not checked"), "{out}");
         let out = expand("crate::two_link @ \"arm.toml\", computed_torque { kp: 1, kv: 1 }, fast");
         assert!(out.contains("unknown option"), "{out}");
+        let out = expand(
+            "crate::two_link @ \"arm.toml\", slotine_li { kv: 20, lambda: 5, gamma: 10 }, continuous_only",
+        );
+        assert!(!out.contains("compile_error"), "{out}");
+        assert!(
+            out.contains("the sampled loop of this instance was not checked"),
+            "{out}"
+        );
+    }
+
+    /// The sampled loop decides beside the theorem. Computed torque with K_p = 100, K_v = 20 on
+    /// two_link: per joint the frozen loop ë = −K_p e − K_v ė held over T is unstable for
+    /// T > 2/K_v = 0.1 s (Jury's test, worked out in `sim/tests/sampled_loop.rs`), so 0.15 s is
+    /// refused at the `period` value while the theorem holds; 1 ms (the arm declares no period)
+    /// compiles. Slotine-Li's sampled loop is not modelled: refused unless `continuous_only`.
+    #[test]
+    fn the_sampled_loop_is_checked_at_the_control_period() {
+        let ct = "crate::two_link @ \"arm.toml\", computed_torque { kp: 100, kv: 20 }";
+        let out = expand(ct);
+        assert!(!out.contains("compile_error"), "{out}");
+        let out = expand(&format!("{ct}, period = 0.15"));
+        assert_eq!(out.matches("compile_error").count(), 1, "{out}");
+        assert!(out.contains("T = 0.15 s (`period`) is unstable"), "{out}");
+        let out =
+            expand("crate::two_link @ \"arm.toml\", slotine_li { kv: 20, lambda: 5, gamma: 10 }");
+        assert_eq!(out.matches("compile_error").count(), 1, "{out}");
+        assert!(out.contains("is not modelled"), "{out}");
+        assert!(out.contains("`continuous_only`"), "{out}");
+    }
+
+    #[test]
+    fn options_that_contradict_or_repeat_are_refused() {
+        let ct = "crate::two_link @ \"arm.toml\", computed_torque { kp: 100, kv: 20 }";
+        for (opts, message) in [
+            ("period = 0", "out of range"),
+            ("period = 2", "out of range"),
+            ("period", "expected `period = SECONDS`"),
+            (
+                "period = 0.001, period = 0.002",
+                "option `period` is given twice",
+            ),
+            ("unverified, continuous_only", "exclude each other"),
+            ("period = 0.001, unverified", "which `unverified` skips"),
+            (
+                "continuous_only, period = 0.001",
+                "which `continuous_only` skips",
+            ),
+        ] {
+            let out = expand(&format!("{ct}, {opts}"));
+            assert_eq!(out.matches("compile_error").count(), 1, "{opts}: {out}");
+            assert!(out.contains(message), "{opts}: {out}");
+        }
     }
 
     #[test]

@@ -1,8 +1,9 @@
 //! Fuzzing the `armgen::controller!` macro's parsing and checks
 //! (`armgen_theory::macro_api::expand_controller`, which the proc-macro calls unchanged) on
 //! stable with proptest: random token streams and token edits of valid invocations. The expansion
-//! must never panic, and must be an expression: the constructor, or the errors. The valid invocations use the cheap baselines (computed torque, PD + gravity) and
-//! `unverified`, so that a case costs microseconds, not a verification run.
+//! must never panic, and must be an expression: the constructor, or the errors. The valid
+//! invocations use the cheap baselines (computed torque, PD + gravity; a verified computed-torque
+//! instance also certifies its sampled loop, milliseconds on two_link) and `unverified`.
 //!
 //! Bounded for CI (256 cases per test). A long run: `PROPTEST_CASES=20000 cargo test -p
 //! armgen-theory --test controller_macro_fuzz` (see docs/reliability.md for the count run).
@@ -49,6 +50,9 @@ const VOCAB: &[&str] = &[
     "\"x\"",
     "true",
     "unverified",
+    "continuous_only",
+    "period",
+    "0.0005",
     "..",
     "=",
     ";",

@@ -1,5 +1,6 @@
-// A Slotine-Li controller checked at compile time against its theorem for the arm, run against
-// the arm's own generated plant: the tracking error shrinks.
+// A Slotine-Li controller checked at compile time against its theorem for the arm (its sampled
+// loop is not modelled: `continuous_only`), run against the arm's own generated plant: the
+// tracking error shrinks.
 
 use armgen::nalgebra::SVector;
 use armgen::{Controller, Desired, Dynamics, State};
@@ -8,7 +9,7 @@ armgen::arm!(pub mod two_link = "fixtures/two_link.toml");
 
 fn main() {
     let mut ctl = armgen::controller!(crate::two_link @ "fixtures/two_link.toml",
-        slotine_li { kv: 20.0, lambda: [5.0, 5.0], gamma: 10.0 });
+        slotine_li { kv: 20.0, lambda: [5.0, 5.0], gamma: 10.0 }, continuous_only);
     let plant = two_link::Model::default();
     let dt = 1e-3;
     let target = SVector::<f64, 2>::new(0.3, -0.2);
