@@ -275,7 +275,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             strict,
         }) => {
             check_out_dir(&out)?;
-            let given = gains.as_deref().map(report::read_gains).transpose()?;
+            let given = gains.as_deref().map(report::GivenGains::read).transpose()?;
             let (arm, text) = load(&file)?;
             warnings(&arm, &text, strict, &[])?;
             let selected = crate_gen::select(&arm, controllers.as_deref())?;
@@ -291,19 +291,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                         "choose the controller too: `--controllers dcal --gains kv=30,...`",
                     ));
                 };
-                let label = gains.as_deref().unwrap_or("--gains");
-                armgen_gen::controllers::Gains::resolve(spec, arm.dof(), arm.params.len(), g)
-                    .map_err(|errs| {
-                        let (label, text) = if Path::new(label).is_file() {
-                            (
-                                label.to_string(),
-                                std::fs::read_to_string(label).unwrap_or_default(),
-                            )
-                        } else {
-                            ("--gains".to_string(), label.to_string())
-                        };
-                        report::gain_failure(&label, &text, &errs)
-                    })?;
+                g.resolve(spec, arm.dof(), arm.params.len())?;
             }
             if !as_crate && (controllers.is_some() || given.is_some()) {
                 return Err(Failure::arg(
@@ -330,7 +318,15 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 arm.dof()
             ));
             let files = if as_crate {
-                crate_gen::crate_files(&arm, &file, &text, &cmd, &selected, given.as_ref(), None)
+                crate_gen::crate_files(
+                    &arm,
+                    &file,
+                    &text,
+                    &cmd,
+                    &selected,
+                    given.as_ref().map(|g| &g.input),
+                    None,
+                )
             } else {
                 armgen_gen::generate::generate(&arm, &cmd).files
             };

@@ -18,26 +18,65 @@ pub enum GainsArg<'a> {
     Given(&'a str),
 }
 
-/// Reads `--gains`: a file if such a file exists, else `k=v,...`.
-pub(crate) fn read_gains(arg: &str) -> Result<GainInput, Failure> {
-    let path = Path::new(arg);
-    let (label, text, parsed) = if path.is_file() {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Failure::Other(format!("cannot read `{arg}`: {e}")))?;
-        let parsed = controllers::gains::parse_toml(&text);
-        (arg.to_string(), text, parsed)
-    } else {
-        (
-            "--gains".to_string(),
-            arg.to_string(),
-            controllers::gains::parse_assignments(arg),
-        )
-    };
-    parsed.map_err(|errs| gain_failure(&label, &text, &errs))
+/// `--gains` as given, read once: a TOML gain file if such a file exists, else `k=v,...`. Every
+/// later error about these gains (their shapes for a controller, say) points into the same text.
+pub(crate) struct GivenGains {
+    /// The file's path, or `--gains`.
+    label: String,
+    /// The file's contents, or the argument.
+    text: String,
+    /// The gains as written.
+    pub(crate) input: GainInput,
+}
+
+impl GivenGains {
+    /// Reads `--gains ARG`; a syntax error is a located failure.
+    pub(crate) fn read(arg: &str) -> Result<GivenGains, Failure> {
+        let path = Path::new(arg);
+        let (label, text, parsed) = if path.is_file() {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| Failure::Other(format!("cannot read `{arg}`: {e}")))?;
+            let parsed = controllers::gains::parse_toml(&text);
+            (arg.to_string(), text, parsed)
+        } else {
+            (
+                "--gains".to_string(),
+                arg.to_string(),
+                controllers::gains::parse_assignments(arg),
+            )
+        };
+        match parsed {
+            Ok(input) => Ok(GivenGains { label, text, input }),
+            Err(errs) => Err(gain_failure(&label, &text, &errs)),
+        }
+    }
+
+    /// Checks the gains against `spec` for an arm of `n` joints and `p` uncertain parameters.
+    pub(crate) fn resolve(
+        &self,
+        spec: &controllers::ControllerSpec,
+        n: usize,
+        p: usize,
+    ) -> Result<controllers::Gains, Failure> {
+        controllers::Gains::resolve(spec, n, p, &self.input).map_err(|errs| self.failure(&errs))
+    }
+
+    /// The gain errors as a failure located in this text.
+    pub(crate) fn failure(&self, errs: &[GainError]) -> Failure {
+        gain_failure(&self.label, &self.text, errs)
+    }
+}
+
+/// Gain errors as a failure: located in the given gains, or about the defaults (no text).
+pub(crate) fn gains_failure(given: Option<&GivenGains>, errs: &[GainError]) -> Failure {
+    match given {
+        Some(g) => g.failure(errs),
+        None => gain_failure("--gains", "", errs),
+    }
 }
 
 /// The first gain error as a diagnostic (with the count of the others in the help).
-pub(crate) fn gain_failure(label: &str, text: &str, errs: &[GainError]) -> Failure {
+fn gain_failure(label: &str, text: &str, errs: &[GainError]) -> Failure {
     let e = &errs[0];
     let mut d = match e.span {
         Some(span) => Diagnostic::at(label, text, span, e.message.clone()),
@@ -63,7 +102,7 @@ pub fn run(
 ) -> Result<Vec<Report>, Failure> {
     let given = match gains {
         GainsArg::Default => None,
-        GainsArg::Given(arg) => Some(read_gains(arg)?),
+        GainsArg::Given(arg) => Some(GivenGains::read(arg)?),
     };
     if prep.bundled.is_none() {
         // Refused (exit 2) before the long checks if the build folder is not the user's own.
@@ -81,16 +120,8 @@ pub fn run(
                 None,
             )
         })?;
-        if let (Some(g), GainsArg::Given(arg)) = (&given, &gains) {
-            controllers::Gains::resolve(th.spec(), prep.arm.dof(), prep.arm.params.len(), g)
-                .map_err(|errs| {
-                    if Path::new(arg).is_file() {
-                        let text = std::fs::read_to_string(arg).unwrap_or_default();
-                        gain_failure(arg, &text, &errs)
-                    } else {
-                        gain_failure("--gains", arg, &errs)
-                    }
-                })?;
+        if let Some(g) = &given {
+            g.resolve(th.spec(), prep.arm.dof(), prep.arm.params.len())?;
         }
     }
     let mut reports = Vec::new();
@@ -114,28 +145,23 @@ pub fn run(
                 Some(_) => suite::simulate_prepared(prep, th, g, sc),
                 None => crate::generated_sim::simulate(prep, th, g, sc),
             };
-        let mut r = suite::report_with(prep, &ctx, slug, given.as_ref(), &simulate).map_err(
-            |e| match e {
-                SuiteError::UnknownController(s) => Failure::Input(
-                    Box::new(
-                        Diagnostic::file("--controller", format!("unknown controller `{s}`"))
-                            .help(format!("one of: {}", controllers::slugs().join(", "))),
-                    ),
-                    None,
+        let mut r = suite::report_with(
+            prep,
+            &ctx,
+            slug,
+            given.as_ref().map(|g| &g.input),
+            &simulate,
+        )
+        .map_err(|e| match e {
+            SuiteError::UnknownController(s) => Failure::Input(
+                Box::new(
+                    Diagnostic::file("--controller", format!("unknown controller `{s}`"))
+                        .help(format!("one of: {}", controllers::slugs().join(", "))),
                 ),
-                SuiteError::Gains(errs) => {
-                    let text = match &gains {
-                        GainsArg::Given(a) if !Path::new(a).is_file() => a.to_string(),
-                        _ => String::new(),
-                    };
-                    let label = match &gains {
-                        GainsArg::Given(a) if Path::new(a).is_file() => a.to_string(),
-                        _ => "--gains".to_string(),
-                    };
-                    gain_failure(&label, &text, &errs)
-                }
-            },
-        )?;
+                None,
+            ),
+            SuiteError::Gains(errs) => gains_failure(given.as_ref(), &errs),
+        })?;
         let timing = r.timing.take().unwrap_or_default();
         let summary = ReportSummary::from(&r);
         pb.suspend(|| {

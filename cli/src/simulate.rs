@@ -6,7 +6,7 @@
 //! ([`crate::generated_sim`]). It never substitutes another model.
 
 use crate::progress::Progress;
-use crate::report::{gain_failure, read_gains};
+use crate::report::{gains_failure, GivenGains};
 use crate::Failure;
 use armgen_gen::controllers::Gains;
 use armgen_gen::write::{write_all, OutFile};
@@ -100,7 +100,7 @@ pub fn run(
         }
     }
     let period = crate::check_period(period)?;
-    let given = gains.map(read_gains).transpose()?;
+    let given = gains.map(GivenGains::read).transpose()?;
     let (mut arm, text) = crate::load(file)?;
     if period.is_some() {
         arm.control_period = period;
@@ -121,19 +121,9 @@ pub fn run(
         th.spec(),
         prep.arm.dof(),
         prep.arm.params.len(),
-        given.as_ref().unwrap_or(&defaults),
+        given.as_ref().map_or(&defaults, |g| &g.input),
     )
-    .map_err(|errs| {
-        let (label, text) = match gains {
-            Some(g) if Path::new(g).is_file() => (
-                g.to_string(),
-                std::fs::read_to_string(g).unwrap_or_default(),
-            ),
-            Some(g) => ("--gains".to_string(), g.to_string()),
-            None => ("--gains".to_string(), String::new()),
-        };
-        gain_failure(&label, &text, &errs)
-    })?;
+    .map_err(|errs| gains_failure(given.as_ref(), &errs))?;
     let mut sc = th.scenario(&prep.arm);
     if let Some(d) = duration {
         sc.duration = d;

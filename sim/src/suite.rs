@@ -205,7 +205,10 @@ impl SampleSource for WithFlexible<'_, '_> {
     }
 }
 
-/// Builds the generated controller `$ty` of arm module `$arm` from checked gains.
+/// Builds the generated controller of arm module `$arm` named by `$slug` from checked gains and
+/// simulates it against the arm's own plant. One row per rigid-arm controller of the catalogue
+/// (a type name is needed at compile time, so the slug-to-type table is written out); RCL and the
+/// adaptive robust law differ only in how they are built and what they record.
 macro_rules! dispatch {
     ($arm:ident, $slug:expr, $gains:expr, $sc:expr, $region:expr, $adaptive:expr) => {{
         use armgen_arms::$arm as a;
@@ -214,70 +217,35 @@ macro_rules! dispatch {
             theta: SVector::from_fn(|i, _| $sc.theta_plant[i]),
         };
         let lookup = |name: &str, i: usize, j: usize| $gains.get(name, i, j);
+        macro_rules! run {
+            ($m:ident :: $t:ident) => {{
+                let mut c = a::controllers::$m::$t::new(
+                    a::controllers::$m::Gains::from_fn(lookup),
+                    theta_hat,
+                );
+                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
+                    c.theta_hat.as_slice().to_vec()
+                })
+            }};
+        }
         match $slug {
-            "computed-torque" => {
-                let mut c = a::controllers::computed_torque::ComputedTorque::new(
-                    a::controllers::computed_torque::Gains::from_fn(lookup),
-                    theta_hat,
-                );
-                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
-                    c.theta_hat.as_slice().to_vec()
-                })
-            }
-            "pd-gravity" => {
-                let mut c = a::controllers::pd_gravity::PdGravity::new(
-                    a::controllers::pd_gravity::Gains::from_fn(lookup),
-                    theta_hat,
-                );
-                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
-                    c.theta_hat.as_slice().to_vec()
-                })
-            }
-            "slotine-li" => {
-                let mut c = a::controllers::slotine_li::SlotineLi::new(
-                    a::controllers::slotine_li::Gains::from_fn(lookup),
-                    theta_hat,
-                );
-                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
-                    c.theta_hat.as_slice().to_vec()
-                })
-            }
-            "spong-saturation" => {
-                let mut c = a::controllers::spong_saturation::SpongSaturation::new(
-                    a::controllers::spong_saturation::Gains::from_fn(lookup),
-                    theta_hat,
-                );
-                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
-                    c.theta_hat.as_slice().to_vec()
-                })
-            }
-            "dawson-saturation" => {
-                let mut c = a::controllers::dawson_saturation::DawsonSaturation::new(
-                    a::controllers::dawson_saturation::Gains::from_fn(lookup),
-                    theta_hat,
-                );
-                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
-                    c.theta_hat.as_slice().to_vec()
-                })
-            }
-            "sliding-mode" => {
-                let mut c = a::controllers::sliding_mode::SlidingMode::new(
-                    a::controllers::sliding_mode::Gains::from_fn(lookup),
-                    theta_hat,
-                );
-                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
-                    c.theta_hat.as_slice().to_vec()
-                })
-            }
-            "dcal" => {
-                let mut c = a::controllers::dcal::Dcal::new(
-                    a::controllers::dcal::Gains::from_fn(lookup),
-                    theta_hat,
-                );
-                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
-                    c.theta_hat.as_slice().to_vec()
-                })
-            }
+            "computed-torque" => run!(computed_torque::ComputedTorque),
+            "pd-gravity" => run!(pd_gravity::PdGravity),
+            "slotine-li" => run!(slotine_li::SlotineLi),
+            "spong-saturation" => run!(spong_saturation::SpongSaturation),
+            "dawson-saturation" => run!(dawson_saturation::DawsonSaturation),
+            "sliding-mode" => run!(sliding_mode::SlidingMode),
+            "dcal" => run!(dcal::Dcal),
+            "passive-spr" => run!(passive_spr::PassiveSpr),
+            "adaptive-ct" => run!(adaptive_ct::AdaptiveCt),
+            "approximate-ct" => run!(approximate_ct::ApproximateCt),
+            "lyapunov-spr" => run!(lyapunov_spr::LyapunovSpr),
+            "craig-small-gain" => run!(craig_small_gain::CraigSmallGain),
+            "imaginary-robot" => run!(imaginary_robot::ImaginaryRobot),
+            "spong-vidyasagar" => run!(spong_vidyasagar::SpongVidyasagar),
+            "two-dof" => run!(two_dof::TwoDof),
+            "becker-grimm" => run!(becker_grimm::BeckerGrimm),
+            "campion-bastin" => run!(campion_bastin::CampionBastin),
             "rcl" => {
                 let mut c = Box::new(a::controllers::rcl::Rcl::<
                     { armgen_theory::rcl::MEMORY_SLOTS },
@@ -285,24 +253,6 @@ macro_rules! dispatch {
                     a::controllers::rcl::Gains::from_fn(lookup), theta_hat
                 ));
                 record(&plant, c.as_mut(), $sc, $region, $adaptive, |c| {
-                    c.theta_hat.as_slice().to_vec()
-                })
-            }
-            "passive-spr" => {
-                let mut c = a::controllers::passive_spr::PassiveSpr::new(
-                    a::controllers::passive_spr::Gains::from_fn(lookup),
-                    theta_hat,
-                );
-                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
-                    c.theta_hat.as_slice().to_vec()
-                })
-            }
-            "adaptive-ct" => {
-                let mut c = a::controllers::adaptive_ct::AdaptiveCt::new(
-                    a::controllers::adaptive_ct::Gains::from_fn(lookup),
-                    theta_hat,
-                );
-                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
@@ -315,78 +265,6 @@ macro_rules! dispatch {
                 let plant = crate::friction::WithFriction::<_, { a::DOF }>::new(plant, &fv, &fc);
                 record(&plant, &mut c, $sc, $region, $adaptive, |c| {
                     c.delta_hat.as_slice().to_vec()
-                })
-            }
-            "approximate-ct" => {
-                let mut c = a::controllers::approximate_ct::ApproximateCt::new(
-                    a::controllers::approximate_ct::Gains::from_fn(lookup),
-                    theta_hat,
-                );
-                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
-                    c.theta_hat.as_slice().to_vec()
-                })
-            }
-            "lyapunov-spr" => {
-                let mut c = a::controllers::lyapunov_spr::LyapunovSpr::new(
-                    a::controllers::lyapunov_spr::Gains::from_fn(lookup),
-                    theta_hat,
-                );
-                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
-                    c.theta_hat.as_slice().to_vec()
-                })
-            }
-            "craig-small-gain" => {
-                let mut c = a::controllers::craig_small_gain::CraigSmallGain::new(
-                    a::controllers::craig_small_gain::Gains::from_fn(lookup),
-                    theta_hat,
-                );
-                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
-                    c.theta_hat.as_slice().to_vec()
-                })
-            }
-            "imaginary-robot" => {
-                let mut c = a::controllers::imaginary_robot::ImaginaryRobot::new(
-                    a::controllers::imaginary_robot::Gains::from_fn(lookup),
-                    theta_hat,
-                );
-                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
-                    c.theta_hat.as_slice().to_vec()
-                })
-            }
-            "spong-vidyasagar" => {
-                let mut c = a::controllers::spong_vidyasagar::SpongVidyasagar::new(
-                    a::controllers::spong_vidyasagar::Gains::from_fn(lookup),
-                    theta_hat,
-                );
-                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
-                    c.theta_hat.as_slice().to_vec()
-                })
-            }
-            "two-dof" => {
-                let mut c = a::controllers::two_dof::TwoDof::new(
-                    a::controllers::two_dof::Gains::from_fn(lookup),
-                    theta_hat,
-                );
-                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
-                    c.theta_hat.as_slice().to_vec()
-                })
-            }
-            "becker-grimm" => {
-                let mut c = a::controllers::becker_grimm::BeckerGrimm::new(
-                    a::controllers::becker_grimm::Gains::from_fn(lookup),
-                    theta_hat,
-                );
-                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
-                    c.theta_hat.as_slice().to_vec()
-                })
-            }
-            "campion-bastin" => {
-                let mut c = a::controllers::campion_bastin::CampionBastin::new(
-                    a::controllers::campion_bastin::Gains::from_fn(lookup),
-                    theta_hat,
-                );
-                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
-                    c.theta_hat.as_slice().to_vec()
                 })
             }
             _ => None,

@@ -14,17 +14,8 @@ use serde::{Deserialize, Deserializer, Serialize};
 /// A row-major matrix.
 pub type Matrix = Vec<Vec<f64>>;
 
-/// A controller gain: a scalar, a vector (e.g. a diagonal) or a matrix.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
-pub enum GainValue {
-    /// A scalar gain.
-    Scalar(f64),
-    /// A vector (for a diagonal gain matrix, its diagonal).
-    Vector(Vec<f64>),
-    /// A full matrix, row-major.
-    Matrix(Matrix),
-}
+/// A controller gain as the report shows it: the checked gain type itself.
+pub use armgen_gen::controllers::GainValue;
 
 /// The theorem a report checks.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

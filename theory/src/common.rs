@@ -277,24 +277,7 @@ pub fn lyapunov(
 
 /// The gains as the report shows them.
 pub fn gain_values(gains: &Gains) -> BTreeMap<String, crate::checks::GainValue> {
-    gains
-        .values
-        .iter()
-        .map(|(k, v)| {
-            let g = match v {
-                armgen_gen::controllers::GainValue::Scalar(x) => {
-                    crate::checks::GainValue::Scalar(*x)
-                }
-                armgen_gen::controllers::GainValue::Vector(x) => {
-                    crate::checks::GainValue::Vector(x.clone())
-                }
-                armgen_gen::controllers::GainValue::Matrix(x) => {
-                    crate::checks::GainValue::Matrix(x.clone())
-                }
-            };
-            (k.clone(), g)
-        })
-        .collect()
+    gains.values.clone()
 }
 
 /// `fmt_num` for prose.
