@@ -6,9 +6,15 @@
 //! module, and turning a [`Diagnostic`] into a one-line message naming the file, line and column.
 //! The parsing of the macro input ([`ArmInput`]) and the whole expansion ([`expand_arm`]) are
 //! here too, on `proc_macro2` tokens, so that they can be fuzzed (see the tests).
+//!
+//! A description is read, parsed and derived once per compilation ([`load_derived`]): the
+//! compiler runs every `arm!` and `controller!` of a crate in one process, so they share a cache
+//! keyed by the file's absolute path and holding its bytes; a changed file is derived again.
 
+use std::collections::HashMap;
 use std::fmt;
 use std::path::Path;
+use std::sync::{Arc, Mutex, OnceLock};
 
 use proc_macro2::TokenStream;
 use quote::quote;
@@ -17,7 +23,9 @@ use syn::{Attribute, Ident, LitStr, Token, Visibility};
 
 use crate::describe::{self, UrdfOptions};
 use crate::diag::Diagnostic;
-use crate::generate;
+use crate::dynamics::{self, Dynamics};
+use crate::emit;
+use crate::model::Arm;
 
 /// An error to report at the macro's path literal, as `compile_error!`.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -69,6 +77,38 @@ impl From<Diagnostic> for MacroError {
 /// the description's absolute path so that cargo rebuilds the crate when the file changes, then the
 /// generated items. The generated header comment (naming the CLI command) is left out.
 pub fn arm_module(manifest_dir: Option<&str>, path: &str) -> Result<String, MacroError> {
+    let loaded = load_derived(manifest_dir, path)?;
+    let mut arm = loaded.arm.clone();
+    arm.source = path.to_string();
+    let command = format!("armgen::arm!(mod {} = {path:?})", arm.name);
+    // Only `dynamics.rs` of what `armgen generate` writes: the controllers are rendered once,
+    // inline, below.
+    let code = emit::arm_module(&arm, &loaded.dynamics, &command);
+    let mut body = module_body(&code, path, &loaded.absolute);
+    body.push_str(&crate::controllers::inline_controllers(&arm));
+    Ok(body)
+}
+
+/// A description as the macros use it: parsed, checked and derived.
+#[derive(Debug)]
+pub struct Loaded {
+    /// The arm.
+    pub arm: Arm,
+    /// Its symbolic dynamics.
+    pub dynamics: Dynamics,
+    /// The description's absolute path (UTF-8), for `include_str!`.
+    pub absolute: String,
+}
+
+/// The cache of [`load_derived`]: absolute path → (the file's bytes, what they gave).
+type Cache = Mutex<HashMap<std::path::PathBuf, (Vec<u8>, Arc<Loaded>)>>;
+
+/// Resolves `path` against `manifest_dir` (the invoking crate's `CARGO_MANIFEST_DIR`; `None` when
+/// the variable is unset) unless it is absolute, then reads, parses and derives the description,
+/// or returns the cached result for the same file with the same bytes. Errors name the user's
+/// spelling of the path.
+pub fn load_derived(manifest_dir: Option<&str>, path: &str) -> Result<Arc<Loaded>, MacroError> {
+    static CACHE: OnceLock<Cache> = OnceLock::new();
     if path.trim().is_empty() {
         return Err(MacroError::new(
             "the description path is empty (help: name an `.toml` or `.urdf` file, relative to the crate's directory)",
@@ -90,6 +130,15 @@ pub fn arm_module(manifest_dir: Option<&str>, path: &str) -> Result<String, Macr
             "error in `{path}`: the file {what} (help: the path is relative to the crate's directory, the one holding its Cargo.toml)"
         )));
     }
+    let absolute = full.canonicalize().unwrap_or_else(|_| full.clone());
+    let bytes = std::fs::read(&full)
+        .map_err(|e| MacroError::new(format!("error in `{path}`: cannot read the file: {e}")))?;
+    let cache = CACHE.get_or_init(Default::default);
+    if let Some((cached, loaded)) = cache.lock().ok().as_ref().and_then(|c| c.get(&absolute)) {
+        if *cached == bytes {
+            return Ok(Arc::clone(loaded));
+        }
+    }
     let (arm, _source) = describe::load_with(&full, &UrdfOptions::default()).map_err(|mut d| {
         // `load_with` labels diagnostics with the path it was given; show the user's spelling.
         if d.file == full.display().to_string() {
@@ -97,25 +146,20 @@ pub fn arm_module(manifest_dir: Option<&str>, path: &str) -> Result<String, Macr
         }
         MacroError::from(d)
     })?;
-    let mut arm = arm;
-    arm.source = path.to_string();
-    let command = format!("armgen::arm!(mod {} = {path:?})", arm.name);
-    let generated = generate::generate(&arm, &command);
-    let code = generated
-        .files
-        .iter()
-        .find(|f| f.path.as_os_str() == "dynamics.rs")
-        .map(|f| f.contents.as_str())
-        .ok_or_else(|| MacroError::new("internal error: the generator wrote no `dynamics.rs`"))?;
-    let absolute = full.canonicalize().unwrap_or(full);
-    let absolute = absolute.to_str().ok_or_else(|| {
+    let text = absolute.to_str().ok_or_else(|| {
         MacroError::new(format!(
             "error in `{path}`: the path is not valid UTF-8 (help: rename the file or its folders)"
         ))
     })?;
-    let mut body = module_body(code, path, absolute);
-    body.push_str(&crate::controllers::inline_controllers(&arm));
-    Ok(body)
+    let loaded = Arc::new(Loaded {
+        dynamics: dynamics::derive(&arm),
+        arm,
+        absolute: text.to_string(),
+    });
+    if let Ok(mut c) = cache.lock() {
+        c.insert(absolute, (bytes, Arc::clone(&loaded)));
+    }
+    Ok(loaded)
 }
 
 /// Rearranges a generated `dynamics.rs` into a module body (see [`arm_module`]).
@@ -252,6 +296,34 @@ mod tests {
             std::env::temp_dir().join(format!("armgen-macro-api-{name}-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         dir
+    }
+
+    /// Every macro of a crate that names the same unchanged file shares one derivation; another
+    /// spelling of the path is the same file; changed bytes are derived again.
+    #[test]
+    fn a_description_is_derived_once_per_content() {
+        let dir = tmp_dir("cache");
+        let text = std::fs::read_to_string(
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../generated/src/two_link/arm.toml"),
+        )
+        .unwrap();
+        std::fs::create_dir_all(dir.join("sub")).unwrap();
+        std::fs::write(dir.join("arm.toml"), &text).unwrap();
+        let root = dir.to_str().unwrap();
+        let a = load_derived(Some(root), "arm.toml").unwrap();
+        let b = load_derived(Some(root), "sub/../arm.toml").unwrap();
+        assert!(Arc::ptr_eq(&a, &b), "the same file was derived twice");
+        let heavier = text.replace("nominal = 0.8,", "nominal = 0.9,");
+        assert_ne!(heavier, text);
+        std::fs::write(dir.join("arm.toml"), &heavier).unwrap();
+        let c = load_derived(Some(root), "arm.toml").unwrap();
+        assert!(
+            !Arc::ptr_eq(&a, &c),
+            "a changed file was served from the cache"
+        );
+        assert_eq!(a.arm.theta_nominal()[0], 0.8);
+        assert_eq!(c.arm.theta_nominal()[0], 0.9);
+        let _ = std::fs::remove_dir_all(dir);
     }
 
     #[test]

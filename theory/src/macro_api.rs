@@ -29,13 +29,10 @@ use armgen_certify::verdict::Verdict;
 use armgen_gen::controllers::{
     self, ControllerSpec, GainError, GainInput, GainValue, Gains, Shape,
 };
-use armgen_gen::describe::{self, UrdfOptions};
-use armgen_gen::macro_api::MacroError;
-use armgen_gen::model::{Arm, MAX_CONTROL_PERIOD, MIN_CONTROL_PERIOD};
+use armgen_gen::model::{MAX_CONTROL_PERIOD, MIN_CONTROL_PERIOD};
 use proc_macro2::{Span, TokenStream};
 use quote::{format_ident, quote};
 use std::collections::BTreeMap;
-use std::path::Path;
 use syn::parse::{Parse, ParseStream};
 use syn::{braced, bracketed, Ident, LitStr, Token};
 
@@ -289,8 +286,9 @@ pub fn check(input: &ControllerInput, manifest_dir: Option<&str>) -> Result<Chec
         ));
     };
     let path = input.description.value();
-    let (arm, absolute) =
-        load(manifest_dir, &path).map_err(|e| at(input.description.span(), e.message))?;
+    let loaded = armgen_gen::macro_api::load_derived(manifest_dir, &path)
+        .map_err(|e| at(input.description.span(), e.message))?;
+    let (arm, absolute) = (&loaded.arm, loaded.absolute.clone());
     let (n, p) = (arm.dof(), arm.params.len());
     let period = match input.period {
         Some((t, span)) if !(MIN_CONTROL_PERIOD..=MAX_CONTROL_PERIOD).contains(&t) => {
@@ -336,8 +334,7 @@ pub fn check(input: &ControllerInput, manifest_dir: Option<&str>) -> Result<Chec
                 format!("internal error: no theory for `{}`", spec.slug),
             )
         })?;
-        let dynamics = armgen_gen::dynamics::derive(&arm);
-        let ctx = Context::new(&arm, &dynamics);
+        let ctx = Context::new(arm, &loaded.dynamics);
         let checks = crate::run_check(th, &ctx, &gains);
         let theorem = th.theorem();
         let cite = format!("{} ({})", theorem.name, theorem.source);
@@ -361,7 +358,7 @@ pub fn check(input: &ControllerInput, manifest_dir: Option<&str>) -> Result<Chec
             // Every row passed; a conclusion the theorem needs may still be missing (a bound
             // that could not be computed ends a theory's check early).
             let ids: Vec<String> = th
-                .conclusions(&arm)
+                .conclusions(arm)
                 .iter()
                 .map(|c| c.id.to_string())
                 .collect();
@@ -396,30 +393,6 @@ pub fn check(input: &ControllerInput, manifest_dir: Option<&str>) -> Result<Chec
         }
     }
     Ok((spec, gains, n, absolute))
-}
-
-fn load(manifest_dir: Option<&str>, path: &str) -> Result<(Arm, String), MacroError> {
-    let dir = manifest_dir.ok_or_else(|| MacroError {
-        message: format!(
-            "cannot resolve `{path}`: CARGO_MANIFEST_DIR is not set (help: build with cargo)"
-        ),
-    })?;
-    let full = Path::new(dir).join(path);
-    if !full.is_file() {
-        return Err(MacroError {
-            message: format!(
-                "error in `{path}`: the file does not exist (help: the path is relative to the crate's directory, the one holding its Cargo.toml)"
-            ),
-        });
-    }
-    let (arm, _) = describe::load_with(&full, &UrdfOptions::default()).map_err(|mut d| {
-        if d.file == full.display().to_string() {
-            d.file = path.to_string();
-        }
-        MacroError::from(d)
-    })?;
-    let absolute = full.canonicalize().unwrap_or(full).display().to_string();
-    Ok((arm, absolute))
 }
 
 fn gain_problem(input: &ControllerInput, e: &GainError) -> Problem {
