@@ -205,3 +205,44 @@ fn no_file_cites_documents_outside_the_repository() {
         found.join("\n")
     );
 }
+
+/// A verdict quoted in a link to a report, `[PASS](../../reports/out/two_link/dcal.md)` or
+/// `[rled_one_link: INCONCLUSIVE](…)`, is the verdict of that report's JSON: a page quotes a
+/// figure only where a test checks it.
+#[test]
+fn verdicts_quoted_in_links_are_the_reports_verdicts() {
+    let mut wrong = Vec::new();
+    let mut checked = 0;
+    for page in pages() {
+        let text = prose(&std::fs::read_to_string(&page).unwrap());
+        let dir = page.parent().unwrap();
+        for piece in text.split('[').skip(1) {
+            let Some((label, rest)) = piece.split_once("](") else { continue };
+            let Some(end) = rest.find(')') else { continue };
+            let target = &rest[..end];
+            let quoted = label.rsplit(' ').next().unwrap_or("");
+            if !["PASS", "FAIL", "INCONCLUSIVE"].contains(&quoted)
+                || !target.contains("reports/out/")
+                || !target.ends_with(".md")
+            {
+                continue;
+            }
+            let json = dir.join(target.replace(".md", ".json"));
+            let report: serde_json::Value = serde_json::from_str(
+                &std::fs::read_to_string(&json)
+                    .unwrap_or_else(|e| panic!("{}: {e}", json.display())),
+            )
+            .unwrap();
+            checked += 1;
+            let actual = report["verdict"].as_str().unwrap_or("?");
+            if actual != quoted {
+                wrong.push(format!(
+                    "{}: `[{label}]({target})` but the report says {actual}",
+                    page.display()
+                ));
+            }
+        }
+    }
+    assert!(checked >= 20, "only {checked} quoted verdicts found: is the scan broken?");
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
