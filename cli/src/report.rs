@@ -126,8 +126,15 @@ pub fn run(
     }
     let mut reports = Vec::new();
     println!(
-        "{:<18} {:<13} {:>10} {:<14} {:<24} {:>9} {:>9}",
-        "controller", "verdict", "conditions", "implementation", "simulation", "checks s", "sim s"
+        "{:<18} {:<13} {:>10} {:<14} {:<24} {:<20} {:>9} {:>9}",
+        "controller",
+        "verdict",
+        "conditions",
+        "implementation",
+        "simulation",
+        "parameter set",
+        "checks s",
+        "sim s"
     );
     let pb = crate::progress::Progress::bar(slugs.len() as u64, "reports");
     for (k, slug) in slugs.iter().enumerate() {
@@ -166,12 +173,13 @@ pub fn run(
         let summary = ReportSummary::from(&r);
         pb.suspend(|| {
             println!(
-                "{:<18} {:<13} {:>10} {:<14} {:<24} {:>9.2} {:>9.2}",
+                "{:<18} {:<13} {:>10} {:<14} {:<24} {:<20} {:>9.2} {:>9.2}",
                 slug,
                 r.verdict().as_str(),
                 format!("{}/{}", summary.passed, summary.total),
                 summary.implementation_verdict.as_str(),
                 summary.simulation,
+                summary.parameters,
                 timing.get("check_s").copied().unwrap_or(0.0),
                 timing.get("simulate_s").copied().unwrap_or(0.0),
             )

@@ -104,6 +104,7 @@ pub fn report(
         certificates: checks.certificates,
         control_period: Some(scenario.dt),
         implementation: Some(theory::implementation(th, ctx, &gains, scenario.dt)),
+        uncertainty: Some(theory::uncertainty(th, arm, &gains, &scenario)),
         simulation,
         conclusions: th
             .conclusions(arm)

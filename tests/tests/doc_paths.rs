@@ -217,7 +217,9 @@ fn verdicts_quoted_in_links_are_the_reports_verdicts() {
         let text = prose(&std::fs::read_to_string(&page).unwrap());
         let dir = page.parent().unwrap();
         for piece in text.split('[').skip(1) {
-            let Some((label, rest)) = piece.split_once("](") else { continue };
+            let Some((label, rest)) = piece.split_once("](") else {
+                continue;
+            };
             let Some(end) = rest.find(')') else { continue };
             let target = &rest[..end];
             let quoted = label.rsplit(' ').next().unwrap_or("");
@@ -243,6 +245,9 @@ fn verdicts_quoted_in_links_are_the_reports_verdicts() {
             }
         }
     }
-    assert!(checked >= 20, "only {checked} quoted verdicts found: is the scan broken?");
+    assert!(
+        checked >= 20,
+        "only {checked} quoted verdicts found: is the scan broken?"
+    );
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
 }

@@ -17,6 +17,71 @@ pub type Matrix = Vec<Vec<f64>>;
 /// A controller gain as the report shows it: the checked gain type itself.
 pub use armgen_gen::controllers::GainValue;
 
+/// The parameter set a verdict covers, beside the set the description declares: a PASS holds for
+/// every plant with θ in `verified` (each θ_i in its interval), not beyond.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Uncertainty {
+    /// The uncertain parameters' names, in θ order.
+    pub names: Vec<String>,
+    /// The description's range of each, `[lo, hi]`.
+    pub declared: Vec<[f64; 2]>,
+    /// The range the checks verify, `[lo, hi]`: the declared box, a smaller box (a design
+    /// assumption such as `theta_error`), or the model's point θ̂ (a law that assumes it exact).
+    pub verified: Vec<[f64; 2]>,
+}
+
+/// How much of the declared parameter box a verdict covers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Coverage {
+    /// The declared box (or there are no uncertain parameters).
+    Declared,
+    /// A smaller box of positive width; the smallest share of a declared interval's width.
+    Smaller(f64),
+    /// A single point: no parameter error is covered, the verdict is not robust.
+    Point,
+}
+
+impl Uncertainty {
+    /// How much of the declared box is verified.
+    pub fn coverage(&self) -> Coverage {
+        let width = |r: &[f64; 2]| r[1] - r[0];
+        if self.verified.iter().all(|v| width(v) <= 0.0) && !self.verified.is_empty() {
+            return Coverage::Point;
+        }
+        let share = self
+            .declared
+            .iter()
+            .zip(&self.verified)
+            .map(|(d, v)| {
+                if width(d) > 0.0 {
+                    width(v) / width(d)
+                } else {
+                    1.0
+                }
+            })
+            .fold(1.0, f64::min);
+        // The verified box lies inside the declared one; rounding in its ends is not a smaller set.
+        if share >= 1.0 - 1e-12 {
+            Coverage::Declared
+        } else {
+            Coverage::Smaller(share)
+        }
+    }
+
+    /// The set in a few words: `the declared box`, `θ̂ only (not robust)`, or `a smaller box: the
+    /// smallest share of a declared interval is 10 %`.
+    pub fn summary(&self) -> String {
+        match self.coverage() {
+            Coverage::Declared => "the declared parameter box".into(),
+            Coverage::Point => "the model's θ̂ only (no parameter error covered: not robust)".into(),
+            Coverage::Smaller(share) => format!(
+                "a box smaller than the declared one (at least {} % of each declared interval)",
+                crate::format::fmt_num(100.0 * share)
+            ),
+        }
+    }
+}
+
 /// The theorem a report checks.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Theorem {

@@ -484,3 +484,9 @@ pub fn containment_not_shown(arm: &Arm, source: &str, why: &str) -> Option<Condi
         c
     })
 }
+
+/// The verified parameter set of a law that assumes its model exact: the point θ̂ of `sc`
+/// ([`crate::Theory::verified_set`]).
+pub fn model_point(sc: &crate::scenario::Scenario) -> Vec<[f64; 2]> {
+    sc.theta_hat.iter().map(|&t| [t, t]).collect()
+}

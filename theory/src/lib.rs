@@ -189,6 +189,35 @@ pub trait Theory: Sync {
              adaptation through its model, or switching) that the sampled-loop check does not model"
             .into())
     }
+    /// The parameter box the checks verify, `[lo, hi]` per θ_i, for the scenario's model θ̂. By
+    /// default the box Θ(ε_θ) around θ̂ where the law has the design gain `theta_error` (the
+    /// model-error theories certify their bounds there), else the declared box (the bounds are
+    /// certified over it). A law that assumes its model exact overrides it with the point θ̂.
+    fn verified_set(&self, arm: &Arm, gains: &Gains, sc: &Scenario) -> Vec<[f64; 2]> {
+        match gains.values.get("theta_error") {
+            Some(armgen_gen::controllers::GainValue::Scalar(eps)) => {
+                model_error::theta_box(arm, &sc.theta_hat, *eps)
+                    .iter()
+                    .map(|i| [i.lo(), i.hi()])
+                    .collect()
+            }
+            _ => arm.params.iter().map(|p| [p.min, p.max]).collect(),
+        }
+    }
+}
+
+/// The parameter set `th` verifies with `gains`, beside the declared one.
+pub fn uncertainty(
+    th: &dyn Theory,
+    arm: &Arm,
+    gains: &Gains,
+    sc: &Scenario,
+) -> checks::Uncertainty {
+    checks::Uncertainty {
+        names: arm.params.iter().map(|p| p.name.clone()).collect(),
+        declared: arm.params.iter().map(|p| [p.min, p.max]).collect(),
+        verified: th.verified_set(arm, gains, sc),
+    }
 }
 
 /// One condition the conclusion of a theorem needs: its id in the report and the start of the

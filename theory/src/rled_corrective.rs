@@ -119,6 +119,16 @@ impl Theory for RledCorrective {
         }
     }
 
+    fn verified_set(
+        &self,
+        _arm: &Arm,
+        _gains: &Gains,
+        sc: &crate::scenario::Scenario,
+    ) -> Vec<[f64; 2]> {
+        // The theorem is stated for the known-parameter case: no parameter error is covered.
+        crate::common::model_point(sc)
+    }
+
     fn conclusions(&self, _arm: &Arm) -> Vec<Conclusion> {
         vec![needs("mu1", "μ1 > 0")]
     }

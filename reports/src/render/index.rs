@@ -1,8 +1,8 @@
 //! The per-arm index page (`<arm>/index.md`): per report the theorem's verdict (its conditions
-//! alone), the implemented loop's verdict, the simulation's outcome and the overall verdict side
-//! by side.
+//! alone), the implemented loop's verdict, the simulation's outcome, the parameter set the
+//! verdict covers and the overall verdict side by side.
 
-use super::{markdown::render_template, Report};
+use super::{fmt_num, markdown::render_template, Coverage, Report, Uncertainty};
 use armgen_certify::verdict::Verdict;
 use serde::Serialize;
 use std::path::PathBuf;
@@ -24,6 +24,9 @@ pub struct ReportSummary {
     pub implementation_verdict: Verdict,
     /// The simulation's outcome in a few words (`ran to t = 10 s`, `stopped at t = … s`).
     pub simulation: String,
+    /// The verified parameter set in a few words (`declared box`, `θ̂ only`, `≥ 10 % of
+    /// declared`).
+    pub parameters: String,
     /// Number of counted checks (conditions and LMIs; not inputs, not figures) that PASS.
     pub passed: usize,
     /// Number of counted checks.
@@ -42,6 +45,14 @@ impl From<&Report> for ReportSummary {
             theorem_verdict: r.theorem_verdict(),
             implementation_verdict: r.implementation_verdict(),
             simulation: r.simulation_outcome(),
+            parameters: match r.uncertainty.as_ref().map(Uncertainty::coverage) {
+                None => "not recorded".into(),
+                Some(Coverage::Declared) => "declared box".into(),
+                Some(Coverage::Point) => "θ̂ only".into(),
+                Some(Coverage::Smaller(share)) => {
+                    format!("≥ {} % of declared", fmt_num(100.0 * share))
+                }
+            },
             passed: verdicts.clone().filter(|v| v.is_pass()).count(),
             total: verdicts.count(),
             link: format!("{}.md", r.file_stem()),
@@ -59,6 +70,7 @@ struct Row {
     theorem_verdict: &'static str,
     implementation_verdict: &'static str,
     simulation: String,
+    parameters: String,
     link: String,
 }
 
@@ -81,6 +93,7 @@ pub fn render_index(arm: &str, reports: &[ReportSummary]) -> String {
             theorem_verdict: r.theorem_verdict.as_str(),
             implementation_verdict: r.implementation_verdict.as_str(),
             simulation: super::markdown::cell(&r.simulation),
+            parameters: super::markdown::cell(&r.parameters),
             link: r.link.clone(),
         })
         .collect();

@@ -4,7 +4,7 @@
 
 use super::{
     svg, BoundEntry, Condition, GainValue, Implementation, LmiEntry, Provenance, Report,
-    SimSummary, Simulation, Theorem,
+    SimSummary, Simulation, Theorem, Uncertainty,
 };
 use armgen_certify::verdict::Verdict;
 use serde::Serialize;
@@ -31,6 +31,7 @@ struct JsonView<'a> {
     certificates: &'a str,
     control_period: Option<f64>,
     implementation: Option<&'a Implementation>,
+    uncertainty: Option<&'a Uncertainty>,
     simulation: Option<&'a Simulation>,
     simulation_summary: Option<SimSummary>,
     plots: Vec<String>,
@@ -64,6 +65,7 @@ pub fn render_json(report: &Report) -> String {
         certificates: &report.certificates,
         control_period: report.control_period,
         implementation: report.implementation.as_ref(),
+        uncertainty: report.uncertainty.as_ref(),
         simulation: report.simulation.as_ref(),
         simulation_summary: report.simulation.as_ref().map(Simulation::summary),
         plots: svg::plot_specs(report)

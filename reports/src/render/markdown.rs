@@ -59,6 +59,14 @@ pub fn fmt_matrix(m: &Matrix) -> String {
 }
 
 #[derive(Serialize)]
+struct ParamRow {
+    name: String,
+    declared: String,
+    verified: String,
+    share: String,
+}
+
+#[derive(Serialize)]
 struct NameValue {
     name: String,
     value: String,
@@ -155,6 +163,8 @@ struct View<'a> {
     theorem_verdict: &'static str,
     simulation_outcome: String,
     control_period: String,
+    parameter_set: String,
+    parameters: Vec<ParamRow>,
     implementation_verdict: &'static str,
     implementation_summary: String,
     implementation_model: String,
@@ -393,6 +403,38 @@ fn view(report: &Report) -> View<'_> {
             ),
             None => "not recorded".into(),
         },
+        parameter_set: report.uncertainty.as_ref().map_or_else(
+            || "not recorded (written before schema 5)".into(),
+            |u| u.summary(),
+        ),
+        parameters: report
+            .uncertainty
+            .as_ref()
+            .map(|u| {
+                let range = |r: &[f64; 2]| {
+                    if r[0] == r[1] {
+                        fmt_num(r[0])
+                    } else {
+                        format!("[{}, {}]", fmt_num(r[0]), fmt_num(r[1]))
+                    }
+                };
+                u.names
+                    .iter()
+                    .zip(&u.declared)
+                    .zip(&u.verified)
+                    .map(|((name, d), v)| ParamRow {
+                        name: cell(name),
+                        declared: range(d),
+                        verified: range(v),
+                        share: if d[1] > d[0] {
+                            format!("{} %", fmt_num(100.0 * (v[1] - v[0]) / (d[1] - d[0])))
+                        } else {
+                            "—".into()
+                        },
+                    })
+                    .collect()
+            })
+            .unwrap_or_default(),
         implementation_verdict: report.implementation_verdict().as_str(),
         implementation_summary: report.implementation.as_ref().map_or_else(
             || "the report has no check of the implemented loop (written before schema 4)".into(),

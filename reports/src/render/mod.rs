@@ -40,8 +40,9 @@ use std::path::PathBuf;
 // The check data and the number formatting live beside the theories (`armgen-theory`), which
 // fill them in without depending on rendering; re-exported here as part of a report's model.
 pub use armgen_theory::checks::{
-    missing_conclusions, overall_verdict, BoundEntry, Condition, GainValue, Implementation,
-    ImplementationRow, LmiEntry, LmiKind, Matrix, Relation, Role, Theorem,
+    missing_conclusions, overall_verdict, BoundEntry, Condition, Coverage, GainValue,
+    Implementation, ImplementationRow, LmiEntry, LmiKind, Matrix, Relation, Role, Theorem,
+    Uncertainty,
 };
 pub use armgen_theory::format::{
     fmt_gain, fmt_interval, fmt_interval_outward, fmt_num, fmt_num_dir, fmt_side, fmt_vec, Round,
@@ -91,6 +92,10 @@ pub struct Report {
     /// which read as not verified).
     #[serde(default)]
     pub implementation: Option<Implementation>,
+    /// The parameter set the verdict covers beside the declared one (`None` in reports older
+    /// than schema 5).
+    #[serde(default)]
+    pub uncertainty: Option<Uncertainty>,
     /// Closed-loop simulation, if one was run.
     #[serde(default)]
     pub simulation: Option<Simulation>,
@@ -110,7 +115,7 @@ pub struct Report {
 }
 
 /// The version of the report's JSON layout; raised whenever a field changes meaning or is added.
-pub const SCHEMA_VERSION: u32 = 4;
+pub const SCHEMA_VERSION: u32 = 5;
 
 /// Where a report comes from.
 #[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -384,6 +389,22 @@ impl Report {
     /// condition fails)" when a condition of the theorem fails, "unstable" when only evidence
     /// from an implementation or simulation does; INCONCLUSIVE is "not decided".
     pub fn verdict_meaning(&self) -> String {
+        let meaning = self.verdict_meaning_alone();
+        match (self.verdict(), self.uncertainty.as_ref().map(Uncertainty::coverage)) {
+            (Verdict::Pass, Some(Coverage::Point)) => format!(
+                "{meaning}; for the model's parameters θ̂ only: no parameter error is covered (not robust)"
+            ),
+            (Verdict::Pass, Some(Coverage::Smaller(share))) => format!(
+                "{meaning}; for parameters in a box smaller than the declared one (at least {} % of \
+                 each declared interval, see Parameter set)",
+                fmt_num(100.0 * share)
+            ),
+            _ => meaning,
+        }
+    }
+
+    /// [`Report::verdict_meaning`] without the parameter set's qualifier.
+    fn verdict_meaning_alone(&self) -> String {
         if let Some((t, why)) = self.simulation_stop() {
             return format!(
                 "unstable: the simulation stopped at t = {} s ({why}), although it was to run \

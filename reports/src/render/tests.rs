@@ -163,6 +163,7 @@ fn sample() -> Report {
         certificates: "P ≻ 0 with -(AᵀP + PA) = I; eigenvalues recomputed.".into(),
         control_period: Some(0.01),
         implementation: Some(implementation(Verdict::Pass)),
+        uncertainty: None,
         simulation: Some(Simulation {
             t,
             q,
@@ -433,12 +434,12 @@ fn render_index_table() {
     let (path, md) = index_file("two_link", &rows);
     assert_eq!(path, PathBuf::from("two_link/index.md"));
     assert!(md.contains(
-        "| Controller | Theorem | Conditions passed | Theorem verdict | Implementation | Simulation | Verdict | Report |"
+        "| Controller | Theorem | Conditions passed | Theorem verdict | Implementation | Simulation | Parameter set | Verdict | Report |"
     ));
     let ran = a.simulation_outcome();
     assert!(ran.starts_with("ran to t = "), "{ran}");
-    assert!(md.contains(&format!("| `computed_torque` | Computed-torque tracking | 3 / 3 | PASS | PASS | {ran} | **PASS** | [computed_torque.md](computed_torque.md) |")), "{md}");
-    assert!(md.contains(&format!("| `pd gravity` | Computed-torque tracking | 2 / 3 | INCONCLUSIVE | PASS | {ran} | **INCONCLUSIVE** | [pd-gravity.md](pd-gravity.md) |")), "{md}");
+    assert!(md.contains(&format!("| `computed_torque` | Computed-torque tracking | 3 / 3 | PASS | PASS | {ran} | not recorded | **PASS** | [computed_torque.md](computed_torque.md) |")), "{md}");
+    assert!(md.contains(&format!("| `pd gravity` | Computed-torque tracking | 2 / 3 | INCONCLUSIVE | PASS | {ran} | not recorded | **INCONCLUSIVE** | [pd-gravity.md](pd-gravity.md) |")), "{md}");
     assert_eq!(slug("../x y"), "-x-y");
     assert_eq!(render_index("two_link", &rows), md);
 }
@@ -705,7 +706,7 @@ fn a_stopped_simulation_makes_a_certified_report_fail() {
     assert_eq!(json["simulation"]["stopped_at"], 0.001);
     let index = render_index("two_link", &[ReportSummary::from(&r)]);
     assert!(
-        index.contains("| PASS | PASS | stopped at t = 0.001 s | **FAIL** |"),
+        index.contains("| PASS | PASS | stopped at t = 0.001 s | not recorded | **FAIL** |"),
         "{index}"
     );
 }
@@ -727,4 +728,61 @@ fn a_report_with_an_uncomputed_condition_reads_back_from_its_json() {
     assert!(back.conditions.last().unwrap().lhs.is_nan());
     assert_eq!(back.verdict(), Verdict::Inconclusive);
     assert_eq!(render_markdown(&back), render_markdown(&r));
+}
+
+/// The verdict says what parameter set it covers: nothing added for the declared box; "θ̂ only
+/// (not robust)" for a point; the smallest share of a declared interval for a smaller box (here
+/// m2 ∈ [1.9, 2.1] of [1.5, 3.5]: 10 %, the smaller of 10 % and 50 %); the JSON carries both
+/// sets, and the index says which.
+#[test]
+fn the_verdict_names_the_parameter_set_it_covers() {
+    let set = |verified: Vec<[f64; 2]>| Uncertainty {
+        names: vec!["m1".into(), "m2".into()],
+        declared: vec![[0.4, 1.2], [1.5, 3.5]],
+        verified,
+    };
+    let mut r = sample();
+    let plain = r.verdict_meaning();
+    r.uncertainty = Some(set(vec![[0.4, 1.2], [1.5, 3.5]]));
+    assert_eq!(r.verdict_meaning(), plain);
+    let md = render_markdown(&r);
+    assert!(
+        md.contains("| Parameter set | the declared parameter box |"),
+        "{md}"
+    );
+    assert!(
+        md.contains("| `m2` | [1.5, 3.5] | [1.5, 3.5] | 100 % |"),
+        "{md}"
+    );
+    assert!(render_index("two_link", &[ReportSummary::from(&r)]).contains("| declared box |"));
+
+    r.uncertainty = Some(set(vec![[0.8, 0.8], [2.3, 2.3]]));
+    assert!(
+        r.verdict_meaning().ends_with(
+            "for the model's parameters θ̂ only: no parameter error is covered (not robust)"
+        ),
+        "{}",
+        r.verdict_meaning()
+    );
+    assert!(render_index("two_link", &[ReportSummary::from(&r)]).contains("| θ̂ only |"));
+    assert!(render_markdown(&r).contains("| `m1` | [0.4, 1.2] | 0.8 | 0 % |"));
+
+    r.uncertainty = Some(set(vec![[0.6, 1.0], [1.9, 2.1]]));
+    match r.uncertainty.as_ref().unwrap().coverage() {
+        Coverage::Smaller(share) => assert!((share - 0.1).abs() < 1e-12, "{share}"),
+        other => panic!("{other:?}"),
+    }
+    assert!(
+        r.verdict_meaning()
+            .contains("at least 10 % of each declared interval"),
+        "{}",
+        r.verdict_meaning()
+    );
+    assert!(render_index("two_link", &[ReportSummary::from(&r)]).contains("| ≥ 10 % of declared |"));
+    let json: serde_json::Value = serde_json::from_str(&render_json(&r)).unwrap();
+    assert_eq!(json["uncertainty"]["verified"][1][0], 1.9);
+    assert_eq!(json["uncertainty"]["declared"][0][1], 1.2);
+    // Not PASS: nothing to qualify.
+    r.implementation = Some(implementation(Verdict::Inconclusive));
+    assert!(!r.verdict_meaning().contains("declared interval"));
 }
