@@ -441,6 +441,14 @@ fn {module}(sc: &Scenario, g: &dyn Fn(&str, usize, usize) -> f64, record: bool) 
         dir = armgen_reports::render::slug(name),
         hash = fnv1a(text),
         joints = joints.join(", "),
+        effort = arm
+            .bodies
+            .iter()
+            .map(|b| b
+                .effort_limit
+                .map_or("f64::INFINITY".to_string(), |e| format!("{e:?}")))
+            .collect::<Vec<_>>()
+            .join(", "),
         parse = parse,
         entries = entries,
         runs = runs,

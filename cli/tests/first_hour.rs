@@ -343,10 +343,13 @@ fn dcal_on_the_starter_arm_fails_with_the_example_gains_and_is_undecided_tuned()
         if gains.is_none() {
             assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
             assert!(text(&out.stdout).contains("FAIL"), "{}", text(&out.stdout));
+            // The sampled loop is unstable (spectral radius ≈ 10 at 0.1 ms); in the simulation the
+            // drives saturate at the starter arm's effort limits from the first sample.
             assert!(
-                md.contains("**Overall verdict: FAIL** — unstable: the simulation stopped at t = "),
+                md.contains("**Overall verdict: FAIL** — unstable: the implemented loop is unstable at T = 1e-4 s"),
                 "{md}"
             );
+            assert!(md.contains("saturated (joint 1 from t = 0 s)"), "{md}");
         } else {
             assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
             assert!(

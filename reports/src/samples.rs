@@ -1,7 +1,7 @@
 //! The closed loop of a generated crate's `simulate` example as a report's samples.
 //!
 //! The example records its run as one JSON object (`t`, `q`, `q_des`, `qd_des`, `e`, `tau`, rows
-//! per sample, non-finite values as `null`, and `stopped_at`). `armgen report` gets that text
+//! per sample, non-finite values as `null`, `stopped_at` and `effort_exceeded`). `armgen report` gets that text
 //! from the example run as a subprocess (a file under `ARMGEN_SAMPLES`), the example's `verify`
 //! feature hands it over in memory; both read it here, with [`GeneratedExample`], so the two
 //! reports are the same byte for byte. Going through the text in process too costs little and
@@ -94,6 +94,16 @@ pub fn read(
             fmt_num(ts)
         ));
     }
+    let effort_exceeded: Option<crate::render::EffortExceeded> = match &v["effort_exceeded"] {
+        serde_json::Value::Null => None,
+        x => Some(
+            serde_json::from_value(x.clone())
+                .map_err(|e| bad(format!("`effort_exceeded`: {e}")))?,
+        ),
+    };
+    if let (None, Some(x)) = (stopped_at, &effort_exceeded) {
+        description.push_str(&format!("\n\n**{}.**", x.describe()));
+    }
     let sim = Simulation {
         t,
         q: get("q")?,
@@ -105,6 +115,7 @@ pub fn read(
         description,
         stopped_at,
         stop_cause,
+        effort_exceeded,
     };
     sim.validate().map_err(bad)?;
     Ok(sim)
@@ -140,5 +151,28 @@ mod tests {
             .contains("tau"));
         let nan = ok.replace("[[1.0],[2.0]]", "[[1.0],[null]]");
         assert!(read(&nan, &sc, "pd-gravity", false, "a").is_err());
+        // The example's first command beyond an effort limit (the format its `json` writes).
+        let ran = ok.replace(
+            "\"stopped_at\":0.5",
+            "\"stopped_at\":null,\"stop_cause\":null,\"effort_exceeded\":{\"t\":0.5,\"joint\":0,\"tau\":-2.0,\"limit\":1.5}",
+        );
+        let sim = read(&ran, &sc, "pd-gravity", false, "a").unwrap();
+        let x = sim.effort_exceeded.as_ref().unwrap();
+        assert_eq!((x.t, x.joint, x.tau, x.limit), (0.5, 0, -2.0, 1.5));
+        assert!(
+            sim.description
+                .contains("exceeded the effort limit of joint 1"),
+            "{}",
+            sim.description
+        );
+        let none = ran.replace("{\"t\":0.5,\"joint\":0,\"tau\":-2.0,\"limit\":1.5}", "null");
+        assert!(read(&none, &sc, "pd-gravity", false, "a")
+            .unwrap()
+            .effort_exceeded
+            .is_none());
+        let bad = ran.replace("\"joint\":0", "\"joint\":\"one\"");
+        assert!(read(&bad, &sc, "pd-gravity", false, "a")
+            .unwrap_err()
+            .contains("effort_exceeded"));
     }
 }

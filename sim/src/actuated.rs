@@ -219,7 +219,7 @@ pub fn rled_one_link(
     let out = run_rled(&plant, &mut c, sc, Vector::zeros(), |s, _| {
         recorded(&mut rec, s)
     });
-    Some(rec.finish(&out))
+    Some(rec.finish(&out.map(|()| None)))
 }
 
 /// The report simulation of `rlfj-corrective` on the bundled `rlfj_one_link`: the generated
@@ -253,5 +253,5 @@ pub fn rlfj_one_link(
         qd: Vector::from_fn(|i, _| sc.qd0[i]),
     };
     let out = run_rlfj(&plant, &mut c, sc, motor0, |s, _| recorded(&mut rec, s));
-    Some(rec.finish(&out))
+    Some(rec.finish(&out.map(|()| None)))
 }

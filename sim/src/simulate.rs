@@ -10,7 +10,7 @@
 use armgen::closed_loop::{self, LoopOptions, Stop};
 use armgen::{Controller, Desired, Dynamics, State, Vector};
 use armgen_gen::model::Region;
-use armgen_reports::render::Simulation;
+use armgen_reports::render::{EffortExceeded, Simulation};
 pub use armgen_theory::scenario::Scenario;
 use armgen_theory::trajectory::Trajectory;
 use serde::Serialize;
@@ -52,36 +52,74 @@ where
     D: Dynamics<N, P>,
     C: Controller<N>,
 {
-    run_in_region(plant, controller, sc, None, observe)
+    run_in_region(plant, controller, sc, Limits::default(), observe).map(|_| ())
 }
 
-/// [`run`], stopped at the first sample whose state leaves `region` (when given): q outside a
-/// joint's box (joints whose box is a full turn or more are not bounded in q) or |q̇ᵢ| above its
-/// speed bound. The region is where the report's certified bounds hold; a run that leaves it is
-/// not the loop the report verifies, and the stop says where and when.
+/// What a run is held to besides its scenario.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Limits<'a> {
+    /// The region the report's certified bounds hold on: the run stops where the state leaves it.
+    pub region: Option<&'a Region>,
+    /// Each joint's effort limit, |τ_i| ≤ this (N·m, or N for a prismatic joint;
+    /// `f64::INFINITY` where none is declared): the plant receives the command saturated there,
+    /// as a drive delivers it, and the first sample whose command exceeded a limit is recorded.
+    pub effort: Option<&'a [f64]>,
+}
+
+impl<'a> Limits<'a> {
+    /// The region and the effort limits an arm declares.
+    pub fn of(region: &'a Region, effort: &'a [f64]) -> Limits<'a> {
+        Limits {
+            region: Some(region),
+            effort: Some(effort),
+        }
+    }
+}
+
+/// Each joint's effort limit (`f64::INFINITY` where the description gives none), for [`Limits`].
+pub fn effort_limits(arm: &armgen_gen::model::Arm) -> Vec<f64> {
+    arm.bodies
+        .iter()
+        .map(|b| b.effort_limit.unwrap_or(f64::INFINITY))
+        .collect()
+}
+
+/// [`run`] held to `limits`: stopped at the first sample whose state leaves the region (when
+/// given): q outside a joint's box (joints whose box is a full turn or more are not bounded in q)
+/// or |q̇ᵢ| above its speed bound; the command saturated at the effort limits (when given), the
+/// first excess returned. The region is where the report's certified bounds hold; a run that
+/// leaves it is evidence against the report's claim, as a diverging one is. `observe` sees the
+/// command as the controller computed it (before saturation).
 pub fn run_in_region<const N: usize, const P: usize, D, C>(
     plant: &D,
     controller: &mut C,
     sc: &Scenario,
-    region: Option<&Region>,
+    limits: Limits<'_>,
     mut observe: impl FnMut(&Step<'_, N>, &C),
-) -> Result<(), SimFailure>
+) -> Result<Option<EffortExceeded>, SimFailure>
 where
     D: Dynamics<N, P>,
     C: Controller<N>,
 {
     let mut left: Option<String> = None;
+    let mut exceeded: Option<EffortExceeded> = None;
     let x0 = [
         Vector::<N>::from_fn(|i, _| sc.q0[i]),
         Vector::<N>::from_fn(|i, _| sc.qd0[i]),
     ];
     let opts = LoopOptions::new(sc.dt, sc.duration);
     let tau_d = |t: f64| Vector::<N>::from_fn(|i, _| sc.tau_d(i, t));
+    let effort = Vector::<N>::from_fn(|i, _| {
+        limits
+            .effort
+            .and_then(|e| e.get(i).copied())
+            .unwrap_or(f64::INFINITY)
+    });
     closed_loop::run(
         x0,
         &opts,
         |_, t, x| {
-            if let Some(why) = region.and_then(|r| outside(r, &x[0], &x[1])) {
+            if let Some(why) = limits.region.and_then(|r| outside(r, &x[0], &x[1])) {
                 left = Some(why);
                 return None;
             }
@@ -98,7 +136,24 @@ where
                 },
                 controller,
             );
-            Some(tau)
+            if exceeded.is_none() {
+                exceeded = (0..N)
+                    .find(|&i| tau[i].abs() > effort[i])
+                    .map(|i| EffortExceeded {
+                        t,
+                        joint: i,
+                        tau: tau[i],
+                        limit: effort[i],
+                    });
+            }
+            // A NaN command stays NaN (the kernel stops on it); a finite one is clamped.
+            Some(Vector::<N>::from_fn(|i, _| {
+                if tau[i].is_nan() {
+                    tau[i]
+                } else {
+                    tau[i].clamp(-effort[i], effort[i])
+                }
+            }))
         },
         |t, x, tau| {
             Some([
@@ -107,7 +162,7 @@ where
             ])
         },
     )
-    .map(|_| ())
+    .map(|_| exceeded.clone())
     .map_err(|stop| SimFailure {
         t: stop.t,
         why: left
@@ -198,19 +253,28 @@ impl Recorder {
 
     /// The samples, with the failure (if any) recorded (`stopped_at`, `stop_cause`) and appended to
     /// the description.
-    pub fn finish(mut self, outcome: &Result<(), SimFailure>) -> Simulation {
+    pub fn finish(mut self, outcome: &Result<Option<EffortExceeded>, SimFailure>) -> Simulation {
         // The samples end at the run's last state, whether it ran to the end or stopped.
         if let Some(last) = self.skipped.take() {
             self.sim.append(last);
         }
-        if let Err(f) = outcome {
-            self.sim.description.push_str(&format!(
-                "\n\n**The simulation stopped at t = {} s: {}.**",
-                armgen_reports::render::fmt_num(f.t),
-                f.why
-            ));
-            self.sim.stopped_at = Some(f.t);
-            self.sim.stop_cause = Some(f.why.clone());
+        match outcome {
+            Err(f) => {
+                self.sim.description.push_str(&format!(
+                    "\n\n**The simulation stopped at t = {} s: {}.**",
+                    armgen_reports::render::fmt_num(f.t),
+                    f.why
+                ));
+                self.sim.stopped_at = Some(f.t);
+                self.sim.stop_cause = Some(f.why.clone());
+            }
+            Ok(Some(x)) => {
+                self.sim
+                    .description
+                    .push_str(&format!("\n\n**{}.**", x.describe()));
+                self.sim.effort_exceeded = Some(x.clone());
+            }
+            Ok(None) => {}
         }
         self.sim
     }

@@ -5,12 +5,12 @@
 //! The dispatch from names to the generated types is a `macro_rules!` table: the generated
 //! controllers of every arm have the same module and type names, so one table serves all arms.
 
-use crate::simulate::{self, Recorder, Scenario};
+use crate::simulate::{self, Limits, Recorder, Scenario};
 use armgen::nalgebra::SVector;
 use armgen_gen::controllers::{GainInput, Gains};
 use armgen_gen::describe::{parse_toml, parse_urdf, UrdfOptions};
 use armgen_gen::dynamics::Dynamics;
-use armgen_gen::model::{Arm, Region};
+use armgen_gen::model::Arm;
 use armgen_reports::render::Report;
 use armgen_reports::report::SampleSource;
 use armgen_theory::{Checks, Context, Theory};
@@ -148,8 +148,11 @@ pub fn simulate_prepared(
     sc: &Scenario,
 ) -> Result<armgen_reports::render::Simulation, String> {
     match prep.bundled {
-        Some(b) => simulate_bundled(b.name, th, gains, sc, Some(&prep.arm.region))
-            .ok_or_else(|| format!("`{}` has no simulation on `{}`", th.spec().slug, b.name)),
+        Some(b) => {
+            let effort = simulate::effort_limits(&prep.arm);
+            simulate_bundled(b.name, th, gains, sc, Limits::of(&prep.arm.region, &effort))
+        }
+        .ok_or_else(|| format!("`{}` has no simulation on `{}`", th.spec().slug, b.name)),
         None => Err(
             "the closed loop is simulated with the compiled generated code, which this program \
              contains for the bundled arms only; for this arm, build the crate `armgen generate` \
@@ -210,7 +213,7 @@ impl SampleSource for WithFlexible<'_, '_> {
 /// (a type name is needed at compile time, so the slug-to-type table is written out); RCL and the
 /// adaptive robust law differ only in how they are built and what they record.
 macro_rules! dispatch {
-    ($arm:ident, $slug:expr, $gains:expr, $sc:expr, $region:expr, $adaptive:expr) => {{
+    ($arm:ident, $slug:expr, $gains:expr, $sc:expr, $limits:expr, $adaptive:expr) => {{
         use armgen_arms::$arm as a;
         let theta_hat = SVector::<f64, { a::PARAMS }>::from_fn(|i, _| $sc.theta_hat[i]);
         let plant = a::Model {
@@ -223,7 +226,7 @@ macro_rules! dispatch {
                     a::controllers::$m::Gains::from_fn(lookup),
                     theta_hat,
                 );
-                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
+                record(&plant, &mut c, $sc, $limits, $adaptive, |c| {
                     c.theta_hat.as_slice().to_vec()
                 })
             }};
@@ -252,7 +255,7 @@ macro_rules! dispatch {
                 >::new(
                     a::controllers::rcl::Gains::from_fn(lookup), theta_hat
                 ));
-                record(&plant, c.as_mut(), $sc, $region, $adaptive, |c| {
+                record(&plant, c.as_mut(), $sc, $limits, $adaptive, |c| {
                     c.theta_hat.as_slice().to_vec()
                 })
             }
@@ -263,7 +266,7 @@ macro_rules! dispatch {
                 );
                 let (fv, fc) = armgen_theory::adaptive_robust::plant_friction(a::DOF);
                 let plant = crate::friction::WithFriction::<_, { a::DOF }>::new(plant, &fv, &fc);
-                record(&plant, &mut c, $sc, $region, $adaptive, |c| {
+                record(&plant, &mut c, $sc, $limits, $adaptive, |c| {
                     c.delta_hat.as_slice().to_vec()
                 })
             }
@@ -276,7 +279,7 @@ fn record<const N: usize, const P: usize, D, C>(
     plant: &D,
     c: &mut C,
     sc: &Scenario,
-    region: Option<&Region>,
+    limits: Limits<'_>,
     adaptive: bool,
     theta_hat: impl Fn(&C) -> Vec<f64>,
 ) -> Option<armgen_reports::render::Simulation>
@@ -285,7 +288,7 @@ where
     C: armgen::Controller<N>,
 {
     let mut rec = Recorder::new(sc.record_every, sc.described_loop());
-    let out = simulate::run_in_region(plant, c, sc, region, |s, c| {
+    let out = simulate::run_in_region(plant, c, sc, limits, |s, c| {
         let th = adaptive.then(|| theta_hat(c));
         rec.record(s, th.as_deref());
     });
@@ -294,20 +297,21 @@ where
 
 /// Simulates the generated plant and controller of the bundled arm `arm` with checked gains, as
 /// the report does (`None` if the arm is not bundled or the controller does not apply to it);
-/// with `region`, the run stops where the state leaves it ([`simulate::run_in_region`]).
+/// the run is held to `limits`: it stops where the state leaves the region, and the command is
+/// saturated at the effort limits ([`simulate::run_in_region`]).
 pub fn simulate_bundled(
     arm: &str,
     th: &dyn Theory,
     gains: &Gains,
     sc: &Scenario,
-    region: Option<&Region>,
+    limits: Limits<'_>,
 ) -> Option<armgen_reports::render::Simulation> {
     let slug = th.spec().slug;
     let adaptive = th.spec().adaptive;
     match arm {
-        "two_link" => dispatch!(two_link, slug, gains, sc, region, adaptive),
-        "puma560" => dispatch!(puma560, slug, gains, sc, region, adaptive),
-        "panda" => dispatch!(panda, slug, gains, sc, region, adaptive),
+        "two_link" => dispatch!(two_link, slug, gains, sc, limits, adaptive),
+        "puma560" => dispatch!(puma560, slug, gains, sc, limits, adaptive),
+        "panda" => dispatch!(panda, slug, gains, sc, limits, adaptive),
         "rled_one_link" => crate::actuated::rled_one_link(slug, |n, i, j| gains.get(n, i, j), sc),
         "rlfj_one_link" => crate::actuated::rlfj_one_link(slug, |n, i, j| gains.get(n, i, j), sc),
         _ => None,

@@ -116,6 +116,8 @@ fn falsify(th: &dyn Theory, period: f64, input: &GainInput) -> Option<Vec<String
     let sc = th.scenario(&p.arm);
     let n = p.arm.dof();
     let mut contradictions = Vec::new();
+    let effort = armgen_sim::simulate::effort_limits(&p.arm);
+    let limits = armgen_sim::simulate::Limits::of(&p.arm.region, &effort);
     // A start on the trajectory has one sign pattern.
     let e0 = (0..n).any(|i| {
         let [qd, qdd, ..] = sc.trajectory.joint(i, 0.0);
@@ -128,7 +130,7 @@ fn falsify(th: &dyn Theory, period: f64, input: &GainInput) -> Option<Vec<String
                 .map(|i| if mask >> i & 1 == 1 { -1.0 } else { 1.0 })
                 .collect();
             let s = start(&sc, &signs, &theta);
-            let run = suite::simulate_bundled("two_link", th, &gains, &s, Some(&p.arm.region))
+            let run = suite::simulate_bundled("two_link", th, &gains, &s, limits)
                 .expect("every two-link controller is simulated");
             let what = format!(
                 "{} at T = {period:e} s, gains {:?}, θ = {theta:?}, signs {signs:?}",

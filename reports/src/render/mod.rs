@@ -176,6 +176,38 @@ pub struct Simulation {
     /// Why the run stopped, when it did.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stop_cause: Option<String>,
+    /// The first sample whose command exceeded a joint's effort limit (the plant received the
+    /// limit); absent when the command stayed within every limit the arm declares.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub effort_exceeded: Option<EffortExceeded>,
+}
+
+/// A command beyond a joint's effort limit: the loop ran saturated, which the theorems do not
+/// cover.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EffortExceeded {
+    /// Time of the sample, s.
+    pub t: f64,
+    /// The joint's index in q (0-based).
+    pub joint: usize,
+    /// The commanded torque (N·m) or force (N).
+    pub tau: f64,
+    /// The joint's effort limit, same unit.
+    pub limit: f64,
+}
+
+impl EffortExceeded {
+    /// One sentence: when, which joint, by how much.
+    pub fn describe(&self) -> String {
+        format!(
+            "the command exceeded the effort limit of joint {} at t = {} s (|τ| = {} > {}): the \
+             plant received the limit from then on wherever the command exceeded it",
+            self.joint + 1,
+            fmt_num(self.t),
+            fmt_num(self.tau.abs()),
+            fmt_num(self.limit)
+        )
+    }
 }
 
 impl Simulation {
@@ -192,6 +224,7 @@ impl Simulation {
             description,
             stopped_at: None,
             stop_cause: None,
+            effort_exceeded: None,
         }
     }
 
@@ -265,9 +298,15 @@ impl Report {
         }
         match (self.theorem_verdict(), self.implementation_verdict()) {
             (Verdict::Fail, _) => Verdict::Fail,
-            (Verdict::Pass, Verdict::Pass) => Verdict::Pass,
+            // A run that needed more than a joint's effort is not the loop the theorem covers.
+            (Verdict::Pass, Verdict::Pass) if self.effort_exceeded().is_none() => Verdict::Pass,
             _ => Verdict::Inconclusive,
         }
+    }
+
+    /// The simulation's first command beyond a joint's effort limit, if it had one.
+    pub fn effort_exceeded(&self) -> Option<&EffortExceeded> {
+        self.simulation.as_ref()?.effort_exceeded.as_ref()
     }
 
     /// The verdict of the implemented loop at the control period (INCONCLUSIVE when the report
@@ -290,7 +329,10 @@ impl Report {
         if self.theorem_verdict() != Verdict::Pass {
             return Some("theorem");
         }
-        (self.implementation_verdict() != Verdict::Pass).then_some("implementation")
+        if self.implementation_verdict() != Verdict::Pass {
+            return Some("implementation");
+        }
+        self.effort_exceeded().map(|_| "simulation")
     }
 
     /// The verdict of the theorem's conditions alone (see [`overall_verdict`]), without the
@@ -303,9 +345,15 @@ impl Report {
     pub fn simulation_outcome(&self) -> String {
         match (&self.simulation, self.simulation_stop()) {
             (_, Some((t, _))) => format!("stopped at t = {} s", fmt_num(t)),
-            (Some(s), None) => match s.t.last() {
-                Some(&t) => format!("ran to t = {} s", fmt_num(t)),
-                None => "no samples".into(),
+            (Some(s), None) => match (s.t.last(), &s.effort_exceeded) {
+                (Some(&t), None) => format!("ran to t = {} s", fmt_num(t)),
+                (Some(&t), Some(x)) => format!(
+                    "ran to t = {} s, saturated (joint {} from t = {} s)",
+                    fmt_num(t),
+                    x.joint + 1,
+                    fmt_num(x.t)
+                ),
+                (None, _) => "no samples".into(),
             },
             (None, None) => "none".into(),
         }
@@ -426,6 +474,17 @@ impl Report {
             return "not decided: the theorem's conditions hold, but the report has no check of the \
                     implemented (sampled) loop"
                 .into();
+        }
+        if let (Some(x), Verdict::Pass, Verdict::Pass) = (
+            self.effort_exceeded(),
+            self.theorem_verdict(),
+            self.implementation_verdict(),
+        ) {
+            return format!(
+                "not decided: the theorem's conditions hold and the implemented loop is certified, \
+                 but in the simulation {}; the theorems assume the command is delivered",
+                x.describe()
+            );
         }
         let words = match self.verdict() {
             Verdict::Pass => {

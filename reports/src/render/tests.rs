@@ -175,6 +175,7 @@ fn sample() -> Report {
             description: "Generated two_link plant, RK4, h = 10 ms.".into(),
             stopped_at: None,
             stop_cause: None,
+            effort_exceeded: None,
         }),
         conclusions: vec![],
         provenance: Provenance::new("two_link"),
@@ -785,4 +786,37 @@ fn the_verdict_names_the_parameter_set_it_covers() {
     // Not PASS: nothing to qualify.
     r.implementation = Some(implementation(Verdict::Inconclusive));
     assert!(!r.verdict_meaning().contains("declared interval"));
+}
+
+/// A run whose command exceeded an effort limit is not PASS: the simulation decides, the line
+/// says when and which joint, the index says the run was saturated, and the JSON round-trips.
+#[test]
+fn a_saturated_run_keeps_a_certified_report_from_pass() {
+    let mut r = sample();
+    assert_eq!(r.verdict(), Verdict::Pass);
+    r.simulation.as_mut().unwrap().effort_exceeded = Some(EffortExceeded {
+        t: 0.25,
+        joint: 1,
+        tau: -120.0,
+        limit: 87.0,
+    });
+    assert_eq!(r.verdict(), Verdict::Inconclusive);
+    assert_eq!(r.deciding_part(), Some("simulation"));
+    let meaning = r.verdict_meaning();
+    assert!(
+        meaning.contains(
+            "the command exceeded the effort limit of joint 2 at t = 0.25 s (|τ| = 120 > 87)"
+        ),
+        "{meaning}"
+    );
+    let index = render_index("two_link", &[ReportSummary::from(&r)]);
+    assert!(
+        index.contains("saturated (joint 2 from t = 0.25 s)"),
+        "{index}"
+    );
+    let back: Report = serde_json::from_str(&render_json(&r)).unwrap();
+    assert_eq!(back.effort_exceeded().map(|x| x.limit), Some(87.0));
+    // Without a stop nothing else changes: a FAIL still wins.
+    r.implementation = Some(implementation(Verdict::Fail));
+    assert_eq!(r.verdict(), Verdict::Fail);
 }
