@@ -152,6 +152,10 @@ pub fn run(
     let elapsed = started.elapsed().as_secs_f64();
     let o = Outcome::of(&sim, prep.arm.dof());
     print_summary(&prep, controller, &sc, &o, elapsed);
+    if let Some(x) = &sim.effort_exceeded {
+        // The peaks above are the commands; the plant received at most the limits.
+        println!("{}", x.describe());
+    }
     if let Some(out) = out {
         let joints: Vec<&str> = prep
             .arm

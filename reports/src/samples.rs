@@ -102,7 +102,7 @@ pub fn read(
         ),
     };
     if let (None, Some(x)) = (stopped_at, &effort_exceeded) {
-        description.push_str(&format!("\n\n**{}.**", x.describe()));
+        description.push_str(&format!("\n\n{}", x.sentence()));
     }
     let sim = Simulation {
         t,
@@ -161,7 +161,7 @@ mod tests {
         assert_eq!((x.t, x.joint, x.tau, x.limit), (0.5, 0, -2.0, 1.5));
         assert!(
             sim.description
-                .contains("exceeded the effort limit of joint 1"),
+                .contains("**The command exceeded the effort limit of joint 1"),
             "{}",
             sim.description
         );

@@ -271,7 +271,7 @@ impl Recorder {
             Ok(Some(x)) => {
                 self.sim
                     .description
-                    .push_str(&format!("\n\n**{}.**", x.describe()));
+                    .push_str(&format!("\n\n{}", x.sentence()));
                 self.sim.effort_exceeded = Some(x.clone());
             }
             Ok(None) => {}

@@ -197,11 +197,20 @@ pub struct EffortExceeded {
 }
 
 impl EffortExceeded {
+    /// [`EffortExceeded::describe`] as a sentence of its own, in bold, for a simulation's
+    /// description.
+    pub fn sentence(&self) -> String {
+        let d = self.describe();
+        let mut c = d.chars();
+        let first = c.next().map(|f| f.to_uppercase().collect::<String>());
+        format!("**{}{}.**", first.unwrap_or_default(), c.as_str())
+    }
+
     /// One sentence: when, which joint, by how much.
     pub fn describe(&self) -> String {
         format!(
-            "the command exceeded the effort limit of joint {} at t = {} s (|τ| = {} > {}): the \
-             plant received the limit from then on wherever the command exceeded it",
+            "the command exceeded the effort limit of joint {} at t = {} s (|τ| = {} > {}); the \
+             plant received at most the limits",
             self.joint + 1,
             fmt_num(self.t),
             fmt_num(self.tau.abs()),

@@ -805,7 +805,7 @@ fn a_saturated_run_keeps_a_certified_report_from_pass() {
     let meaning = r.verdict_meaning();
     assert!(
         meaning.contains(
-            "the command exceeded the effort limit of joint 2 at t = 0.25 s (|τ| = 120 > 87)"
+            "the command exceeded the effort limit of joint 2 at t = 0.25 s (|τ| = 120 > 87); the plant received at most the limits"
         ),
         "{meaning}"
     );
