@@ -189,11 +189,19 @@ pub trait Theory: Sync {
              adaptation through its model, or switching) that the sampled-loop check does not model"
             .into())
     }
-    /// The parameter box the checks verify, `[lo, hi]` per θ_i, for the scenario's model θ̂. By
-    /// default the box Θ(ε_θ) around θ̂ where the law has the design gain `theta_error` (the
-    /// model-error theories certify their bounds there), else the declared box (the bounds are
-    /// certified over it). A law that assumes its model exact overrides it with the point θ̂.
+    /// The theorem assumes the controller's model θ̂ is the plant's (computed torque, exact
+    /// gravity compensation): its verified parameter set is the point θ̂.
+    fn assumes_exact_model(&self) -> bool {
+        false
+    }
+    /// The parameter box the checks verify, `[lo, hi]` per θ_i, for the scenario's model θ̂: the
+    /// point θ̂ for a law that [assumes its model exact](Theory::assumes_exact_model); the box
+    /// Θ(ε_θ) around θ̂ where the law has the design gain `theta_error` (the model-error theories
+    /// certify their bounds there); else the declared box (the bounds are certified over it).
     fn verified_set(&self, arm: &Arm, gains: &Gains, sc: &Scenario) -> Vec<[f64; 2]> {
+        if self.assumes_exact_model() {
+            return common::model_point(sc);
+        }
         match gains.values.get("theta_error") {
             Some(armgen_gen::controllers::GainValue::Scalar(eps)) => {
                 model_error::theta_box(arm, &sc.theta_hat, *eps)
