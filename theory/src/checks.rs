@@ -71,6 +71,9 @@ impl Uncertainty {
     /// The set in a few words: `the declared box`, `θ̂ only (not robust)`, or `a smaller box: the
     /// smallest share of a declared interval is 10 %`.
     pub fn summary(&self) -> String {
+        if self.names.is_empty() {
+            return "no uncertain parameters declared".into();
+        }
         match self.coverage() {
             Coverage::Declared => "the declared parameter box".into(),
             Coverage::Point => "the model's θ̂ only (no parameter error covered: not robust)".into(),

@@ -47,6 +47,9 @@ impl From<&Report> for ReportSummary {
             simulation: r.simulation_outcome(),
             parameters: match r.uncertainty.as_ref().map(Uncertainty::coverage) {
                 None => "not recorded".into(),
+                Some(_) if r.uncertainty.as_ref().is_some_and(|u| u.names.is_empty()) => {
+                    "none uncertain".into()
+                }
                 Some(Coverage::Declared) => "declared box".into(),
                 Some(Coverage::Point) => "θ̂ only".into(),
                 Some(Coverage::Smaller(share)) => {
