@@ -449,6 +449,20 @@ fn {module}(sc: &Scenario, g: &dyn Fn(&str, usize, usize) -> f64, record: bool) 
                 .map_or("f64::INFINITY".to_string(), |e| format!("{e:?}")))
             .collect::<Vec<_>>()
             .join(", "),
+        region_q = arm
+            .region
+            .q
+            .iter()
+            .map(|[lo, hi]| format!("[{}, {}]", literal(*lo), literal(*hi)))
+            .collect::<Vec<_>>()
+            .join(", "),
+        region_qd = arm
+            .region
+            .qd
+            .iter()
+            .map(|b| literal(*b))
+            .collect::<Vec<_>>()
+            .join(", "),
         parse = parse,
         entries = entries,
         runs = runs,
@@ -495,4 +509,13 @@ fn readme(arm: &Arm, selected: &[&ControllerSpec], command: &str) -> String {
         dir = armgen_reports::render::slug(name),
         list = list.join("\n")
     )
+}
+
+/// `x` as a Rust `f64` expression (`{:?}` prints `inf`, which is not one).
+fn literal(x: f64) -> String {
+    match x {
+        f64::INFINITY => "f64::INFINITY".into(),
+        f64::NEG_INFINITY => "f64::NEG_INFINITY".into(),
+        x => format!("{x:?}"),
+    }
 }

@@ -19,6 +19,7 @@ use std::time::Instant;
 
 /// What a run gives, from the report's simulation samples.
 struct Outcome {
+    /// Control periods simulated (samples − 1).
     steps: usize,
     final_e: Vec<f64>,
     max_e: Vec<f64>,
@@ -28,9 +29,13 @@ struct Outcome {
 }
 
 impl Outcome {
-    fn of(sim: &Simulation, n: usize) -> Outcome {
+    fn of(sim: &Simulation, n: usize, period: f64) -> Outcome {
         let mut o = Outcome {
-            steps: sim.t.len().saturating_sub(1),
+            // A stopped run has no sample of the state that stopped it.
+            steps: match sim.stopped_at {
+                Some(t) => (t / period).round() as usize,
+                None => sim.t.len().saturating_sub(1),
+            },
             final_e: vec![0.0; n],
             max_e: vec![0.0; n],
             peak_tau: vec![0.0; n],
@@ -150,7 +155,7 @@ pub fn run(
     spin.finish();
     let sim = sim.map_err(Failure::Other)?;
     let elapsed = started.elapsed().as_secs_f64();
-    let o = Outcome::of(&sim, prep.arm.dof());
+    let o = Outcome::of(&sim, prep.arm.dof(), sc.dt);
     print_summary(&prep, controller, &sc, &o, elapsed);
     if let Some(x) = &sim.effort_exceeded {
         // The peaks above are the commands; the plant received at most the limits.
@@ -205,7 +210,7 @@ fn print_summary(prep: &Prepared, controller: &str, sc: &Scenario, o: &Outcome, 
         }
     };
     println!(
-        "simulated `{controller}` on `{}` with its generated code: {} s, control period {} s, {} samples in {:.2} s",
+        "simulated `{controller}` on `{}` with its generated code: {} s, control period {} s, {} periods in {:.2} s",
         prep.arm.name, sc.duration, sc.dt, o.steps, elapsed
     );
     println!(

@@ -184,6 +184,74 @@ fn a_new_arm_is_simulated_by_its_compiled_generated_crate() {
     );
 }
 
+/// A new arm's run is held to its region as the bundled arms' runs are: with the starter's speed
+/// bound lowered to 1.3 rad/s (above the trajectory's 1.2566, below what the tuned DCAL's
+/// transient needs), the generated crate's run stops where |q̇3| passes it, `simulate` fails
+/// with the cause, the report's simulation says it, and the last samples before the stop move
+/// at nearly the bound (a finite difference of q, independent of the stop rule).
+#[test]
+fn a_new_arms_run_stops_where_it_leaves_the_region() {
+    let sb = Sandbox::new("region-user");
+    assert!(armgen(sb.path(), &["new", "user_arm"]).status.success());
+    let path = sb.path().join("user_arm.toml");
+    let starter = std::fs::read_to_string(&path).unwrap();
+    let narrow = starter.replacen("qd = 1.5 ", "qd = 1.3 ", 1);
+    assert_ne!(narrow, starter, "the starter's speed bound moved");
+    std::fs::write(&path, narrow).unwrap();
+    let tuned = "kv=30,kp=20,ka=10,gamma=5";
+    let out = armgen(
+        sb.path(),
+        &[
+            "simulate",
+            "user_arm.toml",
+            "--controller",
+            "dcal",
+            "--gains",
+            tuned,
+            "-o",
+            "sim",
+        ],
+    );
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stderr).contains("the state left the region: |q̇3| = 1.30"),
+        "{}",
+        text(&out.stderr)
+    );
+    let csv = std::fs::read_to_string(sb.path().join("sim/user_arm_dcal.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    let [a, b] = [&rows[rows.len() - 2], &rows[rows.len() - 1]];
+    let speed = ((b[3] - a[3]) / (b[0] - a[0])).abs();
+    assert!(
+        (1.2..1.3).contains(&speed),
+        "|q̇3| ≈ {speed} just before the stop"
+    );
+    let out = armgen(
+        sb.path(),
+        &[
+            "report",
+            "user_arm.toml",
+            "--controller",
+            "dcal",
+            "--gains",
+            tuned,
+            "-o",
+            "reports",
+        ],
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let md = std::fs::read_to_string(sb.path().join("reports/user_arm/dcal.md")).unwrap();
+    assert!(
+        md.contains("**Overall verdict: FAIL** — unstable: the simulation stopped at t = "),
+        "{md}"
+    );
+    assert!(md.contains("the state left the region: |q̇3|"), "{md}");
+}
+
 /// The file set of a generated crate, with the chosen controllers only.
 #[test]
 fn generate_into_a_new_directory_writes_a_crate() {
@@ -343,13 +411,15 @@ fn dcal_on_the_starter_arm_fails_with_the_example_gains_and_is_undecided_tuned()
         if gains.is_none() {
             assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
             assert!(text(&out.stdout).contains("FAIL"), "{}", text(&out.stdout));
-            // The sampled loop is unstable (spectral radius ≈ 10 at 0.1 ms); in the simulation the
-            // drives saturate at the starter arm's effort limits from the first sample.
+            // The sampled loop is unstable (spectral radius ≈ 10 at 0.1 ms); in the simulation,
+            // with the drives saturated at the starter's effort limits, the state leaves the
+            // region's speed bound within the first periods.
             assert!(
-                md.contains("**Overall verdict: FAIL** — unstable: the implemented loop is unstable at T = 1e-4 s"),
+                md.contains("**Overall verdict: FAIL** — unstable: the simulation stopped at t = "),
                 "{md}"
             );
-            assert!(md.contains("saturated (joint 1 from t = 0 s)"), "{md}");
+            assert!(md.contains("the state left the region"), "{md}");
+            assert!(md.contains("| Implementation verdict | FAIL |"), "{md}");
         } else {
             assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
             assert!(
