@@ -224,11 +224,19 @@ fn a_new_arms_run_stops_where_it_leaves_the_region() {
         .skip(1)
         .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
         .collect();
+    // The last row is the state that left the region, at the stop's time; over the period
+    // before it the elbow moved at about the bound.
     let [a, b] = [&rows[rows.len() - 2], &rows[rows.len() - 1]];
+    assert!((b[0] - 3e-4).abs() < 1e-12, "last sample at t = {}", b[0]);
+    assert!(
+        text(&out.stderr).contains("stopped at t = 3e-4 s"),
+        "{}",
+        text(&out.stderr)
+    );
     let speed = ((b[3] - a[3]) / (b[0] - a[0])).abs();
     assert!(
-        (1.2..1.3).contains(&speed),
-        "|q̇3| ≈ {speed} just before the stop"
+        (1.2..1.4).contains(&speed),
+        "|q̇3| ≈ {speed} over the last period"
     );
     let out = armgen(
         sb.path(),

@@ -88,8 +88,9 @@ pub fn effort_limits(arm: &armgen_gen::model::Arm) -> Vec<f64> {
 /// given): q outside a joint's box (joints whose box is a full turn or more are not bounded in q)
 /// or |q̇ᵢ| above its speed bound; the command saturated at the effort limits (when given), the
 /// first excess returned. The region is where the report's certified bounds hold; a run that
-/// leaves it is evidence against the report's claim, as a diverging one is. `observe` sees the
-/// command as the controller computed it (before saturation).
+/// leaves it is evidence against the report's claim, as a diverging one is; `observe` sees the
+/// state that left it last, with the command held up to it. `observe` sees the command as the
+/// controller computed it (before saturation).
 pub fn run_in_region<const N: usize, const P: usize, D, C>(
     plant: &D,
     controller: &mut C,
@@ -115,17 +116,32 @@ where
             .and_then(|e| e.get(i).copied())
             .unwrap_or(f64::INFINITY)
     });
+    // The command held over the last period: what drove the state where it is.
+    let mut held = Vector::<N>::zeros();
     closed_loop::run(
         x0,
         &opts,
         |_, t, x| {
+            let state = State { q: x[0], qd: x[1] };
+            let desired: Desired<N> = desired(&sc.trajectory, t);
             if let Some(why) = limits.region.and_then(|r| outside(r, &x[0], &x[1])) {
+                // The state that left the region is the run's last sample, with the command
+                // that was held up to it; no new command is computed.
+                observe(
+                    &Step {
+                        t,
+                        state: &state,
+                        desired: &desired,
+                        tau: &held,
+                        tau_d: &tau_d(t),
+                    },
+                    controller,
+                );
                 left = Some(why);
                 return None;
             }
-            let state = State { q: x[0], qd: x[1] };
-            let desired: Desired<N> = desired(&sc.trajectory, t);
             let tau = controller.step(t, sc.dt, &state, &desired);
+            held = tau;
             observe(
                 &Step {
                     t,

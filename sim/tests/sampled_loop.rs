@@ -83,4 +83,9 @@ fn dcal_example_gains_at_one_millisecond_are_unstable_in_both() {
     assert_eq!(r.implementation_verdict(), Verdict::Fail);
     assert!(r.simulation_stop().is_some());
     assert_eq!(r.verdict(), Verdict::Fail);
+    // The run stops where the state leaves the speed box, and that state is its last sample,
+    // so the table and the plot end where the claim broke.
+    let (t, why) = r.simulation_stop().unwrap();
+    assert!(why.contains("left the region"), "{why}");
+    assert_eq!(r.simulation.as_ref().unwrap().t.last(), Some(&t));
 }
