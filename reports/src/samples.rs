@@ -104,6 +104,14 @@ pub fn read(
     if let (None, Some(x)) = (stopped_at, &effort_exceeded) {
         description.push_str(&format!("\n\n{}", x.sentence()));
     }
+    // Infinite limits are written as `null`: no limit.
+    let effort_limits: Option<Vec<Option<f64>>> = match &v["effort_limits"] {
+        serde_json::Value::Null => None,
+        x => Some(
+            serde_json::from_value(x.clone()).map_err(|e| bad(format!("`effort_limits`: {e}")))?,
+        ),
+    }
+    .filter(|l: &Vec<Option<f64>>| l.iter().any(Option::is_some));
     let sim = Simulation {
         t,
         q: get("q")?,
@@ -116,6 +124,7 @@ pub fn read(
         stopped_at,
         stop_cause,
         effort_exceeded,
+        effort_limits,
     };
     sim.validate().map_err(bad)?;
     Ok(sim)
@@ -170,6 +179,12 @@ mod tests {
             .unwrap()
             .effort_exceeded
             .is_none());
+        let limited = ran.replace("\"limit\":1.5}", "\"limit\":1.5},\"effort_limits\":[1.5]");
+        let sim = read(&limited, &sc, "pd-gravity", false, "a").unwrap();
+        assert_eq!(sim.effort_limits, Some(vec![Some(1.5)]));
+        let unlimited = ran.replace("\"limit\":1.5}", "\"limit\":1.5},\"effort_limits\":[null]");
+        let sim = read(&unlimited, &sc, "pd-gravity", false, "a").unwrap();
+        assert_eq!(sim.effort_limits, None);
         let bad = ran.replace("\"joint\":0", "\"joint\":\"one\"");
         assert!(read(&bad, &sc, "pd-gravity", false, "a")
             .unwrap_err()

@@ -245,6 +245,14 @@ impl Recorder {
         }
     }
 
+    /// Records the effort limits the run is held to (none when every one is infinite), for
+    /// the torque plot.
+    pub fn effort_limits(&mut self, limits: Option<&[f64]>) {
+        self.sim.effort_limits = limits
+            .filter(|l| l.iter().any(|x| x.is_finite()))
+            .map(|l| l.iter().map(|&x| x.is_finite().then_some(x)).collect());
+    }
+
     /// Records a step; `theta_hat` is the controller's estimate, if it has one.
     pub fn record<const N: usize>(&mut self, s: &Step<'_, N>, theta_hat: Option<&[f64]>) {
         let keep = self.count.is_multiple_of(self.every);

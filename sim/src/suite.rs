@@ -288,6 +288,7 @@ where
     C: armgen::Controller<N>,
 {
     let mut rec = Recorder::new(sc.record_every, sc.described_loop());
+    rec.effort_limits(limits.effort);
     let out = simulate::run_in_region(plant, c, sc, limits, |s, c| {
         let th = adaptive.then(|| theta_hat(c));
         rec.record(s, th.as_deref());

@@ -69,6 +69,8 @@ fn a_run_that_needs_more_than_the_effort_is_not_pass() {
         x.t
     );
     assert!(max_error(&tight) > max_error(&free));
+    assert_eq!(s.effort_limits, Some(vec![Some(0.5 * peak); 2]));
+    assert!(free.simulation.as_ref().unwrap().effort_limits.is_none());
     assert_eq!(tight.theorem_verdict(), Verdict::Pass);
     assert_eq!(tight.implementation_verdict(), Verdict::Pass);
     assert_ne!(tight.verdict(), Verdict::Pass);

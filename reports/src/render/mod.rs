@@ -180,6 +180,10 @@ pub struct Simulation {
     /// limit); absent when the command stayed within every limit the arm declares.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub effort_exceeded: Option<EffortExceeded>,
+    /// Each joint's effort limit the run was held to (N·m or N; `null` for a joint without one),
+    /// drawn on the torque plot; absent when the arm declares none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub effort_limits: Option<Vec<Option<f64>>>,
 }
 
 /// A command beyond a joint's effort limit: the loop ran saturated, which the theorems do not
@@ -234,6 +238,7 @@ impl Simulation {
             stopped_at: None,
             stop_cause: None,
             effort_exceeded: None,
+            effort_limits: None,
         }
     }
 

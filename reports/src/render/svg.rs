@@ -99,7 +99,16 @@ pub fn render_svgs(report: &Report) -> Vec<(String, String)> {
                 Signal::Torque => &sim.tau,
                 Signal::Estimates => sim.theta_hat.as_ref().expect("spec only when present"),
             };
-            let svg = line_plot(&spec, &sim.t, m);
+            // The torque plot shows the effort limits the run was held to, ±limit per joint.
+            let limits: Vec<(usize, f64)> = match (spec.which, &sim.effort_limits) {
+                (Signal::Torque, Some(l)) => l
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(j, x)| x.map(|x| (j, x)))
+                    .collect(),
+                _ => Vec::new(),
+            };
+            let svg = line_plot(&spec, &sim.t, m, &limits);
             (spec.file, svg)
         })
         .collect()
@@ -172,7 +181,9 @@ fn padded_range(lo: f64, hi: f64) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-fn line_plot(spec: &PlotSpec, t: &[f64], m: &Matrix) -> String {
+/// Plots the columns of `m` against `t`, with a thin horizontal pair of lines at ±`limit` for
+/// each `(column, limit)` of `limits`.
+fn line_plot(spec: &PlotSpec, t: &[f64], m: &Matrix, limits: &[(usize, f64)]) -> String {
     let ncol = m.iter().map(Vec::len).max().unwrap_or(0);
     let series: Vec<Vec<Vec<(f64, f64)>>> = (0..ncol)
         .map(|j| {
@@ -195,12 +206,16 @@ fn line_plot(spec: &PlotSpec, t: &[f64], m: &Matrix) -> String {
             padded_range(lo, hi)
         }
     };
+    let lmax = limits
+        .iter()
+        .map(|l| l.1.abs())
+        .fold(f64::NEG_INFINITY, f64::max);
     let (y0, y1) = padded_range(
-        fold(f64::min, f64::INFINITY, |p| p.1),
-        fold(f64::max, f64::NEG_INFINITY, |p| p.1),
+        fold(f64::min, f64::INFINITY, |p| p.1).min(-lmax),
+        fold(f64::max, f64::NEG_INFINITY, |p| p.1).max(lmax),
     );
     let mut out = String::new();
-    draw(&mut out, spec, &series, (x0, x1), (y0, y1))
+    draw(&mut out, spec, &series, limits, (x0, x1), (y0, y1))
         .unwrap_or_else(|e| panic!("plot {} failed: {e}", spec.file));
     out
 }
@@ -211,6 +226,7 @@ fn draw(
     out: &mut String,
     spec: &PlotSpec,
     series: &[Series],
+    limits: &[(usize, f64)],
     (x0, x1): (f64, f64),
     (y0, y1): (f64, f64),
 ) -> Result<(), Box<dyn std::error::Error>> {
@@ -239,6 +255,18 @@ fn draw(
             if r == 0 {
                 s.label(label.clone()).legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+            }
+        }
+    }
+    for &(j, limit) in limits {
+        let color = PALETTE[j % PALETTE.len()].mix(0.6);
+        for (k, y) in [limit, -limit].into_iter().enumerate() {
+            let s =
+                chart.draw_series(LineSeries::new([(x0, y), (x1, y)], color.stroke_width(1)))?;
+            if k == 0 {
+                s.label(format!("±limit {}", j + 1)).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(1))
                 });
             }
         }

@@ -176,6 +176,7 @@ fn sample() -> Report {
             stopped_at: None,
             stop_cause: None,
             effort_exceeded: None,
+            effort_limits: None,
         }),
         conclusions: vec![],
         provenance: Provenance::new("two_link"),
@@ -819,4 +820,30 @@ fn a_saturated_run_keeps_a_certified_report_from_pass() {
     // Without a stop nothing else changes: a FAIL still wins.
     r.implementation = Some(implementation(Verdict::Fail));
     assert_eq!(r.verdict(), Verdict::Fail);
+}
+
+/// The torque plot draws ±limit for each joint with an effort limit, within its y range; a plot
+/// without limits has no such line.
+#[test]
+fn the_torque_plot_draws_the_effort_limits() {
+    let mut r = sample();
+    let plain = render_svgs(&r);
+    assert!(plain.iter().all(|(_, svg)| !svg.contains("±limit")));
+    r.simulation.as_mut().unwrap().effort_limits = Some(vec![Some(500.0), None]);
+    let svgs = render_svgs(&r);
+    let (_, torque) = svgs
+        .iter()
+        .find(|(f, _)| f.ends_with("-torque.svg"))
+        .unwrap();
+    assert!(
+        torque.contains("±limit 1") && !torque.contains("±limit 2"),
+        "{torque}"
+    );
+    // The axis reaches the limit (500), far above the sample's torques.
+    assert!(torque.contains("\n500\n"), "{torque}");
+    let (_, error) = svgs
+        .iter()
+        .find(|(f, _)| f.ends_with("-error.svg"))
+        .unwrap();
+    assert!(!error.contains("±limit"));
 }
