@@ -114,6 +114,24 @@ fn simulate_runs_the_generated_code_of_a_bundled_arm_and_writes_csv() {
     assert!(!out.stderr.contains(&b'\r') && !out.stderr.contains(&0x1b));
 }
 
+/// `armgen report user_arm.toml --controller dcal --gains GAINS -o reports` in the sandbox (it
+/// must succeed); the report's Markdown.
+fn user_arm_dcal_report(sb: &Sandbox, gains: &str) -> String {
+    let args = [
+        "report",
+        "user_arm.toml",
+        "--controller",
+        "dcal",
+        "--gains",
+        gains,
+        "-o",
+        "reports",
+    ];
+    let out = armgen(sb.path(), &args);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    std::fs::read_to_string(sb.path().join("reports/user_arm/dcal.md")).unwrap()
+}
+
 /// A new arm's closed loop is simulated by its own generated code: `simulate` and `report` build
 /// the generated crate with cargo and run it (the samples are those of the compiled example).
 #[test]
@@ -159,21 +177,7 @@ fn a_new_arm_is_simulated_by_its_compiled_generated_crate() {
     let e: f64 = last[7..10].iter().map(|x| x * x).sum::<f64>().sqrt();
     assert!(e < 0.05 && e.is_finite(), "‖e(2 s)‖ = {e}");
     // The report says where its samples come from.
-    let out = armgen(
-        sb.path(),
-        &[
-            "report",
-            "user_arm.toml",
-            "--controller",
-            "dcal",
-            "--gains",
-            tuned,
-            "-o",
-            "reports",
-        ],
-    );
-    assert!(out.status.success(), "{}", text(&out.stderr));
-    let md = std::fs::read_to_string(sb.path().join("reports/user_arm/dcal.md")).unwrap();
+    let md = user_arm_dcal_report(&sb, tuned);
     assert!(
         md.contains("The samples come from the compiled generated code"),
         "{md}"
@@ -238,21 +242,7 @@ fn a_new_arms_run_stops_where_it_leaves_the_region() {
         (1.2..1.4).contains(&speed),
         "|q̇3| ≈ {speed} over the last period"
     );
-    let out = armgen(
-        sb.path(),
-        &[
-            "report",
-            "user_arm.toml",
-            "--controller",
-            "dcal",
-            "--gains",
-            tuned,
-            "-o",
-            "reports",
-        ],
-    );
-    assert!(out.status.success(), "{}", text(&out.stderr));
-    let md = std::fs::read_to_string(sb.path().join("reports/user_arm/dcal.md")).unwrap();
+    let md = user_arm_dcal_report(&sb, tuned);
     assert!(
         md.contains("**Overall verdict: FAIL** — unstable: the simulation stopped at t = "),
         "{md}"
