@@ -158,7 +158,7 @@ fn no_simulation_contradicts_a_pass() {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0x5eed_f415);
     let prep = Prepared::bundled(BundledArm::find("two_link").unwrap());
     let ctx = Context::new(&prep.arm, &prep.dynamics);
-    let mut tried = 0;
+    let (mut tried, mut simulated) = (0, 0);
     let mut passes = Vec::new();
     let mut contradictions = Vec::new();
     for th in theory::all()
@@ -177,6 +177,7 @@ fn no_simulation_contradicts_a_pass() {
                 contradictions.extend(c);
             }
         }
+        simulated += passed;
         passes.push(format!("{}: {passed}", th.spec().slug));
     }
     eprintln!("{tried} instances drawn; PASS instances simulated per controller: {passes:?}");
@@ -188,10 +189,6 @@ fn no_simulation_contradicts_a_pass() {
     );
     // The test must have something to falsify: the computed-torque family passes over most of
     // the drawn range (per joint the held loop is stable for T < 2/k_v, and k_v ≤ 4·1.4·20 here).
-    let simulated: usize = passes
-        .iter()
-        .filter_map(|p| p.rsplit(' ').next()?.parse::<usize>().ok())
-        .sum();
     assert!(
         simulated >= instances(),
         "only {simulated} PASS instances: {passes:?}"

@@ -7,22 +7,18 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::process::Command;
 
-/// Each package outside the workspace and the feature sets cargo resolves for it, from
-/// `cargo tree` with the given extra arguments.
-fn feature_sets(extra: &[&str]) -> BTreeMap<String, BTreeSet<String>> {
-    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+/// The workspace root.
+const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+
+/// `cargo tree --offline --locked ARGS --prefix none --format FORMAT` at the workspace root:
+/// its output, one line per package.
+fn cargo_tree(args: &[&str], format: &str) -> String {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let out = Command::new(cargo)
-        .current_dir(root)
-        .args([
-            "tree",
-            "--workspace",
-            "--offline",
-            "--locked",
-            "--no-dedupe",
-        ])
-        .args(extra)
-        .args(["--prefix", "none", "--format", "{p}|{f}"])
+        .current_dir(ROOT)
+        .args(["tree", "--offline", "--locked"])
+        .args(args)
+        .args(["--prefix", "none", "--format", format])
         .output()
         .expect("cargo tree runs");
     assert!(
@@ -30,8 +26,18 @@ fn feature_sets(extra: &[&str]) -> BTreeMap<String, BTreeSet<String>> {
         "cargo tree failed: {}",
         String::from_utf8_lossy(&out.stderr)
     );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// Each package outside the workspace and the feature sets cargo resolves for it, from
+/// `cargo tree` with the given extra arguments.
+fn feature_sets(extra: &[&str]) -> BTreeMap<String, BTreeSet<String>> {
+    let out = cargo_tree(
+        &[&["--workspace", "--no-dedupe"], extra].concat(),
+        "{p}|{f}",
+    );
     let mut features: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
-    for line in String::from_utf8_lossy(&out.stdout).lines() {
+    for line in out.lines() {
         let Some((package, f)) = line.split_once('|') else {
             continue;
         };
@@ -95,35 +101,15 @@ fn the_doc_build_resolves_the_features_of_the_test_build() {
 /// each of them would compile twice, once per profile.
 #[test]
 fn the_proc_macros_workspace_dependencies_have_one_profile() {
-    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let out = Command::new(cargo)
-        .current_dir(root)
-        .args([
-            "tree",
-            "-p",
-            "armgen-macros",
-            "--offline",
-            "--locked",
-            "-e",
-            "normal",
-        ])
-        .args(["--prefix", "none", "--format", "{p}"])
-        .output()
-        .expect("cargo tree runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let manifest = std::fs::read_to_string(format!("{root}/Cargo.toml")).unwrap();
+    let out = cargo_tree(&["-p", "armgen-macros", "-e", "normal"], "{p}");
+    let manifest = std::fs::read_to_string(format!("{ROOT}/Cargo.toml")).unwrap();
     let manifest: toml::Table = manifest.parse().expect("the workspace manifest parses");
     let packages = manifest["profile"]["dev"]["package"]
         .as_table()
         .expect("[profile.dev.package.*] entries");
     let mut missing = Vec::new();
     let mut members = 0;
-    for line in String::from_utf8_lossy(&out.stdout).lines() {
+    for line in out.lines() {
         // Workspace members carry their path: `armgen-gen v0.1.0 (/…/gen)`.
         if !line.contains(" (/") || line.contains("(proc-macro)") {
             continue;
@@ -155,21 +141,8 @@ fn the_proc_macros_workspace_dependencies_have_one_profile() {
 /// into a test, the CLI or the verifier: those stay at `package."*"`'s opt-level 2.
 #[test]
 fn unoptimised_dependencies_run_only_inside_the_compiler() {
-    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let packages = |edges: &str| -> BTreeSet<(String, String)> {
-        let out = Command::new(&cargo)
-            .current_dir(root)
-            .args(["tree", "--workspace", "--offline", "--locked", "-e", edges])
-            .args(["--prefix", "none", "--format", "{p}"])
-            .output()
-            .expect("cargo tree runs");
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        String::from_utf8_lossy(&out.stdout)
+        cargo_tree(&["--workspace", "-e", edges], "{p}")
             .lines()
             .filter(|l| !l.contains(" (/"))
             .filter_map(|l| {
@@ -186,7 +159,7 @@ fn unoptimised_dependencies_run_only_inside_the_compiler() {
         None => spec == name,
         Some((n, v)) => n == name && (version == v || version.starts_with(&format!("{v}."))),
     };
-    let manifest = std::fs::read_to_string(format!("{root}/Cargo.toml")).unwrap();
+    let manifest = std::fs::read_to_string(format!("{ROOT}/Cargo.toml")).unwrap();
     let manifest: toml::Table = manifest.parse().expect("the workspace manifest parses");
     let overrides = manifest["profile"]["dev"]["package"]
         .as_table()
