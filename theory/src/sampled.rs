@@ -130,7 +130,6 @@ pub fn not_modelled(period: f64, why: &str) -> Implementation {
 
 /// Checks the sampled loop `lp` at period `period` s on `ctx`'s arm.
 pub fn check(ctx: &Context<'_>, lp: &SampledLoop, period: f64) -> Implementation {
-    let n = ctx.n();
     let mut rows = Vec::new();
     let (w_range, mu_note) = match ctx.bounds(ThetaRange::Uncertain) {
         Ok(mb) if mb.mu1.certified[0] > 0.0 && mb.mu2.certified[1].is_finite() => (
@@ -270,7 +269,6 @@ pub fn check(ctx: &Context<'_>, lp: &SampledLoop, period: f64) -> Implementation
             fmt_num(rho)
         ),
     };
-    let _ = n;
     Implementation {
         period,
         verdict,
