@@ -77,7 +77,7 @@ pub fn report(
     let t0 = Instant::now();
     let mut checks = theory::run_check(th, ctx, &gains);
     let t_check = t0.elapsed().as_secs_f64();
-    let scenario = th.scenario(arm);
+    let scenario = theory::scenario_for(th, arm, &gains);
     let t1 = Instant::now();
     let simulation = match samples.simulate(th, &gains, &scenario) {
         Ok(sim) => Some(sim),
@@ -89,6 +89,7 @@ pub fn report(
         }
     };
     samples.extend(th, &gains, &scenario, &mut checks);
+    let implementation = theory::implementation(th, ctx, &gains, scenario.dt, &checks);
     let t_sim = t1.elapsed().as_secs_f64();
     let spec = th.spec();
     let mut report = Report {
@@ -103,7 +104,7 @@ pub fn report(
         lmis: checks.lmis,
         certificates: checks.certificates,
         control_period: Some(scenario.dt),
-        implementation: Some(theory::implementation(th, ctx, &gains, scenario.dt)),
+        implementation: Some(implementation),
         uncertainty: Some(theory::uncertainty(th, arm, &gains, &scenario)),
         simulation,
         claims: Vec::new(),
@@ -130,12 +131,13 @@ pub fn report(
             .collect(),
         ),
     };
-    // A claim is established only under a PASS theorem, so it is checked once the verdict is known.
-    let theorem = report.theorem_verdict();
+    // A claim is established for the simulated (sampled) loop only when the theorem and the
+    // implemented loop are PASS, so it is checked once both verdicts are known.
+    let basis = report.claims_basis();
     report.claims = checks
         .claims
         .into_iter()
-        .map(|c| ClaimCheck::of(c, report.simulation.as_ref(), theorem))
+        .map(|c| ClaimCheck::of(c, report.simulation.as_ref(), basis))
         .collect();
     Ok(report)
 }

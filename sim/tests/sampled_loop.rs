@@ -89,3 +89,53 @@ fn dcal_example_gains_at_one_millisecond_are_unstable_in_both() {
     assert!(why.contains("left the region"), "{why}");
     assert_eq!(r.simulation.as_ref().unwrap().t.last(), Some(&t));
 }
+
+/// Craig's small-gain design held at T = 19.3 ms (T·√k_p ≈ 0.2), the plant at the corner of
+/// Θ(ε_θ = 0.01): the run of the sampled loop exceeds the continuous-time bound
+/// sup‖e‖∞ ≤ γ_e h* (by 23 % when written), which the report claimed before the claims were
+/// carried over to the sampled loop. Now the report claims the sampled loop's bound
+/// (larger), and the run respects it, or it claims nothing for the sampled loop and is not PASS.
+#[test]
+fn craig_claims_are_those_of_the_sampled_loop() {
+    use armgen_gen::controllers::{gains::input, GainValue, Gains};
+    use armgen_theory::checks::Signal;
+    let p = prepared(0.0193);
+    let ctx = Context::new(&p.arm, &p.dynamics);
+    let th = armgen_theory::theory("craig-small-gain").unwrap();
+    let given = input(&[
+        ("kp", GainValue::Scalar(131.0)),
+        ("kv", GainValue::Scalar(16.5)),
+        ("theta_error", GainValue::Scalar(0.01)),
+    ]);
+    let gains = Gains::resolve(th.spec(), 2, p.arm.params.len(), &given).unwrap();
+    let continuous = armgen_theory::craig_small_gain::error_bound(&ctx, &gains).unwrap();
+    let r = suite::report(&p, &ctx, "craig-small-gain", Some(&given)).unwrap();
+    let [peak, _] = r.simulation.as_ref().unwrap().peak(Signal::EInf).unwrap();
+    assert!(
+        peak > continuous,
+        "the run's sup‖e‖∞ = {peak} is within the continuous-time bound {continuous}: this instance no longer shows the difference"
+    );
+    let claim = r
+        .claims
+        .iter()
+        .find(|c| c.claim.signal == Signal::EInf && c.claim.for_all_t)
+        .expect("an ‖e‖∞ claim");
+    if r.implementation_verdict() == Verdict::Pass {
+        assert!(
+            claim.claim.value >= peak,
+            "claimed {} < run {peak}",
+            claim.claim.value
+        );
+        assert_eq!(claim.verdict, Some(Verdict::Pass));
+        assert_eq!(r.verdict(), Verdict::Pass, "{}", r.verdict_meaning());
+    } else {
+        assert_ne!(claim.verdict, Some(Verdict::Fail));
+        assert_ne!(r.verdict(), Verdict::Pass);
+    }
+    eprintln!(
+        "T = 19.3 ms: run {peak}, continuous bound {continuous}, claimed {} ({:?}), implementation {:?}",
+        claim.claim.value,
+        claim.claim.name,
+        r.implementation_verdict()
+    );
+}

@@ -504,13 +504,9 @@ impl Theory for ApproximateCt {
             Claim::sup("sup ‖ė‖ on the invariant set from x(0)", Signal::Ed, ed_sup),
             Claim::ultimate("ultimate bound on ‖e‖", Signal::E, a.e_ultimate),
         ];
-        let (rows, bounds) = crate::effort::inverse_dynamics_rows(
-            ctx,
-            &sc,
-            [&gains.diagonal("kp"), &gains.diagonal("kv")],
-            &out.claims,
-            (SOURCE, "kp"),
-        );
+        crate::sampled::carry_claims(&mut out, ctx, &sc, [&kp, &kv], &t, speed_room);
+        let (rows, bounds) =
+            crate::effort::inverse_dynamics_rows(ctx, &sc, [&kp, &kv], &out.claims, (SOURCE, "kp"));
         out.conditions.extend(rows);
         out.bounds.extend(bounds);
         out

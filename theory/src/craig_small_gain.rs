@@ -332,6 +332,7 @@ impl Theory for CraigSmallGain {
                         ed_sup,
                     ),
                 ];
+                crate::sampled::carry_claims(&mut out, ctx, &sc, [&kp, &kv], &t, speed_room);
                 let (rows, bounds) = crate::effort::inverse_dynamics_rows(
                     ctx,
                     &sc,

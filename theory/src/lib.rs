@@ -62,6 +62,7 @@ use crate::checks::{BoundEntry, Condition, LmiEntry, Theorem};
 use crate::scenario::Scenario;
 use armgen_certify::bounds::model_error::ModelErrorBounds;
 use armgen_certify::bounds::{arm_bounds, ModelBounds, ModelBoundsOptions, ThetaRange};
+use armgen_certify::verdict::Verdict;
 use armgen_gen::controllers::{ControllerSpec, GainInput, Gains};
 use armgen_gen::dynamics::Dynamics;
 use armgen_gen::model::Arm;
@@ -75,6 +76,9 @@ pub struct Context<'a> {
     pub arm: &'a Arm,
     /// Its symbolic dynamics (the same expressions the generated code evaluates).
     pub dynamics: &'a Dynamics,
+    /// The control period T the implemented loop runs at, s: the arm's
+    /// ([`Arm::period`]) unless [`Context::with_period`] says otherwise.
+    pub period: f64,
     nominal: OnceLock<Result<ModelBounds, String>>,
     uncertain: OnceLock<Result<ModelBounds, String>>,
     /// Model-error bounds by (θ̂, ε_θ) bit patterns: eight theories use the same ones.
@@ -89,10 +93,17 @@ impl<'a> Context<'a> {
         Context {
             arm,
             dynamics,
+            period: arm.period(),
             nominal: OnceLock::new(),
             uncertain: OnceLock::new(),
             model_errors: Mutex::new(BTreeMap::new()),
         }
+    }
+
+    /// The same context with the control period `period` s (`controller!`'s `period = …`).
+    pub fn with_period(mut self, period: f64) -> Context<'a> {
+        self.period = period;
+        self
     }
 
     /// The model-error bounds of the model θ̂ = `theta_hat` against the plants of the box
@@ -152,6 +163,10 @@ pub struct Checks {
     /// The bounds on the scenario's run the theorem concludes (sup ‖e‖, ultimate bounds), for the
     /// simulation to be checked against.
     pub claims: Vec<checks::Claim>,
+    /// The claims carried over to the loop as implemented (sampled at [`Context::period`], the
+    /// command held): the row that derives them ([`sampled::claims_row`]), `None` for a theory
+    /// that derives none.
+    pub sampled: Option<checks::ImplementationRow>,
 }
 
 /// A controller's theory.
@@ -218,6 +233,35 @@ pub trait Theory: Sync {
     }
 }
 
+/// The scenario of `th` for `arm` with `gains`: [`Theory::scenario`] with the simulated plant
+/// moved into the verified parameter set where it lies outside (a theory's example plant sits at
+/// a corner of the set its example gains verify; smaller design gains verify a smaller set, and a
+/// run against a plant outside it would test nothing the report claims).
+pub fn scenario_for(th: &dyn Theory, arm: &Arm, gains: &Gains) -> Scenario {
+    let mut sc = th.scenario(arm);
+    let verified = th.verified_set(arm, gains, &sc);
+    let mut moved = Vec::new();
+    for (i, (t, [lo, hi])) in sc.theta_plant.iter_mut().zip(&verified).enumerate() {
+        let c = t.clamp(*lo, *hi);
+        if c != *t {
+            moved.push(format!(
+                "{} {} → {}",
+                arm.params.get(i).map_or("θ", |p| p.name.as_str()),
+                format::fmt_num(*t),
+                format::fmt_num(c)
+            ));
+            *t = c;
+        }
+    }
+    if !moved.is_empty() {
+        sc.description.push_str(&format!(
+            " The plant's parameters are moved into the verified set these gains give: {}.",
+            moved.join(", ")
+        ));
+    }
+    sc
+}
+
 /// The parameter set `th` verifies with `gains`, beside the declared one.
 pub fn uncertainty(
     th: &dyn Theory,
@@ -256,17 +300,39 @@ pub fn run_check(th: &dyn Theory, ctx: &Context<'_>, gains: &Gains) -> Checks {
 }
 
 /// The check of `th`'s implemented loop with `gains` at the control period `period` s
-/// ([`sampled`]).
+/// ([`sampled`]), given the theorem's `checks`: where the theorem claims bounds on the run, the
+/// implemented loop is PASS only if they were carried over to it ([`Checks::sampled`]).
 pub fn implementation(
     th: &dyn Theory,
     ctx: &Context<'_>,
     gains: &Gains,
     period: f64,
+    checks: &Checks,
 ) -> checks::Implementation {
-    match th.sampled_loop(ctx, gains) {
+    let mut imp = match th.sampled_loop(ctx, gains) {
         Ok(lp) => sampled::check(ctx, &lp, period),
-        Err(why) => sampled::not_modelled(period, &why),
+        Err(why) => return sampled::not_modelled(period, &why),
+    };
+    // Evidence of instability needs no word on the bounds.
+    if imp.verdict == Verdict::Fail || checks.claims.iter().all(|c| !c.for_all_t) {
+        return imp;
     }
+    let row = checks.sampled.clone().unwrap_or_else(|| {
+        sampled::claims_row(
+            period,
+            Err("the theory derives no bound for the sampled loop".into()),
+        )
+    });
+    if imp.verdict == Verdict::Pass && row.verdict != Verdict::Pass {
+        imp.verdict = Verdict::Inconclusive;
+        imp.summary = format!(
+            "stable but its bounds not certified at T = {} s: the sampled error loop is quadratically \
+             stable, but the bounds the theorem claims are not carried over to it",
+            format::fmt_num(period)
+        );
+    }
+    imp.rows.push(row);
+    imp
 }
 
 /// Gives every counted row whose name starts with a conclusion's prefix that conclusion's id.

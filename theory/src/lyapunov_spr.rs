@@ -623,16 +623,10 @@ impl Theory for LyapunovSpr {
         ];
         // The law commands q̈_d + 2a(ė + 2e): K_v = 2a, K_p = 4a.
         let a_gain = gains.diagonal("a");
-        let (rows, bounds) = crate::effort::inverse_dynamics_rows(
-            ctx,
-            &sc,
-            [
-                &a_gain.iter().map(|x| 4.0 * x).collect::<Vec<_>>(),
-                &a_gain.iter().map(|x| 2.0 * x).collect::<Vec<_>>(),
-            ],
-            &out.claims,
-            (SOURCE, "a"),
-        );
+        let (kp, kv): (Vec<f64>, Vec<f64>) = a_gain.iter().map(|x| (4.0 * x, 2.0 * x)).unzip();
+        crate::sampled::carry_claims(&mut out, ctx, &sc, [&kp, &kv], &t, speed_room);
+        let (rows, bounds) =
+            crate::effort::inverse_dynamics_rows(ctx, &sc, [&kp, &kv], &out.claims, (SOURCE, "a"));
         out.conditions.extend(rows);
         out.bounds.extend(bounds);
         out

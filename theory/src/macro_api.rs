@@ -340,7 +340,7 @@ pub fn check(input: &ControllerInput, manifest_dir: Option<&str>) -> Result<Chec
                 format!("internal error: no theory for `{}`", spec.slug),
             )
         })?;
-        let ctx = Context::new(arm, &loaded.dynamics);
+        let ctx = Context::new(arm, &loaded.dynamics).with_period(period);
         let checks = crate::run_check(th, &ctx, &gains);
         let theorem = th.theorem();
         let cite = format!("{} ({})", theorem.name, theorem.source);
@@ -382,7 +382,7 @@ pub fn check(input: &ControllerInput, manifest_dir: Option<&str>) -> Result<Chec
             }
         }
         if problems.is_empty() && input.continuous_only.is_none() {
-            let imp = crate::implementation(th, &ctx, &gains, period);
+            let imp = crate::implementation(th, &ctx, &gains, period, &checks);
             if imp.verdict != Verdict::Pass {
                 let span = input
                     .period

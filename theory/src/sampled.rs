@@ -13,12 +13,16 @@
 //! * otherwise INCONCLUSIVE, and for a law with states or switching the check does not model
 //!   (filters, compensators, learning memory, adaptation through the model, sliding terms).
 
+use crate::checks::{Claim, Signal};
 use crate::checks::{Implementation, ImplementationRow};
 use crate::format::fmt_num;
+use crate::model_error::Terms;
 use crate::scenario::Scenario;
+use crate::small_gain::fixed_point;
 use crate::Context;
 use armgen_certify::bounds::ThetaRange;
 use armgen_certify::lmi::sampled::SampledErrorLoop;
+use armgen_certify::lmi::sampled_linf::{FreePeaks, SampledGains, SampledPd};
 use armgen_certify::verdict::Verdict;
 use armgen_gen::controllers::Gains;
 use nalgebra::DMatrix;
@@ -328,4 +332,231 @@ fn inverse_mass(ctx: &Context<'_>, q: &[f64]) -> Option<DMatrix<f64>> {
     let m = d.graph.eval_all(&d.mass_matrix, &env);
     let m = DMatrix::from_row_slice(d.n, d.n, &m);
     m.cholesky().map(|c| c.inverse())
+}
+
+/// The bounds of a model-error computed-torque law τ = M̂(q)(q̈_d + K_v ė + K_p e) + N̂(q, q̇)
+/// for its loop as implemented, by the small-gain argument of the input-output design with the
+/// sampled loop's gains (see [`carry_over`]).
+#[derive(Clone, Debug)]
+pub struct SampledBound {
+    /// W* ≥ sup ‖w‖∞, the input of the held PD loop, rad/s².
+    pub w: f64,
+    /// sup ‖e(t)‖∞, rad.
+    pub e: f64,
+    /// sup ‖ė(t)‖∞, rad/s.
+    pub ed: f64,
+    /// The largest gains over the joints (w → e, ė, u).
+    pub gains: SampledGains,
+    /// The largest free-response peaks over the joints.
+    pub free: FreePeaks,
+    /// The fixed-point terms [A2, B1, C0].
+    pub terms: [f64; 3],
+}
+
+/// Carries the bounds of a model-error computed-torque law over to its sampled loop, in the
+/// implementation model above (M(q) and the model terms frozen over a period): the held command
+/// gives ë = −K x_k + w, w(t) = −η_k + (q̈_d(t) − q̈_d(t_k)), with η_k the model error at the
+/// sample, ‖η_k‖∞ ≤ √nβ‖Kx_k‖∞ + d0 + d1√n‖ė_k‖∞ + d2 n‖ė_k‖∞² ([`crate::model_error`]), and
+/// ‖q̈_d(t) − q̈_d(t_k)‖∞ ≤ j = T max sup|q⃛_d,i|. With the held loop's certified peak gains
+/// γ_u, γ_ė, γ_e and free-response peaks f from x(0) ([`SampledPd`], per joint, the largest
+/// taken), ‖Kx_k‖∞ ≤ f_u + γ_u W and ‖ė‖∞ ≤ f_ė + γ_ė W on every [0, t_k), so by induction over
+/// the samples W = sup‖w‖∞ obeys W ≤ C0 + B1 W + A2 W²; its smaller root W* gives
+/// sup‖e‖∞ ≤ f_e + γ_e W*, sup‖ė‖∞ ≤ f_ė + γ_ė W*.
+pub fn carry_over(
+    kp: &[f64],
+    kv: &[f64],
+    period: f64,
+    t: &Terms,
+    sc: &Scenario,
+) -> Result<SampledBound, String> {
+    let n = kp.len();
+    let mut gains = SampledGains {
+        e: 0.0,
+        ed: 0.0,
+        u: 0.0,
+        block: 0,
+    };
+    let mut free = FreePeaks {
+        e: 0.0,
+        ed: 0.0,
+        u: 0.0,
+    };
+    for i in 0..n {
+        let pd = SampledPd {
+            kp: kp[i],
+            kv: kv[i],
+            period,
+        };
+        let g = pd.gains().map_err(|e| format!("joint {}: {e}", i + 1))?;
+        let [qd, qdd, ..] = sc.trajectory.joint(i, 0.0);
+        let f = pd
+            .free_response([qd - sc.q0[i], qdd - sc.qd0[i]])
+            .map_err(|e| format!("joint {}: {e}", i + 1))?;
+        gains = SampledGains {
+            e: gains.e.max(g.e),
+            ed: gains.ed.max(g.ed),
+            u: gains.u.max(g.u),
+            block: gains.block.max(g.block),
+        };
+        free = FreePeaks {
+            e: free.e.max(f.e),
+            ed: free.ed.max(f.ed),
+            u: free.u.max(f.u),
+        };
+    }
+    let rn = (n as f64).sqrt();
+    let j = period
+        * sc.trajectory
+            .sup_jerk()
+            .iter()
+            .fold(0.0f64, |m, &x| m.max(x));
+    let [d0, d1, d2] = t.d;
+    let up = 1.0 + 1e-12;
+    let c0 =
+        (j + d0 + rn * t.beta * free.u + d1 * rn * free.ed + d2 * n as f64 * free.ed * free.ed)
+            * up;
+    let b1 =
+        (rn * t.beta * gains.u + d1 * rn * gains.ed + 2.0 * d2 * n as f64 * free.ed * gains.ed)
+            * up;
+    let a2 = d2 * n as f64 * gains.ed * gains.ed * up;
+    let w = fixed_point(a2, b1, c0).ok_or_else(|| {
+        format!(
+            "the small-gain inequality of the sampled loop, W ≤ {} + {}W + {}W², has no root \
+             (B1 ≥ 1 or (1 − B1)² ≤ 4A2C0; held-loop gains γ_u = {}, γ_ė = {})",
+            fmt_num(c0),
+            fmt_num(b1),
+            fmt_num(a2),
+            fmt_num(gains.u),
+            fmt_num(gains.ed)
+        )
+    })?;
+    Ok(SampledBound {
+        w,
+        e: (free.e + gains.e * w) * up,
+        ed: (free.ed + gains.ed * w) * up,
+        gains,
+        free,
+        terms: [a2, b1, c0],
+    })
+}
+
+/// The claims of a [`SampledBound`], and the implementation row that derives them, once the
+/// bounds are shown to keep q̇ in the speed box (`speed_room` of q̇_d) and q in the joint box
+/// (`q_room` of q_d, +∞ for full-turn joints): the bounds the terms d0, d1, d2 rest on.
+pub fn carried_claims(
+    bound: Result<SampledBound, String>,
+    period: f64,
+    [speed_room, q_room]: [f64; 2],
+    n: usize,
+) -> (Option<Vec<Claim>>, ImplementationRow) {
+    let checked = bound.and_then(|b| {
+        let e_room = (n as f64).sqrt() * b.e;
+        if b.ed > speed_room {
+            Err(format!(
+                "sup ‖ė‖∞ ≤ {} of the sampled loop exceeds the room {} of q̇_d in the speed box",
+                fmt_num(b.ed),
+                fmt_num(speed_room)
+            ))
+        } else if e_room > q_room {
+            Err(format!(
+                "√n sup ‖e‖∞ = {} of the sampled loop exceeds the room {} of q_d in the joint box",
+                fmt_num(e_room),
+                fmt_num(q_room)
+            ))
+        } else {
+            Ok(b)
+        }
+    });
+    match checked {
+        Ok(b) => {
+            let claims = vec![
+                Claim::sup(
+                    "sup_t ‖e(t)‖∞ ≤ f_e + γ_e W* (the sampled loop)",
+                    Signal::EInf,
+                    b.e,
+                ),
+                Claim::sup(
+                    "sup_t ‖ė(t)‖∞ ≤ f_ė + γ_ė W* (the sampled loop)",
+                    Signal::EdInf,
+                    b.ed,
+                ),
+            ];
+            let [a2, b1, c0] = b.terms;
+            let row = claims_row(
+                period,
+                Ok((
+                    format!("‖e‖∞ ≤ {}, ‖ė‖∞ ≤ {} (W* = {} rad/s²)", fmt_num(b.e), fmt_num(b.ed), fmt_num(b.w)),
+                    format!(
+                        "the held loop's certified peak gains γ_e = {}, γ_ė = {}, γ_u = {} (contraction: ‖Φ^p‖₂ ≤ 1/2 \
+                         for p = {} periods) and free-response peaks f_e = {}, f_ė = {}, f_u = {} from x(0); W ≤ {} + {}W + {}W² \
+                         (the model error at the samples and the variation of q̈_d over a period); q̇ and q stay in the \
+                         boxes the model-error terms are certified on",
+                        fmt_num(b.gains.e),
+                        fmt_num(b.gains.ed),
+                        fmt_num(b.gains.u),
+                        b.gains.block,
+                        fmt_num(b.free.e),
+                        fmt_num(b.free.ed),
+                        fmt_num(b.free.u),
+                        fmt_num(c0),
+                        fmt_num(b1),
+                        fmt_num(a2)
+                    ),
+                )),
+            );
+            (Some(claims), row)
+        }
+        Err(why) => (None, claims_row(period, Err(why))),
+    }
+}
+
+/// The implementation row that carries a theorem's claims over to the sampled loop: PASS with
+/// the bounds found and how; INCONCLUSIVE with why they could not be.
+pub fn claims_row(period: f64, outcome: Result<(String, String), String>) -> ImplementationRow {
+    let name = "the theorem's bounds carried over to the sampled loop".to_string();
+    match outcome {
+        Ok((value, note)) => ImplementationRow {
+            name,
+            value,
+            verdict: Verdict::Pass,
+            note,
+        },
+        Err(why) => ImplementationRow {
+            name,
+            value: "not certified".into(),
+            verdict: Verdict::Inconclusive,
+            note: format!(
+                "at T = {} s the bounds the theorem claims are shown for the continuous-time loop only: {why}",
+                fmt_num(period)
+            ),
+        },
+    }
+}
+
+/// Carries the claims of a model-error computed-torque law with gains `[kp, kv]` over to its
+/// loop as implemented at [`Context::period`] ([`carry_over`]): on success they
+/// replace the continuous-time bounds in `out.claims` (ultimate bounds stay), and the row that
+/// derives them, PASS or INCONCLUSIVE, becomes `out.sampled`.
+/// Used by the three theories of that law (approximate computed torque, Craig's small-gain
+/// design and the Lyapunov/SPR design).
+pub fn carry_claims(
+    out: &mut crate::Checks,
+    ctx: &Context<'_>,
+    sc: &Scenario,
+    [kp, kv]: [&[f64]; 2],
+    t: &Terms,
+    speed_room: f64,
+) {
+    let q_room = if crate::common::every_box_full_turn(ctx.arm) {
+        f64::INFINITY
+    } else {
+        crate::common::trajectory_room(ctx.arm, &sc.trajectory)
+    };
+    let bound = carry_over(kp, kv, ctx.period, t, sc);
+    let (claims, row) = carried_claims(bound, ctx.period, [speed_room, q_room], ctx.n());
+    if let Some(mut claims) = claims {
+        claims.extend(out.claims.iter().filter(|c| !c.for_all_t).cloned());
+        out.claims = claims;
+    }
+    out.sampled = Some(row);
 }

@@ -126,6 +126,19 @@ impl Trajectory {
         }
     }
 
+    /// Per joint: sup |q⃛_d| (jerk), rad/s³.
+    pub fn sup_jerk(&self) -> Vec<f64> {
+        match self {
+            Trajectory::Sinusoid {
+                amplitude, period, ..
+            } => {
+                let w = 2.0 * PI / period;
+                amplitude.iter().map(|a| a * w.powi(3)).collect()
+            }
+            Trajectory::SetPoint { q } => vec![0.0; q.len()],
+        }
+    }
+
     /// One line for reports.
     pub fn describe(&self) -> String {
         match self {

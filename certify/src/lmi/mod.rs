@@ -13,6 +13,8 @@
 //!   by a frequency sweep.
 //! * [`sampled`] — the sampled (zero-order-hold) error loop of a joint-space law and a
 //!   quadratic certificate robust to the inertia range and the model error.
+//! * [`sampled_linf`] — the peak-to-peak gains of one joint's sampled PD loop (command held),
+//!   from a continuous input to e(t), ė(t) and the held feedback, and its free response.
 //! * [`linf`] — the L∞ (peak-to-peak) gain, i.e. the L1 norm of the impulse
 //!   response, as a certified interval.
 //! * [`linalg`], [`statespace`] — dense helpers and LTI systems.
@@ -35,6 +37,7 @@ pub mod linf;
 pub mod lyapunov;
 pub mod problem;
 pub mod sampled;
+pub mod sampled_linf;
 pub mod spr;
 pub mod statespace;
 

@@ -242,16 +242,16 @@ pub struct ClaimCheck {
     /// time. `None` when the run has no samples of it (no simulation, or no velocity samples).
     pub observed: Option<[f64; 2]>,
     /// For a bound that holds for all t: PASS when no recorded sample exceeds it; FAIL when one
-    /// does while the theorem is PASS (the run contradicts the report's claim); INCONCLUSIVE when
-    /// one does but the theorem is not PASS (the claim was not established). `None` for an
+    /// does while the claims are established ([`Report::claims_basis`] PASS: the run contradicts
+    /// the report's claim); INCONCLUSIVE when one does but they are not. `None` for an
     /// ultimate bound (a finite run cannot check it) or when nothing was observed.
     #[serde(default, deserialize_with = "armgen_theory::checks::de_opt_verdict")]
     pub verdict: Option<Verdict>,
 }
 
 impl ClaimCheck {
-    /// `claim` checked against `sim`, for a theorem whose verdict is `theorem`.
-    pub fn of(claim: Claim, sim: Option<&Simulation>, theorem: Verdict) -> ClaimCheck {
+    /// `claim` checked against `sim`, the claims resting on `basis` ([`Report::claims_basis`]).
+    pub fn of(claim: Claim, sim: Option<&Simulation>, basis: Verdict) -> ClaimCheck {
         let observed = sim.and_then(|s| {
             if claim.for_all_t {
                 s.peak(claim.signal)
@@ -263,7 +263,7 @@ impl ClaimCheck {
             Some([peak, _]) if claim.for_all_t && claim.value.is_finite() => {
                 // A sample at rounding level above the bound is not a contradiction.
                 let held = peak <= claim.value * (1.0 + 1e-9) + 1e-12;
-                Some(match (held, theorem) {
+                Some(match (held, basis) {
                     (true, _) => Verdict::Pass,
                     (false, Verdict::Pass) => Verdict::Fail,
                     (false, _) => Verdict::Inconclusive,
@@ -424,6 +424,17 @@ impl Report {
             return Some("implementation");
         }
         self.effort_exceeded().map(|_| "simulation")
+    }
+
+    /// What the claims of the run rest on: PASS when the theorem and the implemented loop are
+    /// both PASS (the claims then hold for the sampled loop the simulation runs), FAIL when the
+    /// theorem is not certified, INCONCLUSIVE otherwise.
+    pub fn claims_basis(&self) -> Verdict {
+        match (self.theorem_verdict(), self.implementation_verdict()) {
+            (Verdict::Pass, Verdict::Pass) => Verdict::Pass,
+            (Verdict::Fail, _) => Verdict::Fail,
+            _ => Verdict::Inconclusive,
+        }
     }
 
     /// The verdict of the theorem's conditions alone (see [`overall_verdict`]), without the

@@ -910,10 +910,20 @@ fn claims_are_checked_against_the_run() {
     assert_eq!(no_qd.peak(Signal::E).map(|p| p[0]), Some(pe));
 
     assert_eq!(r.verdict(), Verdict::Pass);
+    // The claims rest on the theorem and the implemented loop together: with the sampled loop
+    // not certified, an exceeded bound was never claimed for the simulated loop.
+    assert_eq!(r.claims_basis(), Verdict::Pass);
+    let mut unsampled = r.clone();
+    unsampled.implementation = Some(implementation(Verdict::Inconclusive));
+    assert_eq!(unsampled.claims_basis(), Verdict::Inconclusive);
+    assert_eq!(
+        check(pd * 0.99, unsampled.claims_basis()),
+        Some(Verdict::Inconclusive)
+    );
     r.claims = vec![ClaimCheck::of(
         Claim::sup("sup ‖ė‖ on the invariant set", Signal::Ed, pd * 0.5),
         Some(&sim),
-        Verdict::Pass,
+        r.claims_basis(),
     )];
     assert_eq!(r.verdict(), Verdict::Fail);
     assert_eq!(r.deciding_part(), Some("simulation"));
