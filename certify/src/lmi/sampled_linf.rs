@@ -34,8 +34,12 @@ pub const GRID: usize = 64;
 const ALLOWANCE: f64 = 1e-9;
 /// Relative size of the neglected tail (bounded, and added).
 const TAIL: f64 = 1e-10;
-/// Cap on the number of periods summed (the tail bound is added, so the result stays an upper bound).
-const MAX_TERMS: usize = 50_000_000;
+/// Cap on the number of periods summed (the tail bound is then added, so the result stays an
+/// upper bound, only looser): it keeps a report's check within a fraction of a second.
+const MAX_TERMS: usize = 200_000;
+/// The longest contraction block accepted: a loop that needs more periods to halve its state
+/// (near the stability boundary, or far slower than the period) is not analysed.
+const MAX_BLOCK: usize = 1 << 15;
 
 /// One joint's sampled PD loop.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -89,7 +93,7 @@ fn int_abs_linear(alpha: f64, beta: f64, t: f64) -> f64 {
 fn contraction_block(phi: &Matrix2<f64>) -> Result<usize, String> {
     let mut psi = *phi;
     let mut p = 1usize;
-    for _ in 0..40 {
+    while p <= MAX_BLOCK {
         if !psi.iter().all(|x| x.is_finite()) {
             break;
         }
@@ -100,7 +104,7 @@ fn contraction_block(phi: &Matrix2<f64>) -> Result<usize, String> {
         p *= 2;
     }
     Err(format!(
-        "the sampled loop is not contractive: ‖Φ^p‖₂ > 1/2 for every p ≤ 2⁴⁰ (spectral radius of Φ {})",
+        "the sampled loop does not contract within {MAX_BLOCK} periods: ‖Φ^p‖₂ > 1/2 for every p ≤ {MAX_BLOCK} (spectral radius of Φ {})",
         phi.complex_eigenvalues().iter().map(|z| z.norm()).fold(0.0f64, f64::max)
     ))
 }
@@ -158,7 +162,7 @@ impl SampledPd {
         let b_max = Vector2::new(t, 1.0).norm();
         let mut v = c;
         let mut sum = 0.0;
-        for _ in 0..MAX_TERMS / block {
+        for _ in 0..(MAX_TERMS / block).max(1) {
             // This block's integrals, and the bound of everything from its start on.
             let (mut integrals, mut norms) = (0.0, 0.0);
             for _ in 0..block {
@@ -223,8 +227,9 @@ impl SampledPd {
             ed: 0.0,
             u: 0.0,
         };
-        for _ in 0..MAX_TERMS / block {
-            let mut largest = 0.0f64;
+        let mut largest = 0.0f64;
+        for _ in 0..(MAX_TERMS / block).max(1) {
+            largest = 0.0;
             for _ in 0..block {
                 let (e, ed) = (x[0], x[1]);
                 let u = (k * x)[0];
@@ -246,9 +251,14 @@ impl SampledPd {
                     && largest * per_ed <= TAIL * peaks.ed
                     && largest * kn <= TAIL * peaks.u)
             {
+                largest = 0.0;
                 break;
             }
         }
+        // Cut off by the cap: every later state is at most `largest` too.
+        peaks.e = peaks.e.max(largest * per_e);
+        peaks.ed = peaks.ed.max(largest * per_ed);
+        peaks.u = peaks.u.max(largest * kn);
         let up = 1.0 + ALLOWANCE + TAIL;
         Ok(FreePeaks {
             e: peaks.e * up,
