@@ -41,6 +41,24 @@ fn prose(text: &str) -> Vec<(usize, &str)> {
     out
 }
 
+/// `line` with its inline code spans blanked (a span shows syntax, e.g. the source comment itself).
+fn without_code(line: &str) -> String {
+    let mut out = String::with_capacity(line.len());
+    let mut code = false;
+    for c in line.chars() {
+        if c == '`' {
+            code = !code;
+            out.push(' ');
+        } else if code {
+            // Keep byte offsets stable: one space per byte.
+            out.extend(std::iter::repeat_n(' ', c.len_utf8()));
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
 /// A number as written on a page: its value and the size of a unit in its last shown digit.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Written {
@@ -170,7 +188,7 @@ fn every_sourced_figure_matches_its_report() {
             .display()
             .to_string();
         for (n, line) in prose(&text) {
-            for (w, report, pointer) in sourced(line) {
+            for (w, report, pointer) in sourced(&without_code(line)) {
                 let path = root().join(format!("reports/out/{report}.json"));
                 let json: serde_json::Value = match std::fs::read_to_string(&path) {
                     Ok(t) => serde_json::from_str(&t).unwrap(),
@@ -207,8 +225,9 @@ fn checked_pages_quote_no_unsourced_figure() {
         let text = std::fs::read_to_string(root().join(page)).unwrap();
         for (n, line) in prose(&text) {
             // Drop the sources, then look at every number token.
+            let line = without_code(line);
             let mut bare = String::new();
-            let mut rest = line;
+            let mut rest = line.as_str();
             while let Some(k) = rest.find("<!--") {
                 bare.push_str(&rest[..k]);
                 bare.push('\u{1}'); // marks "sourced" right after the number
