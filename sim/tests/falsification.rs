@@ -101,6 +101,12 @@ fn falsify(th: &dyn Theory, period: f64, input: &GainInput) -> Option<Vec<String
     let gains = Gains::resolve(th.spec(), p.arm.dof(), p.arm.params.len(), input).ok()?;
     // The report's theorem and implementation verdicts, without its own run: the runs below
     // are the test.
+    // The sampled-loop certificate first: it is cheap, and not PASS for any law whose sampled
+    // loop is not modelled. Then the theorem, and the implementation with its claims.
+    let no_claims = theory::Checks::default();
+    if theory::implementation(th, &ctx, &gains, period, &no_claims).verdict != Verdict::Pass {
+        return None;
+    }
     let checks = theory::run_check(th, &ctx, &gains);
     if theory::implementation(th, &ctx, &gains, period, &checks).verdict != Verdict::Pass {
         return None;
