@@ -432,3 +432,38 @@ fn dcal_on_the_starter_arm_fails_with_the_example_gains_and_is_undecided_tuned()
         }
     }
 }
+
+/// The tutorial's first report (`docs/tutorial.md`, step 4): computed torque with gains for the
+/// starter arm's pace is PASS in all three parts, its run converging, and `--deny-fail` passes.
+#[test]
+fn the_tutorials_first_report_is_a_true_pass() {
+    let sb = Sandbox::new("tutorial-first");
+    assert!(armgen(sb.path(), &["new", "my_arm"]).status.success());
+    let out = armgen(
+        sb.path(),
+        &[
+            "report",
+            "my_arm.toml",
+            "--controller",
+            "computed-torque",
+            "--gains",
+            "kp=25,kv=10",
+            "-o",
+            "reports",
+            "--deny-fail",
+        ],
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let json: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(sb.path().join("reports/my_arm/computed-torque.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(json["verdict"], "PASS");
+    assert_eq!(json["implementation"]["verdict"], "PASS");
+    let joints = json["simulation_summary"]["joints"].as_array().unwrap();
+    for j in joints {
+        // From 0.1 rad off to far below it: the run converges.
+        assert!(j["final_abs_e"].as_f64().unwrap() < 1e-3, "{j}");
+    }
+    assert_eq!(json["simulation_summary"]["t_end"], 5.0);
+}

@@ -226,6 +226,45 @@ pub fn check(ctx: &Context<'_>, lp: &SampledLoop, period: f64) -> Implementation
             p: None,
         };
     };
+    // A law whose feedback acts through an exact model (β = 0, no torque feedback) commands the
+    // error acceleration −K x_k whatever M(q): each joint's held loop is a fixed linear map, and
+    // its contraction is the certificate (no inertia range, no solver).
+    if lp.beta == 0.0 && lp.k_torque.iter().all(|x| *x == 0.0) {
+        if let Some(joints) = decoupled_pd(&lp.k_model) {
+            let blocks: Result<Vec<usize>, String> = joints
+                .iter()
+                .enumerate()
+                .map(|(i, &(kp, kv))| {
+                    SampledPd { kp, kv, period }
+                        .contraction()
+                        .map_err(|e| format!("joint {}: {e}", i + 1))
+                })
+                .collect();
+            if let Ok(blocks) = blocks {
+                let p = blocks.iter().copied().max().unwrap_or(1);
+                rows.push(ImplementationRow {
+                    name: "contraction of each joint's held loop (exact model: ë = −K x_k)".into(),
+                    value: format!("‖Φᵢ^p‖₂ ≤ 1/2 with p ≤ {p} periods"),
+                    verdict: Verdict::Pass,
+                    note: "Φᵢ = [[1 − k_p T²/2, T − k_v T²/2], [−k_p T, 1 − k_v T]], the one-period map of \
+                           joint i; a power of it with 2-norm at most 1/2 proves x_k → 0 geometrically \
+                           (certify/src/lmi/sampled_linf.rs)"
+                        .into(),
+                });
+                return Implementation {
+                    period,
+                    verdict: Verdict::Pass,
+                    summary: format!(
+                        "certified at T = {} s: each joint's held loop contracts (‖Φᵢ^p‖₂ ≤ 1/2, p ≤ {p})",
+                        fmt_num(period)
+                    ),
+                    model: format!("{MODEL} {}", lp.note),
+                    rows,
+                    p: None,
+                };
+            }
+        }
+    }
     let cert = lp_w(w).certify();
     let (verdict, value, note, p) = match cert {
         Ok(c) => (
@@ -281,6 +320,23 @@ pub fn check(ctx: &Context<'_>, lp: &SampledLoop, period: f64) -> Implementation
         rows,
         p,
     }
+}
+
+/// The per-joint gains (k_p,i, k_v,i) of a feedback `[diag(k_p), diag(k_v)]`, `None` if it couples
+/// joints.
+fn decoupled_pd(k: &DMatrix<f64>) -> Option<Vec<(f64, f64)>> {
+    let n = k.nrows();
+    if k.ncols() != 2 * n {
+        return None;
+    }
+    for i in 0..n {
+        for j in 0..2 * n {
+            if j != i && j != n + i && k[(i, j)] != 0.0 {
+                return None;
+            }
+        }
+    }
+    Some((0..n).map(|i| (k[(i, i)], k[(i, n + i)])).collect())
 }
 
 /// The configurations the evidence is sought at: the centre of the q box and its corners (a

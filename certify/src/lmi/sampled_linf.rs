@@ -186,6 +186,12 @@ impl SampledPd {
         sum + 2.0 * t * b_max * norms
     }
 
+    /// The contraction certificate alone: the block p with ‖Φ^p‖₂ ≤ 1/2 (so x_k → 0 geometrically),
+    /// or why there is none within the cap.
+    pub fn contraction(&self) -> Result<usize, String> {
+        self.check()
+    }
+
     /// The peak gains w → e, ė, u (upper bounds), or why the loop is not contractive.
     pub fn gains(&self) -> Result<SampledGains, String> {
         let block = self.check()?;
