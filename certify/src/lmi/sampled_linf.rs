@@ -371,6 +371,99 @@ mod tests {
         );
     }
 
+    /// The ė and u gains and the free-response peaks against the same brute-force run (exact for
+    /// a piecewise-constant input), at an underdamped gain pair and a long period.
+    #[test]
+    fn the_velocity_and_feedback_gains_and_the_free_peaks_match_a_brute_force_run() {
+        let pd = SampledPd {
+            kp: 104.0,
+            kv: 12.0,
+            period: 0.015,
+        };
+        let g = pd.gains().unwrap();
+        let sub = 64;
+        let periods = 300;
+        let total = periods * sub;
+        let h = pd.period / sub as f64;
+        // resp[s][o] = (ė after step o, u at the period of step o) for a unit input on step s.
+        let resp: Vec<Vec<(f64, f64)>> = (0..sub)
+            .map(|s| {
+                let (mut e, mut ed) = (0.0f64, 0.0f64);
+                let mut out = Vec::with_capacity(total);
+                let mut u = 0.0;
+                for o in 0..total {
+                    if o % sub == 0 {
+                        u = pd.kp * e + pd.kv * ed;
+                    }
+                    let a = -u + if o == s { 1.0 } else { 0.0 };
+                    e += ed * h + 0.5 * a * h * h;
+                    ed += a * h;
+                    out.push((ed, u));
+                }
+                out
+            })
+            .collect();
+        let peak = |pick: &dyn Fn((f64, f64)) -> f64| {
+            (total - sub..total)
+                .map(|o| {
+                    let mut sum = 0.0;
+                    for k in 0..periods {
+                        for (s, r) in resp.iter().enumerate() {
+                            if k * sub + s <= o {
+                                sum += pick(r[o - k * sub]).abs();
+                            }
+                        }
+                    }
+                    sum
+                })
+                .fold(0.0f64, f64::max)
+        };
+        let ed = peak(&|(ed, _)| ed);
+        assert!(
+            ed <= g.ed && ed >= 0.97 * g.ed,
+            "ė: reached {ed}, bound {}",
+            g.ed
+        );
+        // u is sampled at the start of a period: its kernel for steps of earlier periods.
+        let u = (0..sub)
+            .map(|_| {
+                let o = total - sub;
+                let mut sum = 0.0;
+                for k in 0..periods {
+                    for (s, r) in resp.iter().enumerate() {
+                        if k * sub + s < o {
+                            sum += r[o - k * sub].1.abs();
+                        }
+                    }
+                }
+                sum
+            })
+            .fold(0.0f64, f64::max);
+        assert!(u <= g.u && u >= 0.97 * g.u, "u: reached {u}, bound {}", g.u);
+        // The free response from x(0), sampled finely: its peaks reach the computed ones.
+        let x0 = [0.1, -0.4];
+        let f = pd.free_response(x0).unwrap();
+        let (mut e, mut edv) = (x0[0], x0[1]);
+        let (mut pe, mut ped, mut pu) = (0.0f64, 0.0f64, 0.0f64);
+        let mut uu = 0.0;
+        for o in 0..total {
+            if o % sub == 0 {
+                uu = pd.kp * e + pd.kv * edv;
+                pu = pu.max(uu.abs());
+            }
+            pe = pe.max(e.abs());
+            ped = ped.max(edv.abs());
+            e += edv * h - 0.5 * uu * h * h;
+            edv -= uu * h;
+        }
+        for (reached, bound) in [(pe, f.e), (ped, f.ed), (pu, f.u)] {
+            assert!(
+                reached <= bound && reached >= 0.999 * bound,
+                "free: reached {reached}, bound {bound}"
+            );
+        }
+    }
+
     #[test]
     fn the_free_response_of_a_slow_loop_is_its_initial_error_or_more() {
         let pd = SampledPd {
