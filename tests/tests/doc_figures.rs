@@ -19,6 +19,13 @@ const CHECKED_PAGES: &[&str] = &[
     "docs/controllers/approximate-ct.md",
     "docs/controllers/lyapunov-spr.md",
     "docs/controllers/campion-bastin.md",
+    "docs/controllers/adaptive-ct.md",
+    "docs/controllers/adaptive-robust.md",
+    "docs/controllers/becker-grimm.md",
+    "docs/controllers/computed-torque.md",
+    "docs/controllers/passive-spr.md",
+    "docs/controllers/pd-gravity.md",
+    "docs/controllers/slotine-li.md",
 ];
 
 fn root() -> PathBuf {
