@@ -26,6 +26,7 @@ const CHECKED_PAGES: &[&str] = &[
     "docs/controllers/passive-spr.md",
     "docs/controllers/pd-gravity.md",
     "docs/controllers/slotine-li.md",
+    "docs/controllers/dawson-saturation.md",
 ];
 
 fn root() -> PathBuf {
