@@ -27,6 +27,7 @@ const CHECKED_PAGES: &[&str] = &[
     "docs/controllers/pd-gravity.md",
     "docs/controllers/slotine-li.md",
     "docs/controllers/dawson-saturation.md",
+    "docs/controllers/dcal.md",
 ];
 
 fn root() -> PathBuf {
