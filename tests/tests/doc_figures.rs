@@ -28,6 +28,7 @@ const CHECKED_PAGES: &[&str] = &[
     "docs/controllers/slotine-li.md",
     "docs/controllers/dawson-saturation.md",
     "docs/controllers/dcal.md",
+    "docs/controllers/imaginary-robot.md",
 ];
 
 fn root() -> PathBuf {
