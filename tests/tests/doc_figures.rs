@@ -29,6 +29,7 @@ const CHECKED_PAGES: &[&str] = &[
     "docs/controllers/dawson-saturation.md",
     "docs/controllers/dcal.md",
     "docs/controllers/imaginary-robot.md",
+    "docs/controllers/rcl.md",
 ];
 
 fn root() -> PathBuf {
