@@ -30,6 +30,8 @@ const CHECKED_PAGES: &[&str] = &[
     "docs/controllers/dcal.md",
     "docs/controllers/imaginary-robot.md",
     "docs/controllers/rcl.md",
+    "docs/controllers/rled-corrective.md",
+    "docs/controllers/rlfj-corrective.md",
 ];
 
 fn root() -> PathBuf {
