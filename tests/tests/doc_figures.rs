@@ -32,6 +32,8 @@ const CHECKED_PAGES: &[&str] = &[
     "docs/controllers/rcl.md",
     "docs/controllers/rled-corrective.md",
     "docs/controllers/rlfj-corrective.md",
+    "docs/controllers/sliding-mode.md",
+    "docs/controllers/spong-saturation.md",
 ];
 
 fn root() -> PathBuf {
