@@ -34,6 +34,7 @@ const CHECKED_PAGES: &[&str] = &[
     "docs/controllers/rlfj-corrective.md",
     "docs/controllers/sliding-mode.md",
     "docs/controllers/spong-saturation.md",
+    "docs/controllers/spong-vidyasagar.md",
 ];
 
 fn root() -> PathBuf {
