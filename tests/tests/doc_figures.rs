@@ -35,6 +35,7 @@ const CHECKED_PAGES: &[&str] = &[
     "docs/controllers/sliding-mode.md",
     "docs/controllers/spong-saturation.md",
     "docs/controllers/spong-vidyasagar.md",
+    "docs/controllers/two-dof.md",
 ];
 
 fn root() -> PathBuf {
