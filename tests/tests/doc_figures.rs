@@ -19,6 +19,23 @@ const CHECKED_PAGES: &[&str] = &[
     "docs/controllers/approximate-ct.md",
     "docs/controllers/lyapunov-spr.md",
     "docs/controllers/campion-bastin.md",
+    "docs/controllers/adaptive-ct.md",
+    "docs/controllers/adaptive-robust.md",
+    "docs/controllers/becker-grimm.md",
+    "docs/controllers/computed-torque.md",
+    "docs/controllers/passive-spr.md",
+    "docs/controllers/pd-gravity.md",
+    "docs/controllers/slotine-li.md",
+    "docs/controllers/dawson-saturation.md",
+    "docs/controllers/dcal.md",
+    "docs/controllers/imaginary-robot.md",
+    "docs/controllers/rcl.md",
+    "docs/controllers/rled-corrective.md",
+    "docs/controllers/rlfj-corrective.md",
+    "docs/controllers/sliding-mode.md",
+    "docs/controllers/spong-saturation.md",
+    "docs/controllers/spong-vidyasagar.md",
+    "docs/controllers/two-dof.md",
 ];
 
 fn root() -> PathBuf {
