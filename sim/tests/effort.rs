@@ -145,8 +145,13 @@ fn the_certified_command_bound_covers_the_run_and_decides_the_effort_rows() {
         );
         if sup > 1.05 * top {
             undecided_seen += 1;
-            let mid = report_of(slug, Some(0.5 * (sup + 1.02 * top).min(sup * 0.99)));
-            assert!(mid.simulation.as_ref().unwrap().effort_exceeded.is_none());
+            // Halfway between the run's peak (with 2 % room) and the certified bound.
+            let mid = report_of(slug, Some((0.5 * (sup + 1.02 * top)).min(sup * 0.99)));
+            assert!(
+                mid.simulation.as_ref().unwrap().effort_exceeded.is_none(),
+                "{slug}: {:?}",
+                mid.simulation.as_ref().unwrap().effort_exceeded
+            );
             let undecided = rows(&mid)
                 .iter()
                 .any(|c| c.verdict == Verdict::Inconclusive);
