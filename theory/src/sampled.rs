@@ -12,6 +12,13 @@
 //!   found by clarabel and re-checked;
 //! * otherwise INCONCLUSIVE, and for a law with states or switching the check does not model
 //!   (filters, compensators, learning memory, adaptation through the model, sliding terms).
+//!
+//! Where the model is exact (β = 0, no torque feedback) the certificate is each joint's
+//! contraction of its held loop ([`SampledPd::contraction`]), with no inertia range and no solver.
+//! Where the theorem claims bounds for all t, [`carry_over`] carries them to the sampled loop (the
+//! small-gain argument with the held loop's peak gains) and [`claims_row`] reports it; a theorem
+//! whose claims are not carried over leaves the implementation INCONCLUSIVE
+//! ([`crate::implementation`]).
 
 use crate::checks::{Claim, Signal};
 use crate::checks::{Implementation, ImplementationRow};
