@@ -312,6 +312,31 @@ mod tests {
         }
     }
 
+    /// The brute-force run both tests use, separately written: for a unit input on sub-step `s`
+    /// of the first period, (e, ė, u) after every sub-step of `periods` periods of `sub` steps
+    /// (exact for a piecewise-constant input; u is the feedback held over the step's period).
+    fn unit_responses(pd: &SampledPd, sub: usize, periods: usize) -> Vec<Vec<(f64, f64, f64)>> {
+        let total = periods * sub;
+        let h = pd.period / sub as f64;
+        (0..sub)
+            .map(|s| {
+                let (mut e, mut ed) = (0.0f64, 0.0f64);
+                let mut out = Vec::with_capacity(total);
+                let mut u = 0.0;
+                for o in 0..total {
+                    if o % sub == 0 {
+                        u = pd.kp * e + pd.kv * ed;
+                    }
+                    let a = -u + if o == s { 1.0 } else { 0.0 };
+                    e += ed * h + 0.5 * a * h * h;
+                    ed += a * h;
+                    out.push((e, ed, u));
+                }
+                out
+            })
+            .collect()
+    }
+
     /// A brute-force run of the held loop, separately written: the response of e to a unit input
     /// on one sub-step (exact for a piecewise-constant input), shifted by whole periods (the loop is
     /// T-periodic); the bang-bang input sign(kernel) reaches Σ|kernel| at each output time.
@@ -326,25 +351,7 @@ mod tests {
         let sub = 64;
         let periods = 300;
         let total = periods * sub;
-        let h = pd.period / sub as f64;
-        // resp[s][o]: e after step o for a unit input on step s of the first period.
-        let resp: Vec<Vec<f64>> = (0..sub)
-            .map(|s| {
-                let (mut e, mut ed) = (0.0f64, 0.0f64);
-                let mut out = Vec::with_capacity(total);
-                let mut u = 0.0;
-                for o in 0..total {
-                    if o % sub == 0 {
-                        u = pd.kp * e + pd.kv * ed;
-                    }
-                    let a = -u + if o == s { 1.0 } else { 0.0 };
-                    e += ed * h + 0.5 * a * h * h;
-                    ed += a * h;
-                    out.push(e);
-                }
-                out
-            })
-            .collect();
+        let resp = unit_responses(&pd, sub, periods);
         let peak = (total - sub..total)
             .map(|o| {
                 let mut sum = 0.0;
@@ -352,7 +359,7 @@ mod tests {
                     for (s, r) in resp.iter().enumerate() {
                         let j = k * sub + s;
                         if j <= o {
-                            sum += r[o - k * sub].abs();
+                            sum += r[o - k * sub].0.abs();
                         }
                     }
                 }
@@ -385,23 +392,9 @@ mod tests {
         let periods = 300;
         let total = periods * sub;
         let h = pd.period / sub as f64;
-        // resp[s][o] = (ė after step o, u at the period of step o) for a unit input on step s.
-        let resp: Vec<Vec<(f64, f64)>> = (0..sub)
-            .map(|s| {
-                let (mut e, mut ed) = (0.0f64, 0.0f64);
-                let mut out = Vec::with_capacity(total);
-                let mut u = 0.0;
-                for o in 0..total {
-                    if o % sub == 0 {
-                        u = pd.kp * e + pd.kv * ed;
-                    }
-                    let a = -u + if o == s { 1.0 } else { 0.0 };
-                    e += ed * h + 0.5 * a * h * h;
-                    ed += a * h;
-                    out.push((ed, u));
-                }
-                out
-            })
+        let resp: Vec<Vec<(f64, f64)>> = unit_responses(&pd, sub, periods)
+            .into_iter()
+            .map(|r| r.into_iter().map(|(_, ed, u)| (ed, u)).collect())
             .collect();
         let peak = |pick: &dyn Fn((f64, f64)) -> f64| {
             (total - sub..total)
