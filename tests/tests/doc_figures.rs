@@ -7,36 +7,14 @@
 //! figure must equal the value to the digits it shows (half a unit of its last digit). Numbers are
 //! written `0.0675`, `27.0`, `3.5·10⁻³` or `1.2e-3`.
 //!
-//! On the pages in [`CHECKED_PAGES`] every figure (a number with a decimal point and at least
+//! On every page of [`CHECKED_FOLDER`] every figure (a number with a decimal point and at least
 //! three significant digits, or with a power of ten) must carry a source: a figure nobody checks
 //! is not quoted there. Equation and section labels (`(7.2.41)`, `5.2-2`) are not figures.
 
 use std::path::{Path, PathBuf};
 
-/// The pages whose every figure is checked.
-const CHECKED_PAGES: &[&str] = &[
-    "docs/controllers/craig-small-gain.md",
-    "docs/controllers/approximate-ct.md",
-    "docs/controllers/lyapunov-spr.md",
-    "docs/controllers/campion-bastin.md",
-    "docs/controllers/adaptive-ct.md",
-    "docs/controllers/adaptive-robust.md",
-    "docs/controllers/becker-grimm.md",
-    "docs/controllers/computed-torque.md",
-    "docs/controllers/passive-spr.md",
-    "docs/controllers/pd-gravity.md",
-    "docs/controllers/slotine-li.md",
-    "docs/controllers/dawson-saturation.md",
-    "docs/controllers/dcal.md",
-    "docs/controllers/imaginary-robot.md",
-    "docs/controllers/rcl.md",
-    "docs/controllers/rled-corrective.md",
-    "docs/controllers/rlfj-corrective.md",
-    "docs/controllers/sliding-mode.md",
-    "docs/controllers/spong-saturation.md",
-    "docs/controllers/spong-vidyasagar.md",
-    "docs/controllers/two-dof.md",
-];
+/// The folder whose every page has every figure checked.
+const CHECKED_FOLDER: &str = "docs/controllers";
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
@@ -238,7 +216,20 @@ fn every_sourced_figure_matches_its_report() {
 #[test]
 fn checked_pages_quote_no_unsourced_figure() {
     let mut problems = Vec::new();
-    for page in CHECKED_PAGES {
+    let mut pages: Vec<String> = std::fs::read_dir(root().join(CHECKED_FOLDER))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "md"))
+        .map(|p| {
+            format!(
+                "{CHECKED_FOLDER}/{}",
+                p.file_name().unwrap().to_string_lossy()
+            )
+        })
+        .collect();
+    pages.sort();
+    assert!(pages.len() > 20, "the scan found {} pages", pages.len());
+    for page in &pages {
         let text = std::fs::read_to_string(root().join(page)).unwrap();
         for (n, line) in prose(&text) {
             // Drop the sources, then look at every number token.
