@@ -436,15 +436,7 @@ impl Theory for ApproximateCt {
         // Speed: |q̇ᵢ| ≤ |q̇_d,i| + ‖ė‖ with ‖ė‖² ≤ V_c λ_max((P⁻¹)_ėė) on V ≤ V_c.
         let vc = v0.max(a.p_eigs[1] * a.rho[0] * a.rho[0]);
         let ed_sup = (vc * a.pinv_blocks[1]).sqrt();
-        let (_, vd, _) = sc.trajectory.sup_norms();
-        let speed_room = ctx
-            .arm
-            .region
-            .qd
-            .iter()
-            .zip(&vd)
-            .map(|(m, v)| m.abs() - v)
-            .fold(f64::INFINITY, f64::min);
+        let speed_room = common::speed_room(ctx.arm, &sc.trajectory);
         out.conditions.push(common::exact(
             "sup ‖ė‖ on the invariant set ≤ room of q̇_d in the speed box (the bounds stay valid)",
             SOURCE,
@@ -504,7 +496,7 @@ impl Theory for ApproximateCt {
             Claim::sup("sup ‖ė‖ on the invariant set from x(0)", Signal::Ed, ed_sup),
             Claim::ultimate("ultimate bound on ‖e‖", Signal::E, a.e_ultimate),
         ];
-        crate::sampled::carry_claims(&mut out, ctx, &sc, [&kp, &kv], &t, speed_room);
+        crate::sampled::carry_claims(&mut out, ctx, &sc, [&kp, &kv], &t);
         let (rows, bounds) =
             crate::effort::inverse_dynamics_rows(ctx, &sc, [&kp, &kv], &out.claims, (SOURCE, "kp"));
         out.conditions.extend(rows);

@@ -14,8 +14,9 @@
 //! time; an added finite-energy input w (at η) adds ρ_e‖w‖₂/(1 − b2) to ‖e‖_{2,T}, the L2 gain of
 //! the loop. See `docs/controllers/becker-grimm.md`.
 
+use super::common::speed_room;
 use super::common::{self, num};
-use super::compensator::{self, compensators, loop_gains, small_gain, speed_room, LoopOutput};
+use super::compensator::{self, compensators, loop_gains, small_gain, LoopOutput};
 use super::model_error::{self, error_terms};
 use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};

@@ -390,6 +390,17 @@ pub fn joint_room(arm: &Arm, traj: &Trajectory, i: usize) -> f64 {
     ((o - a) - lo).min(hi - (o + a))
 }
 
+/// The speed room: min over joints of q̇_max,i − sup|q̇_d,i|.
+pub fn speed_room(arm: &Arm, traj: &Trajectory) -> f64 {
+    let (_, vd, _) = traj.sup_norms();
+    arm.region
+        .qd
+        .iter()
+        .zip(&vd)
+        .map(|(m, v)| m.abs() - v)
+        .fold(f64::INFINITY, f64::min)
+}
+
 /// The room the desired trajectory leaves inside the q box: min over joints and sides of the
 /// distance from the range of q_d to the box edge.
 pub fn trajectory_room(arm: &Arm, traj: &Trajectory) -> f64 {

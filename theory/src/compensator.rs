@@ -263,17 +263,6 @@ pub fn smallest_a(c: f64, n: usize, beta: f64, d: [f64; 3], speed_room: f64) -> 
     Some(hi)
 }
 
-/// The speed room: min over joints of q̇_max,i − sup|q̇_d,i|.
-pub fn speed_room(arm: &Arm, traj: &Trajectory) -> f64 {
-    let (_, vd, _) = traj.sup_norms();
-    arm.region
-        .qd
-        .iter()
-        .zip(&vd)
-        .map(|(m, v)| m.abs() - v)
-        .fold(f64::INFINITY, f64::min)
-}
-
 /// The scenario shared with becker-grimm: the plant 5 % heavier than the model, zero initial
 /// error (q(0) = q_d(0), q̇(0) = q̇_d(0), compensator at rest).
 pub fn scenario_for(arm: &Arm, what: &str) -> Scenario {

@@ -242,15 +242,7 @@ impl Theory for CraigSmallGain {
             .decided_by("kv"),
         );
         let h = fixed_point(a, b, c);
-        let (_, vd, _) = sc.trajectory.sup_norms();
-        let speed_room = ctx
-            .arm
-            .region
-            .qd
-            .iter()
-            .zip(&vd)
-            .map(|(m, v)| m.abs() - v)
-            .fold(f64::INFINITY, f64::min);
+        let speed_room = common::speed_room(ctx.arm, &sc.trajectory);
         let kv_min = smallest_kv(kp[0], n, beta);
         let kv_text = match kv_min {
             Some(k) => format!(
@@ -332,7 +324,7 @@ impl Theory for CraigSmallGain {
                         ed_sup,
                     ),
                 ];
-                crate::sampled::carry_claims(&mut out, ctx, &sc, [&kp, &kv], &t, speed_room);
+                crate::sampled::carry_claims(&mut out, ctx, &sc, [&kp, &kv], &t);
                 let (rows, bounds) = crate::effort::inverse_dynamics_rows(
                     ctx,
                     &sc,

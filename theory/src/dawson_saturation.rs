@@ -405,15 +405,7 @@ impl Theory for DawsonSaturation {
         let v0 = an.v(&x0);
         let vc = v0.max(an.v_ultimate);
         let ed_sup = (vc * an.pinv_blocks[1]).sqrt();
-        let (_, vd, _) = sc.trajectory.sup_norms();
-        let speed_room = ctx
-            .arm
-            .region
-            .qd
-            .iter()
-            .zip(&vd)
-            .map(|(m, v)| m.abs() - v)
-            .fold(f64::INFINITY, f64::min);
+        let speed_room = common::speed_room(ctx.arm, &sc.trajectory);
         out.conditions.push(common::exact(
             "sup ‖ė‖ on the invariant set ≤ room of q̇_d in the speed box (the bounds stay valid)",
             SOURCE,

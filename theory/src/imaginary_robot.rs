@@ -885,15 +885,7 @@ impl Theory for ImaginaryRobot {
             )
             .decided_by("kv"),
         );
-        let (_, vd, _) = sc.trajectory.sup_norms();
-        let speed_room = ctx
-            .arm
-            .region
-            .qd
-            .iter()
-            .zip(&vd)
-            .map(|(m, v)| m.abs() - v)
-            .fold(f64::INFINITY, f64::min);
+        let speed_room = common::speed_room(ctx.arm, &sc.trajectory);
         let t = &nb.terms;
         match fixed_point(a, b, c) {
             Some(h) => {

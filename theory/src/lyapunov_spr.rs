@@ -546,15 +546,7 @@ impl Theory for LyapunovSpr {
         // The invariant set V ≤ V_c = max(V(0), λ_max r₋²) must lie where the bounds hold.
         let vc = v0.max(an.v_inner);
         let ed_sup = (vc * an.pinv_blocks[1]).sqrt();
-        let (_, vd, _) = sc.trajectory.sup_norms();
-        let speed_room = ctx
-            .arm
-            .region
-            .qd
-            .iter()
-            .zip(&vd)
-            .map(|(m, v)| m.abs() - v)
-            .fold(f64::INFINITY, f64::min);
+        let speed_room = common::speed_room(ctx.arm, &sc.trajectory);
         out.conditions.push(common::exact(
             "sup ‖ė‖ on the invariant set ≤ room of q̇_d in the speed box (the bounds stay valid)",
             SOURCE,
@@ -624,7 +616,7 @@ impl Theory for LyapunovSpr {
         // The law commands q̈_d + 2a(ė + 2e): K_v = 2a, K_p = 4a.
         let a_gain = gains.diagonal("a");
         let (kp, kv): (Vec<f64>, Vec<f64>) = a_gain.iter().map(|x| (4.0 * x, 2.0 * x)).unzip();
-        crate::sampled::carry_claims(&mut out, ctx, &sc, [&kp, &kv], &t, speed_room);
+        crate::sampled::carry_claims(&mut out, ctx, &sc, [&kp, &kv], &t);
         let (rows, bounds) =
             crate::effort::inverse_dynamics_rows(ctx, &sc, [&kp, &kv], &out.claims, (SOURCE, "a"));
         out.conditions.extend(rows);

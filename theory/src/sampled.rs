@@ -444,13 +444,23 @@ pub fn carry_over(
         ed: 0.0,
         u: 0.0,
     };
+    // Joints with the same gains have the same held loop: its gains are computed once.
+    let mut known: Vec<((u64, u64), SampledGains)> = Vec::new();
     for i in 0..n {
         let pd = SampledPd {
             kp: kp[i],
             kv: kv[i],
             period,
         };
-        let g = pd.gains().map_err(|e| format!("joint {}: {e}", i + 1))?;
+        let key = (kp[i].to_bits(), kv[i].to_bits());
+        let g = match known.iter().find(|(k, _)| *k == key) {
+            Some((_, g)) => *g,
+            None => {
+                let g = pd.gains().map_err(|e| format!("joint {}: {e}", i + 1))?;
+                known.push((key, g));
+                g
+            }
+        };
         let [qd, qdd, ..] = sc.trajectory.joint(i, 0.0);
         let f = pd
             .free_response([qd - sc.q0[i], qdd - sc.qd0[i]])
@@ -608,8 +618,8 @@ pub fn carry_claims(
     sc: &Scenario,
     [kp, kv]: [&[f64]; 2],
     t: &Terms,
-    speed_room: f64,
 ) {
+    let speed_room = crate::common::speed_room(ctx.arm, &sc.trajectory);
     let q_room = if crate::common::every_box_full_turn(ctx.arm) {
         f64::INFINITY
     } else {

@@ -19,10 +19,9 @@
 //! h ≤ d0 + (√nβγ_v + √n d1γ_ė)h + n d2γ_ė²h², whose smaller root h* bounds h; then
 //! sup‖e‖∞ ≤ γ_e h*. See `docs/controllers/spong-vidyasagar.md`.
 
+use super::common::speed_room;
 use super::common::{self, num};
-use super::compensator::{
-    compensators, loop_gains, scenario_for, small_gain, smallest_a, speed_room,
-};
+use super::compensator::{compensators, loop_gains, scenario_for, small_gain, smallest_a};
 use super::model_error::{self, error_terms};
 use super::{needs, Conclusion};
 use super::{Checks, Context, Theory};
