@@ -418,6 +418,8 @@ fn {module}(sc: &Scenario, g: &dyn Fn(&str, usize, usize) -> f64, record: bool) 
                 disturbance: {dist},
                 disturbance_freq: {dfreq:?},
                 record_every: {every},
+                difference: {difference},
+                delay: {delay},
             }},
             simulate: {module},
         }})"#,
@@ -433,6 +435,8 @@ fn {module}(sc: &Scenario, g: &dyn Fn(&str, usize, usize) -> f64, record: bool) 
                 dist = f64_list(&sc.disturbance),
                 dfreq = sc.disturbance_freq,
                 every = sc.record_every.max(1),
+                difference = sc.sampling.velocity == armgen_gen::model::Velocity::Difference,
+                delay = sc.sampling.delay,
             )
         };
         let _ = write!(

@@ -15,6 +15,7 @@ mod report;
 mod simulate;
 
 use armgen_gen::diag::Diagnostic;
+use armgen_gen::model::Sampling;
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -124,6 +125,8 @@ enum Command {
         /// description's `control_period`, else 0.001).
         #[arg(long)]
         period: Option<f64>,
+        #[command(flatten)]
+        sampling: LoopArgs,
         /// Write `<arm>_<controller>.csv` (t, q, q_d, e, τ per joint) into this directory.
         #[arg(short, long)]
         out: Option<PathBuf>,
@@ -156,6 +159,8 @@ enum Command {
         /// verifies that loop (default: the description's `control_period`, else 0.001).
         #[arg(long)]
         period: Option<f64>,
+        #[command(flatten)]
+        sampling: LoopArgs,
         /// Exit 1 when any verdict is not PASS.
         #[arg(long)]
         deny_fail: bool,
@@ -373,13 +378,14 @@ fn run(cli: Cli) -> Result<(), Failure> {
             gains,
             duration,
             period,
+            sampling,
             out,
         }) => simulate::run(
             &file,
             &controller,
             gains.as_deref(),
             duration,
-            period,
+            (period, sampling),
             out.as_deref(),
         ),
         Some(Command::Report {
@@ -388,6 +394,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             gains,
             out,
             period,
+            sampling,
             deny_fail,
             strict,
         }) => report_cmd(
@@ -395,7 +402,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             &controller,
             gains.as_deref(),
             &out,
-            period,
+            (period, sampling),
             deny_fail,
             strict,
         ),
@@ -423,7 +430,7 @@ fn report_cmd(
     controller: &str,
     gains: Option<&str>,
     out: &Path,
-    period: Option<f64>,
+    (period, sampling): (Option<f64>, LoopArgs),
     deny_fail: bool,
     strict: bool,
 ) -> Result<(), Failure> {
@@ -434,6 +441,7 @@ fn report_cmd(
     if period.is_some() {
         arm.control_period = period;
     }
+    arm.sampling = sampling.over(arm.sampling);
     let prep = armgen_sim::suite::Prepared::new(arm, &file.display().to_string(), &text);
     let slugs: Vec<&str> = if controller == "all" {
         armgen_gen::controllers::CATALOGUE
@@ -453,6 +461,35 @@ fn report_cmd(
         return Err(Failure::Other("a verdict is not PASS (--deny-fail)".into()));
     }
     Ok(())
+}
+
+/// How the implemented loop obtains q̇ and when its command acts (`report`, `simulate`): the
+/// report verifies, and the simulation runs, that loop.
+#[derive(clap::Args, Clone, Debug)]
+pub(crate) struct LoopArgs {
+    /// Where the controller's q̇ comes from: `measured`, or `difference` (the backward
+    /// difference (q(t_k) − q(t_{k−1}))/T of the sampled positions, for encoders only); default:
+    /// the description's `control_velocity`, else `measured`.
+    #[arg(long, value_parser = ["measured", "difference"])]
+    velocity: Option<String>,
+    /// Computation delay, in control periods: 0, or 1 (the command computed from the sample at
+    /// t_k acts from t_{k+1}); default: the description's `control_delay`, else 0.
+    #[arg(long, value_parser = clap::value_parser!(u8).range(0..=1))]
+    delay: Option<u8>,
+}
+
+impl LoopArgs {
+    /// The description's implementation model with what the command line gives instead.
+    pub(crate) fn over(&self, declared: Sampling) -> Sampling {
+        Sampling {
+            // The value parser admits only the two names.
+            velocity: self
+                .velocity
+                .as_deref()
+                .map_or(declared.velocity, |v| v.parse().unwrap_or_default()),
+            delay: self.delay.map_or(declared.delay, |d| d == 1),
+        }
+    }
 }
 
 /// `--period`, checked as the description's `control_period` is (bad input, exit 2).

@@ -82,7 +82,7 @@ pub fn run(
     controller: &str,
     gains: Option<&str>,
     duration: Option<f64>,
-    period: Option<f64>,
+    (period, sampling): (Option<f64>, crate::LoopArgs),
     out: Option<&Path>,
 ) -> Result<(), Failure> {
     if let Some(out) = out {
@@ -110,6 +110,7 @@ pub fn run(
     if period.is_some() {
         arm.control_period = period;
     }
+    arm.sampling = sampling.over(arm.sampling);
     if !th.spec().applies_to(&arm) {
         return Err(Failure::arg(
             "--controller",
@@ -210,8 +211,17 @@ fn print_summary(prep: &Prepared, controller: &str, sc: &Scenario, o: &Outcome, 
         }
     };
     println!(
-        "simulated `{controller}` on `{}` with its generated code: {} s, control period {} s, {} periods in {:.2} s",
-        prep.arm.name, sc.duration, sc.dt, o.steps, elapsed
+        "simulated `{controller}` on `{}` with its generated code: {} s, control period {} s{}, {} periods in {:.2} s",
+        prep.arm.name,
+        sc.duration,
+        sc.dt,
+        if sc.sampling == Default::default() {
+            String::new()
+        } else {
+            format!(" ({})", sc.sampling.describe())
+        },
+        o.steps,
+        elapsed
     );
     println!(
         "{:<14} {:>14} {:>14} {:>14}",

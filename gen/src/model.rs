@@ -351,6 +351,71 @@ pub const MIN_CONTROL_PERIOD: f64 = 1e-6;
 /// The longest control period, s.
 pub const MAX_CONTROL_PERIOD: f64 = 1.0;
 
+/// How the controller as implemented obtains q̇ and when its command takes effect: the
+/// implementation model a report's sampled-loop check and its simulation use (the description's
+/// `control_velocity`, `control_delay`; `--velocity`, `--delay`; `controller!`'s
+/// `velocity = "…"`, `delay = 1`).
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
+)]
+pub struct Sampling {
+    /// Where the controller's q̇ comes from.
+    pub velocity: Velocity,
+    /// `true`: the command computed from the sample at t_k is applied over [t_{k+1}, t_{k+2})
+    /// (a one-period computation delay); `false`: over [t_k, t_{k+1}).
+    pub delay: bool,
+}
+
+/// The source of the q̇ a controller is given.
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum Velocity {
+    /// q̇(t_k) measured (a tachometer, or a drive that estimates it well above the control rate).
+    #[default]
+    Measured,
+    /// The backward difference (q(t_k) − q(t_{k−1}))/T of the sampled positions (encoders only).
+    Difference,
+}
+
+impl Sampling {
+    /// One sentence for a report: what the controller is given and when its command acts.
+    pub fn describe(&self) -> String {
+        let v = match self.velocity {
+            Velocity::Measured => "q̇ measured",
+            Velocity::Difference => "q̇ from the backward difference of q",
+        };
+        let d = if self.delay {
+            "a one-period computation delay"
+        } else {
+            "no computation delay"
+        };
+        format!("{v}, {d}")
+    }
+
+    /// The `--velocity` value a command line gives for this model.
+    pub fn velocity_arg(&self) -> &'static str {
+        match self.velocity {
+            Velocity::Measured => "measured",
+            Velocity::Difference => "difference",
+        }
+    }
+}
+
+impl std::str::FromStr for Velocity {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Velocity, String> {
+        match s {
+            "measured" => Ok(Velocity::Measured),
+            "difference" => Ok(Velocity::Difference),
+            _ => Err(format!(
+                "unknown velocity source `{s}`: it is `measured` (q̇ measured) or `difference` (the backward difference of q)"
+            )),
+        }
+    }
+}
+
 /// A validated arm.
 #[derive(Clone, Debug)]
 pub struct Arm {
@@ -375,6 +440,10 @@ pub struct Arm {
     /// The control period T the arm's controllers run at, s (`control_period`); `None`: not
     /// declared, and reports use [`DEFAULT_CONTROL_PERIOD`].
     pub control_period: Option<f64>,
+    /// How the controllers obtain q̇ and when their command acts (`control_velocity`,
+    /// `control_delay`; `--velocity`, `--delay` and `controller!` override it; default q̇
+    /// measured, no delay).
+    pub sampling: Sampling,
     /// What the description reader accepted but flagged (physically inconsistent inertias,
     /// limits read as "unbounded", a floating base joint read as fixed, a mass matrix that is
     /// not positive definite at a sampled configuration), in file order. Every report of the arm

@@ -51,7 +51,10 @@ pub fn arm(input: TokenStream) -> TokenStream {
 /// cannot be verified for this arm (the same checks, certified bounds and LMIs as `armgen
 /// report`); and, with the error at the period (or the controller's name), when the loop sampled
 /// at the control period is not certified: the arm's `control_period`, 1 ms when it declares
-/// none, or `period = SECONDS` after the gains. Options after the gains: `continuous_only`
+/// none, or `period = SECONDS` after the gains. The sampled loop is checked as implemented with
+/// q̇ measured and no computation delay unless `velocity = "difference"` (q̇ from the backward
+/// difference of the sampled q) or `delay = 1` (the command of a sample acts from the next one)
+/// says otherwise. Further options after the gains: `continuous_only`
 /// checks the theorem and skips the sampled loop (armgen models the sampled loops of the
 /// computed-torque and PD designs, not those of the adaptive laws); `unverified` keeps the shape
 /// and sign checks and skips every stability check. A passing instance expands to the

@@ -104,6 +104,7 @@ pub fn report(
         lmis: checks.lmis,
         certificates: checks.certificates,
         control_period: Some(scenario.dt),
+        sampling: Some(scenario.sampling),
         implementation: Some(implementation),
         uncertainty: Some(theory::uncertainty(th, arm, &gains, &scenario)),
         simulation,
@@ -116,11 +117,12 @@ pub fn report(
         provenance: Provenance::new(&canonical_description(arm)),
         regenerate: format!(
             // The gains are names and JSON numbers: single quotes suffice; the path is quoted.
-            "armgen report {} --controller {} --gains '{}' --period {} -o reports/out",
+            "armgen report {} --controller {} --gains '{}' --period {}{} -o reports/out",
             armgen_gen::generate::shell_quote(source),
             spec.slug,
             gain_arg(&gains),
-            scenario.dt
+            scenario.dt,
+            sampling_args(&scenario.sampling)
         ),
         timing: Some(
             [
@@ -152,7 +154,21 @@ pub fn canonical_description(arm: &armgen_gen::model::Arm) -> String {
     a.warnings.clear();
     // The period is recorded beside the hash (`--period` may override the declared one).
     a.control_period = None;
+    // So is the implementation model (`--velocity`, `--delay`).
+    a.sampling = Default::default();
     format!("{a:?}")
+}
+
+/// The command-line options that select the implementation model `s` (empty for the default).
+pub fn sampling_args(s: &armgen_gen::model::Sampling) -> String {
+    let mut out = String::new();
+    if s.velocity != armgen_gen::model::Velocity::Measured {
+        out.push_str(&format!(" --velocity {}", s.velocity_arg()));
+    }
+    if s.delay {
+        out.push_str(" --delay 1");
+    }
+    out
 }
 
 /// `gains` as `armgen report --gains` takes them: `name=value,...` (values in JSON: a number, a

@@ -146,6 +146,7 @@ mod tests {
         let sc = Scenario {
             duration: 1.0,
             dt: 0.5,
+            sampling: Default::default(),
             trajectory: armgen_theory::trajectory::Trajectory::SetPoint { q: vec![0.0] },
             theta_plant: vec![],
             theta_hat: vec![],

@@ -19,6 +19,63 @@
 
 use crate::Vector;
 
+/// What the controller is given and when its command acts, as the caller's `sample` closure
+/// applies it: the implementation model the reports verify. `State::qd` is q̇ measured or the
+/// backward difference (q(t_k) − q(t_{k−1}))/T; with `delay` the command computed at t_k is held
+/// over [t_{k+1}, t_{k+2}). Before t = 0 the arm is taken to move at q̇(0) (q(t_{−1}) =
+/// q(0) − T q̇(0), so the first difference is q̇(0)) and the first command acts at once: the
+/// certificates of the reports start the same way.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sampler<const N: usize> {
+    period: f64,
+    difference: bool,
+    delay: bool,
+    q_prev: Vector<N>,
+    stored: Option<Vector<N>>,
+}
+
+impl<const N: usize> Sampler<N> {
+    /// A sampler at period `period` s starting from `q0`, `qd0`; `difference`: q̇ from the
+    /// backward difference; `delay`: a one-period computation delay.
+    pub fn new(
+        period: f64,
+        difference: bool,
+        delay: bool,
+        q0: &Vector<N>,
+        qd0: &Vector<N>,
+    ) -> Self {
+        Sampler {
+            period,
+            difference,
+            delay,
+            q_prev: q0 - qd0 * period,
+            stored: None,
+        }
+    }
+
+    /// The state the controller is given at a sample whose plant state is `q`, `qd` (call once
+    /// per sample, in order).
+    pub fn measure(&mut self, q: &Vector<N>, qd: &Vector<N>) -> crate::State<N> {
+        let qd = if self.difference {
+            (q - self.q_prev) / self.period
+        } else {
+            *qd
+        };
+        self.q_prev = *q;
+        crate::State { q: *q, qd }
+    }
+
+    /// The command held over this period given the one the controller just computed: that one,
+    /// or the previous one with the delay (the first acts at once).
+    pub fn apply(&mut self, computed: Vector<N>) -> Vector<N> {
+        if self.delay {
+            self.stored.replace(computed).unwrap_or(computed)
+        } else {
+            computed
+        }
+    }
+}
+
 /// How the loop runs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LoopOptions {
@@ -284,6 +341,25 @@ fn hold<const N: usize, const K: usize>(
 
 #[cfg(test)]
 mod tests {
+
+    /// The difference of a motion at constant speed is that speed (from the first sample on, by
+    /// the start rule); the delayed command is the previous one, the first at once.
+    #[test]
+    fn the_sampler_differences_positions_and_delays_commands() {
+        let (t, v) = (0.01, 0.7);
+        let q = |k: usize| Vector::<1>::new(0.3 + v * t * k as f64);
+        let mut s = Sampler::new(t, true, true, &q(0), &Vector::<1>::new(v));
+        for k in 0..5 {
+            let m = s.measure(&q(k), &Vector::<1>::new(99.0));
+            assert!((m.qd[0] - v).abs() < 1e-12, "{k}: {}", m.qd[0]);
+            assert_eq!(m.q, q(k));
+            let applied = s.apply(Vector::<1>::new(k as f64));
+            assert_eq!(applied[0], k.saturating_sub(1) as f64);
+        }
+        let mut plain = Sampler::new(t, false, false, &q(0), &Vector::<1>::new(v));
+        assert_eq!(plain.measure(&q(3), &Vector::<1>::new(99.0)).qd[0], 99.0);
+        assert_eq!(plain.apply(Vector::<1>::new(4.0))[0], 4.0);
+    }
     use super::*;
 
     /// A double integrator q̈ = u under a held command: the exact sampled solution is

@@ -12,9 +12,9 @@
 //! `dt`, its command held, the whole state integrated with error control in between.
 
 use crate::simulate::{desired, outside, Recorder, SimFailure, Step};
-use armgen::closed_loop::{self, LoopOptions};
+use armgen::closed_loop::{self, LoopOptions, Sampler};
 use armgen::{ActuatedController, Desired, Dynamics, State, Vector};
-use armgen_gen::model::Region;
+use armgen_gen::model::{Region, Velocity};
 use armgen_reports::render::Simulation;
 use armgen_theory::scenario::Scenario;
 
@@ -85,6 +85,16 @@ where
     let tau_d = |t: f64| Vector::<N>::from_fn(|i, _| sc.tau_d(i, t));
     let mut left: Option<String> = None;
     let mut held = Vector::<N>::zeros();
+    let (s0, _) = split(&x0);
+    // The arm's q̇ and the command as the implementation model gives them (the actuator's
+    // states are passed as measured).
+    let mut sampler = Sampler::new(
+        sc.dt,
+        sc.sampling.velocity == Velocity::Difference,
+        sc.sampling.delay,
+        &s0.q,
+        &s0.qd,
+    );
     closed_loop::run(
         x0,
         &opts,
@@ -106,7 +116,8 @@ where
                 left = Some(why);
                 return None;
             }
-            let u = controller.step(t, sc.dt, &state, &act, &d);
+            let measured = sampler.measure(&state.q, &state.qd);
+            let u = sampler.apply(controller.step(t, sc.dt, &measured, &act, &d));
             held = u;
             observe(
                 &ActuatedStep {

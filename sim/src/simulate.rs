@@ -1,15 +1,16 @@
 //! Closed-loop simulation of a generated plant with a generated controller.
 //!
 //! The controller runs at the scenario's control period T (`Scenario::dt`) and its command is
-//! held over the period (zero-order hold, as a digital controller runs); the plant is integrated
+//! held over the period (zero-order hold, as a digital controller runs), given q̇ and applied as
+//! the scenario's implementation model says (`Scenario::sampling`, [`Sampler`]); the plant is integrated
 //! in between with error control ([`armgen::closed_loop`], the kernel every armgen simulation
 //! shares). The plant sees the command minus a bounded disturbance τ_d (robot:
 //! M q̈ + C q̇ + G + F + τ_d = τ). A non-finite or diverging state, a non-finite command or a
 //! singular mass matrix stops the run and says when and why.
 
-use armgen::closed_loop::{self, LoopOptions, Stop};
+use armgen::closed_loop::{self, LoopOptions, Sampler, Stop};
 use armgen::{Controller, Desired, Dynamics, State, Vector};
-use armgen_gen::model::Region;
+use armgen_gen::model::{Region, Velocity};
 use armgen_reports::render::{EffortExceeded, Simulation};
 pub use armgen_theory::scenario::Scenario;
 use armgen_theory::trajectory::Trajectory;
@@ -118,6 +119,13 @@ where
     });
     // The command held over the last period: what drove the state where it is.
     let mut held = Vector::<N>::zeros();
+    let mut sampler = Sampler::new(
+        sc.dt,
+        sc.sampling.velocity == Velocity::Difference,
+        sc.sampling.delay,
+        &x0[0],
+        &x0[1],
+    );
     closed_loop::run(
         x0,
         &opts,
@@ -140,7 +148,10 @@ where
                 left = Some(why);
                 return None;
             }
-            let tau = controller.step(t, sc.dt, &state, &desired);
+            // The controller sees the state as the implementation model gives it; the command
+            // held is the one that acts in this period.
+            let measured = sampler.measure(&x[0], &x[1]);
+            let tau = sampler.apply(controller.step(t, sc.dt, &measured, &desired));
             held = tau;
             observe(
                 &Step {

@@ -1,7 +1,8 @@
 //! The guard against the next wrong PASS: for every controller of the catalogue on the two-link
 //! arm, gain sets and control periods are drawn around the example gains (every gain scaled by a
 //! common factor in [1/4, 4] and its own in [0.7, 1.4], the period in [0.2, 20] ms, all
-//! log-uniform, seeded); for each instance whose theorem and implementation are both PASS, the
+//! log-uniform, seeded; the implementation model cycles through q̇ measured or differenced, with
+//! a one-period delay or none); for each instance whose theorem and implementation are both PASS, the
 //! sampled loop is simulated at its period from worst-case starts: the scenario's initial error
 //! with every sign pattern (the same per-joint magnitudes, so the same norm the initial-condition
 //! rows bound), against the plant at every corner of the verified parameter set (the model θ̂
@@ -18,6 +19,7 @@
 
 use armgen_certify::verdict::Verdict;
 use armgen_gen::controllers::{GainInput, GainValue, Gains};
+use armgen_gen::model::{Sampling, Velocity};
 use armgen_reports::render::ClaimCheck;
 use armgen_sim::suite::{self, BundledArm, Prepared};
 use armgen_theory::checks::overall_verdict;
@@ -94,9 +96,14 @@ fn norm(x: &[f64]) -> f64 {
 
 /// One drawn instance: `None` when it is not a PASS (nothing to falsify), else the runs that
 /// contradict it.
-fn falsify(th: &dyn Theory, period: f64, input: &GainInput) -> Option<Vec<String>> {
+fn falsify(
+    th: &dyn Theory,
+    (period, sampling): (f64, Sampling),
+    input: &GainInput,
+) -> Option<Vec<String>> {
     let mut p = Prepared::bundled(BundledArm::find("two_link").unwrap());
     p.arm.control_period = Some(period);
+    p.arm.sampling = sampling;
     let ctx = Context::new(&p.arm, &p.dynamics);
     let gains = Gains::resolve(th.spec(), p.arm.dof(), p.arm.params.len(), input).ok()?;
     // The report's theorem and implementation verdicts, without its own run: the runs below
@@ -139,8 +146,9 @@ fn falsify(th: &dyn Theory, period: f64, input: &GainInput) -> Option<Vec<String
             let run = suite::simulate_bundled("two_link", th, &gains, &s, limits)
                 .expect("every two-link controller is simulated");
             let what = format!(
-                "{} at T = {period:e} s, gains {:?}, θ = {theta:?}, signs {signs:?}",
+                "{} at T = {period:e} s ({}), gains {:?}, θ = {theta:?}, signs {signs:?}",
                 th.spec().slug,
+                sampling.describe(),
                 gains.values
             );
             if let Some(t) = run.stopped_at {
@@ -190,8 +198,17 @@ fn no_simulation_contradicts_a_pass() {
             let period = log_uniform(&mut rng, 2e-4, 2e-2);
             let common = log_uniform(&mut rng, 0.25, 4.0);
             let input = scaled(&base, common, &mut rng);
+            // Each implementation model (q̇ measured or differenced, a delay or none) in turn.
+            let sampling = Sampling {
+                velocity: if tried % 2 == 1 {
+                    Velocity::Difference
+                } else {
+                    Velocity::Measured
+                },
+                delay: tried % 4 >= 2,
+            };
             tried += 1;
-            if let Some(c) = falsify(th, period, &input) {
+            if let Some(c) = falsify(th, (period, sampling), &input) {
                 passed += 1;
                 contradictions.extend(c);
             }

@@ -139,3 +139,46 @@ fn craig_claims_are_those_of_the_sampled_loop() {
         r.implementation_verdict()
     );
 }
+
+/// The Lyapunov/SPR design with its example gains at T = 0.2 ms: with the plant's change over a
+/// period bounded (certified ‖Ḟ‖ ≤ r0 + r1‖q̈‖), the claims are carried over to the sampled loop
+/// and the run respects every one of them; at 1 ms the same bound leaves no root, and the report
+/// claims nothing for the sampled loop (implementation INCONCLUSIVE, not PASS).
+#[test]
+fn lyapunov_spr_claims_carried_with_the_plant_drift_hold_on_the_run() {
+    let p = prepared(2e-4);
+    let ctx = Context::new(&p.arm, &p.dynamics);
+    let r = suite::report(&p, &ctx, "lyapunov-spr", None).unwrap();
+    assert_eq!(
+        r.implementation_verdict(),
+        Verdict::Pass,
+        "{}",
+        r.verdict_meaning()
+    );
+    let carried: Vec<_> = r
+        .claims
+        .iter()
+        .filter(|c| c.claim.for_all_t && c.claim.name.contains("the sampled loop"))
+        .collect();
+    assert!(!carried.is_empty(), "no claim carried over");
+    for c in &carried {
+        assert_eq!(
+            c.verdict,
+            Some(Verdict::Pass),
+            "{}: {:?}",
+            c.claim.name,
+            c.observed
+        );
+    }
+    assert_eq!(r.verdict(), Verdict::Pass, "{}", r.verdict_meaning());
+    let p = prepared(1e-3);
+    let ctx = Context::new(&p.arm, &p.dynamics);
+    let r = suite::report(&p, &ctx, "lyapunov-spr", None).unwrap();
+    assert_eq!(r.implementation_verdict(), Verdict::Inconclusive);
+    let row = r.implementation.as_ref().unwrap().rows.last().unwrap();
+    assert!(
+        row.note.contains("the plant's change over a period"),
+        "{}",
+        row.note
+    );
+}

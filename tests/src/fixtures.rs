@@ -104,6 +104,7 @@ pub fn arm(name: &str, gravity: [f64; 3], bodies: Vec<Body>, params: Vec<Param>)
         elasticity: None,
         region: Region::default(),
         control_period: None,
+        sampling: Default::default(),
         warnings: Vec::new(),
     }
 }

@@ -354,6 +354,13 @@ fn a_payload_enters_the_dynamics_as_the_point_mass_it_stands_for() {
     let (arm, _) =
         describe::load(&corpus("overlays/ur5-payload.toml")).unwrap_or_else(|d| panic!("{d}"));
     assert_eq!(arm.control_period, Some(0.002));
+    assert_eq!(
+        arm.sampling,
+        armgen_gen::model::Sampling {
+            velocity: armgen_gen::model::Velocity::Difference,
+            delay: true
+        }
+    );
     let names: Vec<String> = arm.params.iter().map(|p| p.name.clone()).collect();
     let want: Vec<String> = NAMES.iter().map(|n| format!("payload_{n}")).collect();
     assert_eq!(names, want);

@@ -199,6 +199,7 @@ impl Theory for AdaptiveRobust {
         Scenario {
             duration: 20.0,
             dt: arm.period(),
+            sampling: arm.sampling,
             q0,
             qd0: vec![0.0; n],
             theta_hat: arm.theta_nominal(),

@@ -226,6 +226,7 @@ impl Theory for CampionBastin {
         Scenario {
             duration: 20.0,
             dt: arm.period(),
+            sampling: arm.sampling,
             q0,
             qd0,
             theta_plant: theta,

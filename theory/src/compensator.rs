@@ -277,6 +277,7 @@ pub fn scenario_for(arm: &Arm, what: &str) -> Scenario {
     Scenario {
         duration: 10.0,
         dt: arm.period(),
+        sampling: arm.sampling,
         q0: (0..n).map(|i| traj.joint(i, 0.0)[0]).collect(),
         qd0: (0..n).map(|i| traj.joint(i, 0.0)[1]).collect(),
         theta_plant,

@@ -64,6 +64,7 @@ impl Theory for ComputedTorque {
         Scenario {
             duration: 5.0,
             dt: arm.period(),
+            sampling: arm.sampling,
             q0: d0.iter().map(|x| x - 0.1).collect(),
             qd0: vec![0.0; arm.dof()],
             theta_plant: theta.clone(),

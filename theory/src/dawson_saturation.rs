@@ -243,6 +243,7 @@ impl Theory for DawsonSaturation {
         Scenario {
             duration: 10.0,
             dt: arm.period(),
+            sampling: arm.sampling,
             q0: (0..n).map(|i| traj.joint(i, 0.0)[0] - 0.1).collect(),
             qd0: (0..n).map(|i| traj.joint(i, 0.0)[1]).collect(),
             theta_plant,

@@ -241,6 +241,7 @@ impl Theory for Dcal {
         Scenario {
             duration: 20.0,
             dt: arm.period(),
+            sampling: arm.sampling,
             q0,
             qd0,
             theta_plant: theta,

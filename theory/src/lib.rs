@@ -65,7 +65,7 @@ use armgen_certify::bounds::{arm_bounds, ModelBounds, ModelBoundsOptions, ThetaR
 use armgen_certify::verdict::Verdict;
 use armgen_gen::controllers::{ControllerSpec, GainInput, Gains};
 use armgen_gen::dynamics::Dynamics;
-use armgen_gen::model::Arm;
+use armgen_gen::model::{Arm, Sampling};
 use std::collections::BTreeMap;
 use std::sync::{Mutex, OnceLock};
 
@@ -79,6 +79,9 @@ pub struct Context<'a> {
     /// The control period T the implemented loop runs at, s: the arm's
     /// ([`Arm::period`]) unless [`Context::with_period`] says otherwise.
     pub period: f64,
+    /// How the implemented loop obtains q̇ and when its command acts: the arm's
+    /// ([`Arm::sampling`]) unless [`Context::with_sampling`] says otherwise.
+    pub sampling: Sampling,
     nominal: OnceLock<Result<ModelBounds, String>>,
     uncertain: OnceLock<Result<ModelBounds, String>>,
     /// Model-error bounds by (θ̂, ε_θ) bit patterns: eight theories use the same ones.
@@ -94,6 +97,7 @@ impl<'a> Context<'a> {
             arm,
             dynamics,
             period: arm.period(),
+            sampling: arm.sampling,
             nominal: OnceLock::new(),
             uncertain: OnceLock::new(),
             model_errors: Mutex::new(BTreeMap::new()),
@@ -103,6 +107,13 @@ impl<'a> Context<'a> {
     /// The same context with the control period `period` s (`controller!`'s `period = …`).
     pub fn with_period(mut self, period: f64) -> Context<'a> {
         self.period = period;
+        self
+    }
+
+    /// The same context with the implementation model `sampling` (`controller!`'s `velocity`,
+    /// `delay`).
+    pub fn with_sampling(mut self, sampling: Sampling) -> Context<'a> {
+        self.sampling = sampling;
         self
     }
 
@@ -311,7 +322,7 @@ pub fn implementation(
 ) -> checks::Implementation {
     let mut imp = match th.sampled_loop(ctx, gains) {
         Ok(lp) => sampled::check(ctx, &lp, period),
-        Err(why) => return sampled::not_modelled(period, &why),
+        Err(why) => return sampled::not_modelled(period, ctx.sampling, &why),
     };
     // Evidence of instability needs no word on the bounds.
     if imp.verdict == Verdict::Fail || checks.claims.iter().all(|c| !c.for_all_t) {

@@ -29,7 +29,7 @@ use armgen_certify::verdict::Verdict;
 use armgen_gen::controllers::{
     self, ControllerSpec, GainError, GainInput, GainValue, Gains, Shape,
 };
-use armgen_gen::model::{MAX_CONTROL_PERIOD, MIN_CONTROL_PERIOD};
+use armgen_gen::model::{Sampling, Velocity, MAX_CONTROL_PERIOD, MIN_CONTROL_PERIOD};
 use proc_macro2::{Span, TokenStream};
 use quote::{format_ident, quote};
 use std::collections::BTreeMap;
@@ -62,6 +62,10 @@ pub struct ControllerInput {
     pub continuous_only: Option<Ident>,
     /// `period = SECONDS`: the control period and the span of its value.
     pub period: Option<(f64, Span)>,
+    /// `velocity = "measured" | "difference"`: where the controller's q̇ comes from, and the span.
+    pub velocity: Option<(Velocity, Span)>,
+    /// `delay = 0 | 1`: a one-period computation delay, and the span.
+    pub delay: Option<(bool, Span)>,
 }
 
 fn number(input: ParseStream) -> syn::Result<(f64, Span)> {
@@ -159,6 +163,7 @@ impl Parse for ControllerInput {
             content.parse::<Token![,]>()?;
         }
         let (mut unverified, mut continuous_only, mut period) = (None, None, None);
+        let (mut velocity, mut delay) = (None, None);
         while input.peek(Token![,]) {
             input.parse::<Token![,]>()?;
             if input.is_empty() {
@@ -177,10 +182,34 @@ impl Parse for ControllerInput {
                     )
                 })?;
                 period.replace(number(input)?).is_some()
+            } else if flag == "velocity" {
+                let expected = "expected `velocity = \"measured\"` or `velocity = \"difference\"`";
+                input
+                    .parse::<Token![=]>()
+                    .map_err(|e| syn::Error::new(e.span(), expected))?;
+                let lit: syn::LitStr = input
+                    .parse()
+                    .map_err(|e| syn::Error::new(e.span(), expected))?;
+                let v: Velocity = lit
+                    .value()
+                    .parse()
+                    .map_err(|e: String| syn::Error::new(lit.span(), e))?;
+                velocity.replace((v, lit.span())).is_some()
+            } else if flag == "delay" {
+                let expected =
+                    "expected `delay = 0` or `delay = 1` (control periods of computation delay)";
+                input
+                    .parse::<Token![=]>()
+                    .map_err(|e| syn::Error::new(e.span(), expected))?;
+                let (d, span) = number(input)?;
+                if d != 0.0 && d != 1.0 {
+                    return Err(syn::Error::new(span, format!("`delay = {d}`: {expected}")));
+                }
+                delay.replace((d == 1.0, span)).is_some()
             } else {
                 return Err(syn::Error::new(
                     flag.span(),
-                    "unknown option (the options are `period = SECONDS`, `continuous_only` and `unverified`)",
+                    "unknown option (the options are `period = SECONDS`, `velocity = \"measured\" | \"difference\"`, `delay = 0 | 1`, `continuous_only` and `unverified`)",
                 ));
             };
             if seen {
@@ -198,13 +227,18 @@ impl Parse for ControllerInput {
                 ));
             }
         }
-        if let (Some((_, span)), Some(skip)) =
-            (&period, unverified.as_ref().or(continuous_only.as_ref()))
-        {
-            return Err(syn::Error::new(
-                *span,
-                format!("`period` is used only by the check of the sampled loop, which `{skip}` skips (help: remove one of them)"),
-            ));
+        let skip = unverified.as_ref().or(continuous_only.as_ref());
+        for (name, span) in [
+            ("period", period.map(|(_, s)| s)),
+            ("velocity", velocity.map(|(_, s)| s)),
+            ("delay", delay.map(|(_, s)| s)),
+        ] {
+            if let (Some(span), Some(skip)) = (span, skip) {
+                return Err(syn::Error::new(
+                    span,
+                    format!("`{name}` is used only by the check of the sampled loop, which `{skip}` skips (help: remove one of them)"),
+                ));
+            }
         }
         if !input.is_empty() {
             return Err(syn::Error::new(
@@ -220,6 +254,8 @@ impl Parse for ControllerInput {
             unverified,
             continuous_only,
             period,
+            velocity,
+            delay,
         })
     }
 }
@@ -340,7 +376,13 @@ pub fn check(input: &ControllerInput, manifest_dir: Option<&str>) -> Result<Chec
                 format!("internal error: no theory for `{}`", spec.slug),
             )
         })?;
-        let ctx = Context::new(arm, &loaded.dynamics).with_period(period);
+        let sampling = Sampling {
+            velocity: input.velocity.map_or(arm.sampling.velocity, |(v, _)| v),
+            delay: input.delay.map_or(arm.sampling.delay, |(d, _)| d),
+        };
+        let ctx = Context::new(arm, &loaded.dynamics)
+            .with_period(period)
+            .with_sampling(sampling);
         let checks = crate::run_check(th, &ctx, &gains);
         let theorem = th.theorem();
         let cite = format!("{} ({})", theorem.name, theorem.source);
@@ -390,7 +432,12 @@ pub fn check(input: &ControllerInput, manifest_dir: Option<&str>) -> Result<Chec
                     .unwrap_or_else(|| input.controller.span());
                 problems.push(Problem {
                     span,
-                    message: implementation_message(spec, &imp, input.period.is_some()),
+                    message: implementation_message(
+                        spec,
+                        &imp,
+                        input.period.is_some(),
+                        ctx.sampling,
+                    ),
                 });
             }
         }
@@ -452,7 +499,12 @@ fn condition_message(spec: &ControllerSpec, c: &Condition, cite: &str) -> String
     m
 }
 
-fn implementation_message(spec: &ControllerSpec, imp: &Implementation, given: bool) -> String {
+fn implementation_message(
+    spec: &ControllerSpec,
+    imp: &Implementation,
+    given: bool,
+    sampling: Sampling,
+) -> String {
     let source = if given {
         "`period`"
     } else {
@@ -477,8 +529,13 @@ fn implementation_message(spec: &ControllerSpec, imp: &Implementation, given: bo
         .summary
         .split_once(": ")
         .map_or(imp.summary.as_str(), |(_, w)| w);
+    let model = if sampling == Sampling::default() {
+        String::new()
+    } else {
+        format!(" with {}", sampling.describe())
+    };
     format!(
-        "the sampled loop of `{}` at the control period T = {} s ({source}) {what}: {} (help: {help})",
+        "the sampled loop of `{}` at the control period T = {} s ({source}){model} {what}: {} (help: {help})",
         spec.slug,
         crate::format::fmt_side(imp.period),
         why.trim_end_matches('.'),

@@ -258,6 +258,7 @@ impl Theory for PassiveSpr {
         Scenario {
             duration: 10.0,
             dt: arm.period(),
+            sampling: arm.sampling,
             q0,
             qd0: vec![0.0; n],
             theta_plant,

@@ -94,6 +94,7 @@ impl Theory for PdGravity {
         Scenario {
             duration: 10.0,
             dt: arm.period(),
+            sampling: arm.sampling,
             q0: centre,
             qd0: vec![0.0; n],
             theta_plant: theta.clone(),

@@ -275,6 +275,7 @@ impl Theory for Rcl {
         Scenario {
             duration: 15.0 * period,
             dt: arm.period(),
+            sampling: arm.sampling,
             q0,
             qd0,
             theta_plant: theta.clone(),

@@ -99,6 +99,7 @@ impl Theory for RledCorrective {
         Scenario {
             duration: 10.0,
             dt: arm.period(),
+            sampling: arm.sampling,
             q0: vec![0.2; n],
             qd0: vec![0.0; n],
             theta_plant: theta.clone(),

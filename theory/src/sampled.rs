@@ -32,6 +32,7 @@ use armgen_certify::lmi::sampled::SampledErrorLoop;
 use armgen_certify::lmi::sampled_linf::{FreePeaks, SampledGains, SampledPd};
 use armgen_certify::verdict::Verdict;
 use armgen_gen::controllers::Gains;
+use armgen_gen::model::{Sampling, Velocity};
 use nalgebra::DMatrix;
 
 /// How a law's linear feedback reaches the arm, as the sampled check models it.
@@ -116,8 +117,11 @@ pub fn pd(ke: &[f64], ked: &[f64]) -> DMatrix<f64> {
     k
 }
 
-/// What the check assumes, whatever the law (Markdown, for the report).
-const MODEL: &str = "The controller samples e and ė every T and holds its command until the next \
+/// What the check assumes, whatever the law (Markdown, for the report), in the implementation
+/// model `sampling`.
+pub fn model_text(sampling: Sampling) -> String {
+    if sampling == Sampling::default() {
+        return "The controller samples e and ė every T and holds its command until the next \
     sample (zero-order hold; q̇ measured, no computation delay). Over one period the check freezes \
     the inertia M(q) and lets the law's model terms cancel the plant's, so the commanded error \
     acceleration is constant over the period: ë = −M⁻¹M̂ K_model x_k − M⁻¹ K_torque x_k, x = [e; ė]. \
@@ -125,15 +129,53 @@ const MODEL: &str = "The controller samples e and ė every T and holds its comma
     region and the declared parameter box) and every model error ‖M⁻¹M̂ − I‖ ≤ β, also when they \
     change from one sample to the next. Not covered: the change of M(q) and of the model terms \
     within a period, the Coriolis and centrifugal terms, the variation of q̈_d within a period \
-    (which leaves a tracking error of order T), saturations, and estimates that adapt.";
+    (which leaves a tracking error of order T), saturations, and estimates that adapt."
+            .into();
+    }
+    let mut estimate = Vec::new();
+    let mut state = Vec::new();
+    let mut not_covered = String::new();
+    if sampling.velocity == Velocity::Difference {
+        estimate.push("x̂_k = [e_k; (e_k − e_{k−1})/T] (q̇ from the backward difference of q)");
+        state.push("e_{k−1}");
+        not_covered.push_str(
+            " the bias of the difference on a moving q_d (|q̇_d(t_k) − (q_d(t_k) − q_d(t_{k−1}))/T| ≤ \
+             T sup|q̈_d|/2) and the estimate's error in the law's velocity terms,",
+        );
+    } else {
+        estimate.push("x̂_k = x_k (q̇ measured)");
+    }
+    if sampling.delay {
+        estimate.push(
+            "the command computed from x̂_k is held over [t_{k+1}, t_{k+2}) (a one-period computation \
+             delay; the first command acts at once)",
+        );
+        state.push("the stored estimate x̂_{k−1}");
+    }
+    format!(
+        "The controller samples e every T and holds its command until the next sample (zero-order \
+         hold; {}). Over one period the check freezes the inertia M(q) and lets the law's model terms \
+         cancel the plant's, so the error acceleration is constant over each period: \
+         ë = −M⁻¹M̂ K_model x̂ − M⁻¹ K_torque x̂, x = [e; ė], with {}; the loop's state carries x_k \
+         and {}, and the certificate is over that state. It holds for every M(q)⁻¹ with its spectrum \
+         in [1/μ2, 1/μ1] (certified over the region and the declared parameter box) and every model \
+         error ‖M⁻¹M̂ − I‖ ≤ β, also when they change from one sample to the next. Not covered: the \
+         change of M(q) and of the model terms within a period (or two, with the delay), the \
+         Coriolis and centrifugal terms,{not_covered} the variation of q̈_d within a period (which \
+         leaves a tracking error of order T), saturations, and estimates that adapt.",
+        sampling.describe(),
+        estimate.join(" and "),
+        state.join(" and ")
+    )
+}
 
 /// The implementation check of a law with no [`SampledLoop`].
-pub fn not_modelled(period: f64, why: &str) -> Implementation {
+pub fn not_modelled(period: f64, sampling: Sampling, why: &str) -> Implementation {
     Implementation {
         period,
         verdict: Verdict::Inconclusive,
         summary: format!("not certified at T = {} s: {why}", fmt_num(period)),
-        model: MODEL.into(),
+        model: model_text(sampling),
         rows: Vec::new(),
         p: None,
     }
@@ -167,6 +209,7 @@ pub fn check(ctx: &Context<'_>, lp: &SampledLoop, period: f64) -> Implementation
         k_torque: lp.k_torque.clone(),
         beta: lp.beta,
         w_range: w,
+        sampling: ctx.sampling,
     };
 
     // Evidence: the frozen map at configurations of the region, nominal θ, exact model.
@@ -216,7 +259,7 @@ pub fn check(ctx: &Context<'_>, lp: &SampledLoop, period: f64) -> Implementation
                 fmt_num(period),
                 fmt_num(rho)
             ),
-            model: format!("{MODEL} {}", lp.note),
+            model: format!("{} {}", model_text(ctx.sampling), lp.note),
             rows,
             p: None,
         };
@@ -228,7 +271,7 @@ pub fn check(ctx: &Context<'_>, lp: &SampledLoop, period: f64) -> Implementation
             period,
             verdict: Verdict::Inconclusive,
             summary: format!("not certified at T = {} s: {mu_note}", fmt_num(period)),
-            model: format!("{MODEL} {}", lp.note),
+            model: format!("{} {}", model_text(ctx.sampling), lp.note),
             rows,
             p: None,
         };
@@ -242,7 +285,8 @@ pub fn check(ctx: &Context<'_>, lp: &SampledLoop, period: f64) -> Implementation
                 .iter()
                 .enumerate()
                 .map(|(i, &(kp, kv))| {
-                    SampledPd { kp, kv, period }
+                    SampledPd::new(kp, kv, period)
+                        .with(ctx.sampling)
                         .contraction()
                         .map_err(|e| format!("joint {}: {e}", i + 1))
                 })
@@ -253,10 +297,19 @@ pub fn check(ctx: &Context<'_>, lp: &SampledLoop, period: f64) -> Implementation
                     name: "contraction of each joint's held loop (exact model: ë = −K x_k)".into(),
                     value: format!("‖Φᵢ^p‖₂ ≤ 1/2 with p ≤ {p} periods"),
                     verdict: Verdict::Pass,
-                    note: "Φᵢ = [[1 − k_p T²/2, T − k_v T²/2], [−k_p T, 1 − k_v T]], the one-period map of \
-                           joint i; a power of it with 2-norm at most 1/2 proves x_k → 0 geometrically \
-                           (certify/src/lmi/sampled_linf.rs)"
-                        .into(),
+                    note: if ctx.sampling == Sampling::default() {
+                        "Φᵢ = [[1 − k_p T²/2, T − k_v T²/2], [−k_p T, 1 − k_v T]], the one-period map of \
+                         joint i; a power of it with 2-norm at most 1/2 proves x_k → 0 geometrically \
+                         (certify/src/lmi/sampled_linf.rs)"
+                            .into()
+                    } else {
+                        format!(
+                            "Φᵢ the one-period map of joint i's held loop with {} (its state carries the \
+                             memory the estimate and the delay need); a power of it with 2-norm at most 1/2 \
+                             proves the state → 0 geometrically (certify/src/lmi/sampled_linf.rs)",
+                            ctx.sampling.describe()
+                        )
+                    },
                 });
                 return Implementation {
                     period,
@@ -265,7 +318,7 @@ pub fn check(ctx: &Context<'_>, lp: &SampledLoop, period: f64) -> Implementation
                         "certified at T = {} s: each joint's held loop contracts (‖Φᵢ^p‖₂ ≤ 1/2, p ≤ {p})",
                         fmt_num(period)
                     ),
-                    model: format!("{MODEL} {}", lp.note),
+                    model: format!("{} {}", model_text(ctx.sampling), lp.note),
                     rows,
                     p: None,
                 };
@@ -323,7 +376,7 @@ pub fn check(ctx: &Context<'_>, lp: &SampledLoop, period: f64) -> Implementation
         period,
         verdict,
         summary,
-        model: format!("{MODEL} {}", lp.note),
+        model: format!("{} {}", model_text(ctx.sampling), lp.note),
         rows,
         p,
     }
@@ -412,15 +465,26 @@ pub struct SampledBound {
     pub gains: SampledGains,
     /// The largest free-response peaks over the joints.
     pub free: FreePeaks,
-    /// The fixed-point terms [A2, B1, C0].
+    /// The fixed-point terms [A2, B1, C0] (C0 with the drift).
     pub terms: [f64; 3],
+    /// The plant's drift over a period: T‖M⁻¹‖‖b‖ (rad/s²) and T‖M⁻¹‖‖A‖ (1, per ‖q̈‖₂ in rad/s²),
+    /// see [`drift_rate`].
+    pub drift: [f64; 2],
 }
 
-/// Carries the bounds of a model-error computed-torque law over to its sampled loop, in the
-/// implementation model above (M(q) and the model terms frozen over a period): the held command
-/// gives ë = −K x_k + w, w(t) = −η_k + (q̈_d(t) − q̈_d(t_k)), with η_k the model error at the
-/// sample, ‖η_k‖∞ ≤ √nβ‖Kx_k‖∞ + d0 + d1√n‖ė_k‖∞ + d2 n‖ė_k‖∞² ([`crate::model_error`]), and
-/// ‖q̈_d(t) − q̈_d(t_k)‖∞ ≤ j = T max sup|q⃛_d,i|. With the held loop's certified peak gains
+/// [r0, r1] of [`drift_rate`] for a speed box (rad/s per joint).
+pub type DriftBound<'a> = dyn Fn(&[f64]) -> Result<[f64; 2], String> + 'a;
+
+/// Carries the bounds of a model-error computed-torque law over to its sampled loop: the held
+/// command gives ë = −K x_k + w, w(t) = −η_k + (q̈_d(t) − q̈_d(t_k)) + δ(t), with η_k the model
+/// error at the sample (M(q) and the model terms as at t_k), δ(t) = F(t_k) − F(t) the change over
+/// the period of the plant's response F = M(q)⁻¹(τ_k − N(q, q̇)) to the held torque,
+/// ‖δ(t)‖∞ ≤ T·sup‖Ḟ‖ ≤ T(r0 + r1‖q̈‖₂) ([`drift_rate`], `drift`: certified over the region, the
+/// declared parameter box and a box of q̇ that the bounds found must keep q̇ in, searched by
+/// iteration; ‖q̈‖₂ ≤ √n(sup|q̈_d| + f_u + (γ_u + 1)W), so it adds to C0 and B1), and η_k bounded as ‖η_k‖∞ ≤ √nβ‖Kx_k‖∞ + d0 + d1√n‖ė_k‖∞ + d2 n‖ė_k‖∞² ([`crate::model_error`]), and
+/// ‖q̈_d(t) − q̈_d(t_k)‖∞ ≤ j = T max sup|q⃛_d,i| (with the delay the command, η and the frozen
+/// plant are those of the previous sample and T becomes 2T in j and in δ; with q̇ from the
+/// difference nothing is carried over, see the error). With the held loop's certified peak gains
 /// γ_u, γ_ė, γ_e and free-response peaks f from x(0) ([`SampledPd`], per joint, the largest
 /// taken), ‖Kx_k‖∞ ≤ f_u + γ_u W and ‖ė‖∞ ≤ f_ė + γ_ė W on every [0, t_k), so by induction over
 /// the samples W = sup‖w‖∞ obeys W ≤ C0 + B1 W + A2 W²; its smaller root W* gives
@@ -431,8 +495,25 @@ pub fn carry_over(
     period: f64,
     t: &Terms,
     sc: &Scenario,
+    drift: &DriftBound<'_>,
 ) -> Result<SampledBound, String> {
     let n = kp.len();
+    if sc.sampling.velocity == Velocity::Difference {
+        return Err(
+            "with q̇ from the backward difference the law's velocity terms see the estimate's error \
+             (N̂(q, q̂̇) against N(q, q̇), |q̂̇ − q̇| ≤ T sup|q̈|/2 with q̈ not bounded by this check), which \
+             the small-gain argument does not bound"
+                .into(),
+        );
+    }
+    // A delayed command meets the plant up to two periods after its sample: q̈_d and the plant
+    // move against it over 2T (a drawn craig-small-gain instance at T = 18.6 ms whose bound left
+    // that out was exceeded by 30 %).
+    let hold = if sc.sampling.delay {
+        2.0 * period
+    } else {
+        period
+    };
     let mut gains = SampledGains {
         e: 0.0,
         ed: 0.0,
@@ -447,11 +528,7 @@ pub fn carry_over(
     // Joints with the same gains have the same held loop: its gains are computed once.
     let mut known: Vec<((u64, u64), SampledGains)> = Vec::new();
     for i in 0..n {
-        let pd = SampledPd {
-            kp: kp[i],
-            kv: kv[i],
-            period,
-        };
+        let pd = SampledPd::new(kp[i], kv[i], period).with(sc.sampling);
         let key = (kp[i].to_bits(), kv[i].to_bits());
         let g = match known.iter().find(|(k, _)| *k == key) {
             Some((_, g)) => *g,
@@ -478,7 +555,7 @@ pub fn carry_over(
         };
     }
     let rn = (n as f64).sqrt();
-    let j = period
+    let j = hold
         * sc.trajectory
             .sup_jerk()
             .iter()
@@ -492,25 +569,131 @@ pub fn carry_over(
         (rn * t.beta * gains.u + d1 * rn * gains.ed + 2.0 * d2 * n as f64 * free.ed * gains.ed)
             * up;
     let a2 = d2 * n as f64 * gains.ed * gains.ed * up;
-    let w = fixed_point(a2, b1, c0).ok_or_else(|| {
-        format!(
-            "the small-gain inequality of the sampled loop, W ≤ {} + {}W + {}W², has no root \
-             (B1 ≥ 1 or (1 − B1)² ≤ 4A2C0; held-loop gains γ_u = {}, γ_ė = {})",
-            fmt_num(c0),
-            fmt_num(b1),
-            fmt_num(a2),
-            fmt_num(gains.u),
-            fmt_num(gains.ed)
-        )
-    })?;
-    Ok(SampledBound {
-        w,
-        e: (free.e + gains.e * w) * up,
-        ed: (free.ed + gains.ed * w) * up,
-        gains,
-        free,
-        terms: [a2, b1, c0],
-    })
+    let root = |a2: f64, b1: f64, c0: f64| {
+        fixed_point(a2, b1, c0).ok_or_else(|| {
+            format!(
+                "the small-gain inequality of the sampled loop, W ≤ {} + {}W + {}W², has no root \
+                 (B1 ≥ 1 or (1 − B1)² ≤ 4A2C0; held-loop gains γ_u = {}, γ_ė = {})",
+                fmt_num(c0),
+                fmt_num(b1),
+                fmt_num(a2),
+                fmt_num(gains.u),
+                fmt_num(gains.ed)
+            )
+        })
+    };
+    // The plant's drift: ‖Ḟ‖ ≤ ‖M⁻¹‖(‖b‖ + ‖A‖‖q̈‖₂) ([`drift_rate`]) with
+    // ‖q̈‖₂ ≤ √n(max sup|q̈_d,i| + ‖ë‖∞) and ‖ë‖∞ ≤ ‖Kx_k‖∞ + W ≤ f_u + (γ_u + 1)W: affine in W,
+    // so it enters C0 and B1. The bound is taken on a box of q̇ that the bounds found must keep q̇
+    // in, |q̇ᵢ| ≤ sup|q̇_d,i| + f_ė + γ_ė W, searched from the root without the drift (each box
+    // 10 % above the last W) until the root with the drift stays within it.
+    let (_, qd_d, qdd_d) = sc.trajectory.sup_norms();
+    let qdd_max = qdd_d.iter().fold(0.0f64, |m, &a| m.max(a));
+    let qd_box = |w: f64| -> Vec<f64> {
+        qd_d.iter()
+            .map(|v| (v + free.ed + gains.ed * w) * up)
+            .collect()
+    };
+    let mut guess = root(a2, b1, c0)?;
+    let mut last = String::new();
+    for _ in 0..DRIFT_ITERATIONS {
+        let assumed = guess * 1.1;
+        let [r0, r1] = drift(&qd_box(assumed))?;
+        let c0_drift = (c0 + hold * (r0 + r1 * rn * (qdd_max + free.u))) * up;
+        let b1_drift = (b1 + hold * r1 * rn * (gains.u + 1.0)) * up;
+        match root(a2, b1_drift, c0_drift) {
+            Ok(w) if w <= assumed => {
+                return Ok(SampledBound {
+                    w,
+                    e: (free.e + gains.e * w) * up,
+                    ed: (free.ed + gains.ed * w) * up,
+                    gains,
+                    free,
+                    terms: [a2, b1_drift, c0_drift],
+                    drift: [hold * r0, hold * r1],
+                });
+            }
+            Ok(w) => guess = w,
+            Err(e) => {
+                last = format!(
+                    "{e}; the plant's change over a period adds T‖M⁻¹‖‖b‖ = {} rad/s² and \
+                     T‖M⁻¹‖‖A‖ = {} /s·‖q̈‖ (both shrink with T)",
+                    fmt_num(hold * r0),
+                    fmt_num(hold * r1)
+                );
+                break;
+            }
+        }
+        last =
+            "the bounds with the plant's change over a period leave the box of q̇ it was bounded on"
+                .to_string();
+    }
+    Err(last)
+}
+
+/// Rounds of [`carry_over`]'s search for a box of q̇ that its drift bound keeps q̇ in.
+const DRIFT_ITERATIONS: usize = 6;
+
+/// The rate Ḟ = −M⁻¹(Ṁq̈ + Ṅ) at which the plant's acceleration under a held torque changes, as
+/// ‖Ḟ‖ ≤ r0 + r1‖q̈‖₂ with [r0, r1] = ‖M⁻¹‖·[sup‖b‖, sup‖A‖] (rad/s³, 1/s): along a motion,
+/// Ṁq̈ + Ṅ = (∂τ/∂q)q̇ + (∂τ/∂q̇)q̈ = A(q, q̇)q̈ + b(q, q̇) for the inverse dynamics τ = M q̈ + N
+/// (A = Σⱼ(∂M/∂qⱼ)q̇ⱼ + ∂N/∂q̇, b = (∂N/∂q)q̇), both bounded by branch and bound on the symbolic
+/// derivatives over the region's q box, every θ in the declared box and |q̇ᵢ| ≤ `qd[i]` (at most
+/// the region's speed bound); ‖M⁻¹‖ is the certified model bound. Coulomb friction (sign q̇) has
+/// no derivative: refused.
+pub fn drift_rate(ctx: &Context<'_>, qd: &[f64]) -> Result<[f64; 2], String> {
+    use armgen_certify::bounds::{bound_matrix_norm, region_box, Interval, Options};
+    use armgen_gen::sym::{Node, Var};
+    let d = ctx.dynamics;
+    let n = d.n;
+    let mut g = d.graph.clone();
+    if g.reachable(&d.friction)
+        .into_iter()
+        .any(|e| matches!(g.node(e), Node::Sign(_)))
+    {
+        return Err(
+            "Coulomb friction sign(q̇) makes the plant's change over a period unbounded".into(),
+        );
+    }
+    // b = (∂τ/∂q)q̇ at q̈ = 0 (the box below fixes q̈ = 0); A = ∂/∂q̈ of (∂τ/∂q)q̇ + (∂τ/∂q̇)q̈,
+    // column j: (∂/∂q̈ⱼ)(∂τ/∂q)q̇ + ∂τ/∂q̇ⱼ, independent of q̈ (τ is affine in q̈).
+    let mut dq = vec![g.zero(); n];
+    for j in 0..n {
+        let by_q = g.diff_all(&d.inverse_dynamics, Var::Q(j as u16));
+        let qdj = g.var(Var::Qd(j as u16));
+        for i in 0..n {
+            let t = g.mul(by_q[i], qdj);
+            dq[i] = g.add(dq[i], t);
+        }
+    }
+    let mut a = vec![g.zero(); n * n];
+    for j in 0..n {
+        let by_qdd = g.diff_all(&dq, Var::Qdd(j as u16));
+        let by_qd = g.diff_all(&d.inverse_dynamics, Var::Qd(j as u16));
+        for i in 0..n {
+            a[i * n + j] = g.add(by_qdd[i], by_qd[i]);
+        }
+    }
+    let mut region = region_box(&ctx.arm.region, &ctx.arm.params, ThetaRange::Uncertain);
+    for (bx, &v) in region.qd.iter_mut().zip(qd) {
+        *bx = Interval::symmetric(v.min(bx.hi()));
+    }
+    region.qdd = vec![Interval::point(0.0); n];
+    let opts = Options {
+        gap: 0.05,
+        max_boxes: 20_000,
+        ..Options::default()
+    };
+    let b_b = bound_matrix_norm(&g, &dq, n, 1, &region, &opts).map_err(|e| e.to_string())?;
+    let a_b = bound_matrix_norm(&g, &a, n, n, &region, &opts).map_err(|e| e.to_string())?;
+    let mb = ctx.bounds(ThetaRange::Uncertain)?;
+    let minv = mb.minv_norm.certified[1];
+    let r = [minv * b_b.certified[1], minv * a_b.certified[1]];
+    if r.iter().all(|x| x.is_finite()) {
+        Ok(r)
+    } else {
+        Err("the plant's change over a period is not bounded (an infinite bound)".into())
+    }
 }
 
 /// The claims of a [`SampledBound`], and the implementation row that derives them, once the
@@ -562,8 +745,8 @@ pub fn carried_claims(
                     format!(
                         "the held loop's certified peak gains γ_e = {}, γ_ė = {}, γ_u = {} (contraction: ‖Φ^p‖₂ ≤ 1/2 \
                          for p = {} periods) and free-response peaks f_e = {}, f_ė = {}, f_u = {} from x(0); W ≤ {} + {}W + {}W² \
-                         (the model error at the samples and the variation of q̈_d over a period); q̇ and q stay in the \
-                         boxes the model-error terms are certified on",
+                         (the model error at the samples, the variation of q̈_d over a period and the plant's change over \
+                         a period, T‖Ḟ‖ ≤ {} + {}‖q̈‖₂); q̇ and q stay in the boxes the model-error terms are certified on",
                         fmt_num(b.gains.e),
                         fmt_num(b.gains.ed),
                         fmt_num(b.gains.u),
@@ -573,7 +756,9 @@ pub fn carried_claims(
                         fmt_num(b.free.u),
                         fmt_num(c0),
                         fmt_num(b1),
-                        fmt_num(a2)
+                        fmt_num(a2),
+                        fmt_num(b.drift[0]),
+                        fmt_num(b.drift[1])
                     ),
                 )),
             );
@@ -625,11 +810,62 @@ pub fn carry_claims(
     } else {
         crate::common::trajectory_room(ctx.arm, &sc.trajectory)
     };
-    let bound = carry_over(kp, kv, ctx.period, t, sc);
+    let drift = |qd: &[f64]| drift_rate(ctx, qd);
+    let bound = carry_over(kp, kv, ctx.period, t, sc, &drift);
     let (claims, row) = carried_claims(bound, ctx.period, [speed_room, q_room], ctx.n());
     if let Some(mut claims) = claims {
         claims.extend(out.claims.iter().filter(|c| !c.for_all_t).cloned());
         out.claims = claims;
     }
     out.sampled = Some(row);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A pendulum: M = I + m c² constant, N = m g c sin q + b q̇, so along a motion Ṁq̈ + Ṅ =
+    /// b q̈ + m g c cos(q) q̇: [r0, r1] = [m g c q̇_max, b]/(I + m c²) in closed form. The
+    /// certified bounds must enclose them from above within the search's gap.
+    #[test]
+    fn the_drift_rate_of_a_pendulum_is_its_closed_form() {
+        let (m, c, izz, b, g) = (0.94, 0.2229, 0.011, 0.016, 9.81);
+        let src = format!(
+            r#"
+name = "pendulum"
+gravity = [0.0, -{g}, 0.0]
+kinematics = "dh"
+[[link]]
+name = "link"
+type = "continuous"
+dh = {{ a = 0.0, alpha = 0.0, d = 0.0, theta = 0.0 }}
+mass = {m}
+com = [0.0, -{c}, 0.0]
+inertia = {{ ixx = 0.011, iyy = 1.0e-4, izz = {izz} }}
+friction = {{ viscous = {b} }}
+[region]
+q = [[-3.141592653589793, 3.141592653589793]]
+qd = [6.0]
+[region.trajectory]
+q = [1.0]
+qd = [1.0]
+qdd = [1.0]
+"#
+        );
+        let arm = armgen_gen::describe::parse_toml("p.toml", &src).unwrap();
+        let d = armgen_gen::dynamics::derive(&arm);
+        let ctx = Context::new(&arm, &d);
+        let inertia = izz + m * c * c;
+        for qd in [2.0, 6.0, 9.0] {
+            let [r0, r1] = drift_rate(&ctx, &[qd]).unwrap();
+            // The speed box is the smaller of the one asked and the region's (6 rad/s).
+            let want = [m * g * c * qd.min(6.0) / inertia, b / inertia];
+            for (got, want) in [r0, r1].iter().zip(want) {
+                assert!(
+                    *got >= want * (1.0 - 1e-9) && *got <= want * 1.06,
+                    "q̇ ≤ {qd}: {got} against the closed form {want}"
+                );
+            }
+        }
+    }
 }

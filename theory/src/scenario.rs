@@ -14,6 +14,9 @@ pub struct Scenario {
     /// period; the plant is integrated with error control in between (`armgen::closed_loop`).
     /// The arm's `control_period`, or `--period`, or 1 ms.
     pub dt: f64,
+    /// How the controller obtains q̇ and when its command acts (the arm's, or `--velocity`,
+    /// `--delay`): the simulation runs the loop that way.
+    pub sampling: armgen_gen::model::Sampling,
     /// The desired trajectory.
     pub trajectory: Trajectory,
     /// θ of the simulated plant (the "true" parameters).

@@ -154,6 +154,7 @@ impl Theory for SlidingMode {
         Scenario {
             duration: 10.0,
             dt: arm.period(),
+            sampling: arm.sampling,
             q0,
             qd0,
             theta_plant,

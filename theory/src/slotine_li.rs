@@ -95,6 +95,7 @@ impl Theory for SlotineLi {
         Scenario {
             duration: 20.0,
             dt: arm.period(),
+            sampling: arm.sampling,
             q0,
             qd0: vec![0.0; n],
             theta_plant: theta,

@@ -266,6 +266,7 @@ impl Theory for SpongSaturation {
         Scenario {
             duration: 20.0,
             dt: arm.period(),
+            sampling: arm.sampling,
             q0,
             qd0,
             theta_plant,

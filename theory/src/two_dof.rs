@@ -354,6 +354,7 @@ impl Theory for TwoDof {
         Scenario {
             duration: 10.0,
             dt: arm.period(),
+            sampling: arm.sampling,
             q0: (0..n).map(|i| traj.joint(i, 0.0)[0]).collect(),
             qd0: vec![0.0; n],
             theta_plant,

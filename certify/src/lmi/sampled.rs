@@ -28,11 +28,20 @@
 //!
 //! The state is scaled to z = [e; T ė] before solving (same eigenvalues, better conditioning at
 //! small T); P is reported in those coordinates.
+//!
+//! Implementation models ([`Sampling`]). With ė estimated by the backward difference, the law
+//! sees x̂_k = [e_k; (e_k − e_{k−1})/T] and the state gains e_{k−1}; with a one-period delay, the
+//! command held over [t_k, t_{k+1}) is the one computed from x̂_{k−1}, and the state gains that
+//! stored estimate. In the augmented state ξ the loop is ξ⁺ = A_ξ ξ − B_ξ a_k with a_k built from
+//! S_a ξ (the estimate the applied command uses) instead of x_k, so the same certificate applies
+//! with H = [A_ξ − B_ξ(K_m + w0 K_t)S_a, −B_ξ, −B_ξ] and K_m S_a, K_t S_a in the S-procedure; P
+//! is then over ξ.
 
 use super::linalg::{eigenvalues, rows, sym_min_eig};
 use super::problem::{AffineMat, Lmi, LmiProblem, SolveOptions, SolverStatus};
 use super::LmiError;
 use crate::verdict::Verdict;
+use armgen_gen::model::{Sampling, Velocity};
 use nalgebra::DMatrix;
 
 /// The margin asked of the decrease matrix, −decrease ⪰ this·I (P ⪰ I fixes the scale).
@@ -51,6 +60,8 @@ pub struct SampledErrorLoop {
     pub beta: f64,
     /// Range [1/μ2, 1/μ1] of the spectrum of M(q)⁻¹ over the region, 1/(kg·m²).
     pub w_range: [f64; 2],
+    /// How ė is obtained and when the command acts.
+    pub sampling: Sampling,
 }
 
 /// What the certificate search found.
@@ -59,7 +70,7 @@ pub struct SampledCertificate {
     /// PASS: P and the λs re-check; INCONCLUSIVE otherwise (an infeasible search is not evidence
     /// of instability: the certificate is only sufficient).
     pub verdict: Verdict,
-    /// P (2N × 2N, in the scaled state [e; T ė]), when found.
+    /// P (over ξ: 2N × 2N for q̇ measured and no delay, in the scaled state [e; T ė]), when found.
     pub p: Option<Vec<Vec<f64>>>,
     /// λ₁, λ₂ (0 for a block that is absent).
     pub lambdas: [f64; 2],
@@ -105,47 +116,100 @@ impl SampledErrorLoop {
         Ok(())
     }
 
-    /// A0 and B in the scaled state z = [e; T ė], and the feedback matrices on z.
-    fn scaled(&self) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
+    /// The dimension of ξ.
+    fn dim(&self) -> usize {
+        let n = self.n();
+        let mut d = 2 * n;
+        if self.sampling.velocity == Velocity::Difference {
+            d += n;
+        }
+        if self.sampling.delay {
+            d += 2 * n;
+        }
+        d
+    }
+
+    /// A_ξ, B_ξ and the feedback matrices on ξ (K_m S_a, K_t S_a) in the state whose velocity
+    /// block is s·ė (s = T: the scaled state; s = 1: the plain one). ξ = [e; sė; e_{k−1} (the
+    /// difference); the stored estimate [ê; sê̇] (the delay)], returned in the coordinates ζ of
+    /// deviations below (the same eigenvalues).
+    fn augmented(&self, s: f64) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
         let n = self.n();
         let t = self.period;
-        let mut a0 = DMatrix::identity(2 * n, 2 * n);
-        let mut b = DMatrix::zeros(2 * n, n);
+        let d = self.dim();
+        let diff = self.sampling.velocity == Velocity::Difference;
+        let prev = 2 * n;
+        let mem = if diff { 3 * n } else { 2 * n };
+        let mut a = DMatrix::zeros(d, d);
+        let mut b = DMatrix::zeros(d, n);
+        // The estimate [ê; sê̇] on ξ.
+        let mut est = DMatrix::zeros(2 * n, d);
         for i in 0..n {
-            a0[(i, n + i)] = 1.0;
+            a[(i, i)] = 1.0;
+            a[(i, n + i)] = t / s;
+            a[(n + i, n + i)] = 1.0;
             b[(i, i)] = 0.5 * t * t;
-            b[(n + i, i)] = t * t;
+            b[(n + i, i)] = s * t;
+            est[(i, i)] = 1.0;
+            if diff {
+                est[(n + i, i)] = s / t;
+                est[(n + i, prev + i)] = -s / t;
+                a[(prev + i, i)] = 1.0;
+            } else {
+                est[(n + i, n + i)] = 1.0;
+            }
         }
-        // a = K x = K_e e + K_ė ė = K_e e + (K_ė / T)(T ė).
-        let on_z = |k: &DMatrix<f64>| {
+        let applied = if self.sampling.delay {
+            a.view_mut((mem, 0), (2 * n, d)).copy_from(&est);
+            let mut sa = DMatrix::zeros(2 * n, d);
+            sa.view_mut((0, mem), (2 * n, 2 * n))
+                .copy_from(&DMatrix::identity(2 * n, 2 * n));
+            sa
+        } else {
+            est
+        };
+        // The memory as deviations: δ = e − e_{k−1} and the stored estimate minus [e; sė]. The
+        // loop is the same (ξ = C ζ, a similarity), but the states are no longer nearly equal,
+        // which the solver needs at small T.
+        let mut c = DMatrix::identity(d, d);
+        let mut c_inv = DMatrix::identity(d, d);
+        for i in 0..n {
+            if diff {
+                c[(prev + i, i)] = 1.0;
+                c[(prev + i, prev + i)] = -1.0;
+                c_inv[(prev + i, i)] = 1.0;
+                c_inv[(prev + i, prev + i)] = -1.0;
+            }
+            if self.sampling.delay {
+                for j in [i, n + i] {
+                    c[(mem + j, j)] = 1.0;
+                    c_inv[(mem + j, j)] = -1.0;
+                }
+            }
+        }
+        // a = K x̂ = K_e ê + (K_ė / s)(s ê̇).
+        let on = |k: &DMatrix<f64>| {
             let mut kz = k.clone();
             for j in n..2 * n {
                 for i in 0..n {
-                    kz[(i, j)] /= t;
+                    kz[(i, j)] /= s;
                 }
             }
-            kz
+            kz * &applied * &c
         };
-        (a0, b, on_z(&self.k_model), on_z(&self.k_torque))
+        (
+            &c_inv * a * &c,
+            &c_inv * b,
+            on(&self.k_model),
+            on(&self.k_torque),
+        )
     }
 
     /// The one-period map of the frozen loop with the model exact and M(q)⁻¹ = `w` (N × N), in
-    /// the unscaled state [e; ė].
+    /// the unscaled state ξ ([e; ė] for q̇ measured and no delay).
     pub fn frozen_map(&self, w: &DMatrix<f64>) -> DMatrix<f64> {
-        let n = self.n();
-        let t = self.period;
-        let k = &self.k_model + w * &self.k_torque;
-        let mut a = DMatrix::identity(2 * n, 2 * n);
-        for i in 0..n {
-            a[(i, n + i)] = t;
-        }
-        for i in 0..n {
-            for j in 0..2 * n {
-                a[(i, j)] -= 0.5 * t * t * k[(i, j)];
-                a[(n + i, j)] -= t * k[(i, j)];
-            }
-        }
-        a
+        let (a, b, km, kt) = self.augmented(1.0);
+        a - b * (km + w * kt)
     }
 
     /// The spectral radius of [`SampledErrorLoop::frozen_map`] at `w` (NaN if the eigenvalue
@@ -161,19 +225,20 @@ impl SampledErrorLoop {
     pub fn certify(&self) -> Result<SampledCertificate, LmiError> {
         self.check()?;
         let n = self.n();
-        let (a0, b, km, kt) = self.scaled();
+        let d = self.dim();
+        let (a0, b, km, kt) = self.augmented(self.period);
         let w0 = 0.5 * (self.w_range[0] + self.w_range[1]);
         let r = 0.5 * (self.w_range[1] - self.w_range[0]);
         let ac = &a0 - &b * (&km + &kt * w0);
         let use1 = self.beta > 0.0 && km.iter().any(|x| *x != 0.0);
         let use2 = r > 0.0 && kt.iter().any(|x| *x != 0.0);
         let blocks: Vec<usize> = [use1, use2].iter().filter(|u| **u).map(|_| n).collect();
-        let m = 2 * n + blocks.iter().sum::<usize>();
+        let m = d + blocks.iter().sum::<usize>();
         // H = [A_c, −B, −B] over the blocks in use.
-        let mut h = DMatrix::zeros(2 * n, m);
-        h.view_mut((0, 0), (2 * n, 2 * n)).copy_from(&ac);
+        let mut h = DMatrix::zeros(d, m);
+        h.view_mut((0, 0), (d, d)).copy_from(&ac);
         for k in 0..blocks.len() {
-            h.view_mut((0, 2 * n + k * n), (2 * n, n)).copy_from(&(-&b));
+            h.view_mut((0, d + k * n), (d, n)).copy_from(&(-&b));
         }
         let embed = |x: &DMatrix<f64>, at: usize| {
             let mut e = DMatrix::zeros(m, m);
@@ -182,7 +247,7 @@ impl SampledErrorLoop {
         };
         let mut s1 = DMatrix::zeros(m, m);
         let mut s2 = DMatrix::zeros(m, m);
-        let mut at = 2 * n;
+        let mut at = d;
         if use1 {
             s1 = embed(&(km.transpose() * &km * (self.beta * self.beta)), 0)
                 - embed(&DMatrix::identity(n, n), at);
@@ -196,7 +261,7 @@ impl SampledErrorLoop {
         };
 
         let mut prob = LmiProblem::new();
-        let p = prob.sym_var("P", 2 * n);
+        let p = prob.sym_var("P", d);
         let l1 = prob.scalar_var("lambda1");
         let l2 = prob.scalar_var("lambda2");
         let pe = p.expr();
@@ -204,7 +269,7 @@ impl SampledErrorLoop {
         prob.add_lmi(Lmi::strict_with_bound(
             "P - I > 0",
             pe.clone(),
-            AffineMat::identity(2 * n),
+            AffineMat::identity(d),
         ))?;
         let mut f = pe.congruence(&h.transpose()) - embed_expr(&pe, m);
         if use1 {
@@ -287,7 +352,7 @@ impl SampledErrorLoop {
     }
 }
 
-/// `P` placed in the top-left 2N × 2N block of an `m × m` expression.
+/// `P` placed in the top-left block of an `m × m` expression.
 fn embed_expr(p: &AffineMat, m: usize) -> AffineMat {
     let d = p.shape().0;
     let mut l = DMatrix::zeros(d, m);
@@ -328,6 +393,7 @@ mod tests {
                 k_torque: pd(1, kp, kv),
                 beta: 0.0,
                 w_range: [1.0 / m, 1.0 / m],
+                sampling: Sampling::default(),
             };
             let rho = lp.frozen_radius(&DMatrix::from_element(1, 1, 1.0 / m));
             // z² + a1 z + a0 with a1 = −(2 − T kv/m − T² kp/(2m)), a0 = 1 − T kv/m + T² kp/(2m).
@@ -349,6 +415,7 @@ mod tests {
             k_torque: pd(n, 100.0, 20.0),
             beta: 0.0,
             w_range: [1.0 / 5.0, 1.0 / 0.5],
+            sampling: Sampling::default(),
         };
         let c = stable.certify().unwrap();
         assert_eq!(c.verdict, Verdict::Pass, "{}", c.note);
@@ -376,6 +443,7 @@ mod tests {
             k_torque: DMatrix::zeros(1, 2),
             beta: 0.0,
             w_range: [1.0, 1.0],
+            sampling: Sampling::default(),
         };
         assert_eq!(lp.certify().unwrap().verdict, Verdict::Pass);
         // With gain factor g = 1 + δ the scalar loop is unstable once T k_v g > 2 − ...: at
@@ -394,5 +462,65 @@ mod tests {
         assert_ne!(robust.certify().unwrap().verdict, Verdict::Pass);
         let small = SampledErrorLoop { beta: 0.1, ..lp };
         assert_eq!(small.certify().unwrap().verdict, Verdict::Pass);
+    }
+
+    /// The augmented loops (difference, delay, both) against the per-joint loop of
+    /// [`super::super::sampled_linf`], built separately: the same spectral radius, and a certificate
+    /// exactly where it is inside the unit circle (by a margin), also with torque feedback on a
+    /// range of inertias where the radius is taken at both ends.
+    #[test]
+    fn difference_and_delay_loops_are_certified_where_they_are_stable() {
+        use crate::lmi::sampled_linf::SampledPd;
+        let (kp, kv) = (400.0, 60.0);
+        for (velocity, delay) in [
+            (Velocity::Difference, false),
+            (Velocity::Measured, true),
+            (Velocity::Difference, true),
+        ] {
+            let sampling = Sampling { velocity, delay };
+            let (mut passed, mut refused) = (0, 0);
+            for t in [1e-3, 3e-3, 6e-3, 1e-2, 1.5e-2, 2e-2, 3e-2] {
+                let lp = SampledErrorLoop {
+                    period: t,
+                    k_model: pd(1, kp, kv),
+                    k_torque: DMatrix::zeros(1, 2),
+                    beta: 0.0,
+                    w_range: [1.0, 1.0],
+                    sampling,
+                };
+                let rho = lp.frozen_radius(&DMatrix::from_element(1, 1, 1.0));
+                let other = SampledPd::new(kp, kv, t).with(sampling).spectral_radius();
+                assert!(
+                    (rho - other).abs() < 1e-9,
+                    "{sampling:?} T {t}: {rho} vs {other}"
+                );
+                let v = lp.certify().unwrap().verdict;
+                if rho < 0.99 {
+                    assert_eq!(v, Verdict::Pass, "{sampling:?} T {t}: ρ = {rho}");
+                    passed += 1;
+                } else if rho > 1.0 {
+                    assert_ne!(v, Verdict::Pass, "{sampling:?} T {t}: ρ = {rho}");
+                    refused += 1;
+                }
+            }
+            assert!(
+                passed >= 2 && refused >= 1,
+                "{sampling:?}: {passed} certified, {refused} refused"
+            );
+            // Torque feedback over an inertia range: certified only if both ends are stable.
+            let ranged = SampledErrorLoop {
+                period: 2e-3,
+                k_model: DMatrix::zeros(1, 2),
+                k_torque: pd(1, 100.0, 20.0),
+                beta: 0.0,
+                w_range: [1.0 / 5.0, 1.0 / 0.5],
+                sampling,
+            };
+            let ends = [0.2, 2.0].map(|w| ranged.frozen_radius(&DMatrix::from_element(1, 1, w)));
+            let v = ranged.certify().unwrap().verdict;
+            assert!(ends.iter().all(|r| *r < 1.0), "{sampling:?}: {ends:?}");
+            let c = ranged.certify().unwrap();
+            assert_eq!(v, Verdict::Pass, "{sampling:?}: {}", c.note);
+        }
     }
 }

@@ -3,7 +3,7 @@
 //! element could say (`[[mass]]`, `[[param]]`, `[[friction]]`, `[[armature]]`, `[[motor]]`,
 //! `[[elasticity]]` with the element's attributes as keys), plus `[region]` as in the native
 //! format, `lock` (joints frozen at a position), `[payload]` (an uncertain point mass at a link),
-//! `gravity`, `control_period` and `description`. Where the overlay and the URDF's `<armgen>`
+//! `gravity`, `control_period`, `control_velocity`, `control_delay` and `description`. Where the overlay and the URDF's `<armgen>`
 //! both say something, the overlay wins. The format is documented in
 //! `docs/description-format.md`.
 //!
@@ -28,6 +28,8 @@ pub const OVERLAY_KEYS: &[&str] = &[
     "description",
     "gravity",
     "control_period",
+    "control_velocity",
+    "control_delay",
     "lock",
     "payload",
     "region",
@@ -147,6 +149,7 @@ pub fn parse_overlay(
         }
         None => None,
     };
+    let (control_velocity, control_delay) = super::toml_format::sampling_keys(&ctx, &top)?;
 
     let mut locks = Vec::new();
     if let Some(v) = top.get("lock") {
@@ -220,6 +223,8 @@ pub fn parse_overlay(
         region,
         gravity,
         control_period,
+        control_velocity,
+        control_delay,
         description,
         payload,
     };

@@ -203,6 +203,8 @@ pub(crate) struct RawArm {
     pub gravity: [f64; 3],
     /// `control_period`, s, checked ([`check_period`]).
     pub control_period: Option<f64>,
+    /// `control_velocity`, `control_delay` ([`check_velocity`], [`check_delay`]).
+    pub sampling: crate::model::Sampling,
     pub links: Vec<RawLink>,
     pub region: RawRegion,
     /// Where to point "no moving joint" and similar whole-arm errors.
@@ -224,6 +226,28 @@ pub(crate) fn check_period(ctx: &Ctx, t: f64, span: Span) -> Result<f64, Diagnos
             format!("`control_period` is {t:e} s: it must be between {MIN_PERIOD:e} and {MAX_PERIOD} s"),
         )
         .help("give the controller's sample period in seconds, e.g. `control_period = 0.001` for 1 kHz"))
+}
+
+/// `control_velocity` itself, or a diagnostic at `span` with the fix.
+pub(crate) fn check_velocity(
+    ctx: &Ctx,
+    s: &str,
+    span: Span,
+) -> Result<crate::model::Velocity, Diagnostic> {
+    s.parse().map_err(|_| {
+        ctx.err(span, format!("`control_velocity` is `{s}`: it is `measured` or `difference`"))
+            .help("write `control_velocity = \"measured\"` (q̇ measured) or `\"difference\"` (the backward difference of the sampled q)")
+    })
+}
+
+/// `control_delay` itself (0 or 1 control periods), or a diagnostic at `span` with the fix.
+pub(crate) fn check_delay(ctx: &Ctx, d: f64, span: Span) -> Result<bool, Diagnostic> {
+    if d == 0.0 || d == 1.0 {
+        return Ok(d == 1.0);
+    }
+    Err(ctx
+        .err(span, format!("`control_delay` is {d}: armgen models a delay of 0 or 1 control periods"))
+        .help("write `control_delay = 1` for a one-period computation delay, `0` (the default) for none"))
 }
 
 /// The largest magnitude a quantity may have in a description (see [`MAX_MAGNITUDE`] and the
@@ -1089,6 +1113,7 @@ pub(crate) fn build(ctx: &Ctx, raw: RawArm, source_label: &str) -> Result<Arm, D
         elasticity,
         region,
         control_period: raw.control_period,
+        sampling: raw.sampling,
         warnings: Vec::new(),
     };
     if let Some((b, q, lambda)) = super::mass_check::first_singular_sample(&arm) {

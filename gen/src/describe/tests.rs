@@ -862,3 +862,35 @@ fn control_period_is_read_from_both_formats_and_defaults_to_one_millisecond() {
     let arm = parse_urdf("r.urdf", urdf, &UrdfOptions::default()).unwrap();
     assert_eq!(arm.period(), 0.004);
 }
+
+/// `control_velocity` and `control_delay` are read from the TOML top level and from the
+/// `<armgen>` element; without them q̇ is measured and there is no delay.
+#[test]
+fn the_implementation_model_is_read_from_both_formats() {
+    use crate::model::{Sampling, Velocity};
+    assert_eq!(
+        parse_toml("t.toml", DH2).unwrap().sampling,
+        Sampling::default()
+    );
+    let with = DH2.replace(
+        "kinematics = \"dh\"",
+        "control_velocity = \"difference\"\ncontrol_delay = 1\nkinematics = \"dh\"",
+    );
+    let want = Sampling {
+        velocity: Velocity::Difference,
+        delay: true,
+    };
+    assert_eq!(parse_toml("t.toml", &with).unwrap().sampling, want);
+    let urdf = r#"<robot name="r">
+  <link name="base"/>
+  <link name="l1"><inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="j1" type="continuous"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/></joint>
+  <armgen control_velocity="difference" control_delay="1"/>
+</robot>"#;
+    assert_eq!(
+        parse_urdf("r.urdf", urdf, &UrdfOptions::default())
+            .unwrap()
+            .sampling,
+        want
+    );
+}

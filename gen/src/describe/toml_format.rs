@@ -141,6 +141,34 @@ pub(super) fn finite(ctx: &Ctx, v: &Val, what: &str) -> Result<f64, Diagnostic> 
     }
 }
 
+/// `control_velocity` and `control_delay` of a top-level table (native format and overlay), each
+/// `None` when not given.
+pub(super) fn sampling_keys(
+    ctx: &Ctx,
+    top: &Table,
+) -> Result<(Option<crate::model::Velocity>, Option<bool>), Diagnostic> {
+    let velocity = match top.get("control_velocity") {
+        Some(v) => {
+            let s = string(
+                ctx,
+                v,
+                "`control_velocity`",
+                "write `control_velocity = \"measured\"` or `\"difference\"`",
+            )?;
+            Some(raw::check_velocity(ctx, s, sp(&v.span()))?)
+        }
+        None => None,
+    };
+    let delay = match top.get("control_delay") {
+        Some(v) => {
+            let d = finite(ctx, v, "`control_delay`")?;
+            Some(raw::check_delay(ctx, d, sp(&v.span()))?)
+        }
+        None => None,
+    };
+    Ok((velocity, delay))
+}
+
 pub(super) fn string<'a>(
     ctx: &Ctx,
     v: &'a Val,
@@ -245,6 +273,8 @@ const TOP_KEYS: &[&str] = &[
     "description",
     "gravity",
     "control_period",
+    "control_velocity",
+    "control_delay",
     "kinematics",
     "link",
     "region",
@@ -342,6 +372,11 @@ pub fn parse_toml(file_label: &str, source: &str) -> Result<Arm, Diagnostic> {
         }
         None => None,
     };
+    let (velocity, delay) = sampling_keys(&ctx, &top)?;
+    let sampling = crate::model::Sampling {
+        velocity: velocity.unwrap_or_default(),
+        delay: delay.unwrap_or(false),
+    };
     let kin_help = "write `kinematics = \"dh\"` (standard Denavit–Hartenberg), `\"mdh\"` (modified DH, Craig) or \
                     `\"origin\"` (URDF-style `origin` + `axis`)";
     let kin_v = top.require(&ctx, "kinematics", kin_help)?;
@@ -409,6 +444,7 @@ pub fn parse_toml(file_label: &str, source: &str) -> Result<Arm, Diagnostic> {
         description,
         gravity,
         control_period,
+        sampling,
         links,
         region,
         span,

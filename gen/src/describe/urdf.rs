@@ -314,6 +314,8 @@ pub(super) struct UrdfOverlay<'a> {
     pub region: RawRegion,
     pub gravity: Option<[f64; 3]>,
     pub control_period: Option<f64>,
+    pub control_velocity: Option<crate::model::Velocity>,
+    pub control_delay: Option<bool>,
     pub description: Option<String>,
     /// `[payload]`: the link name, the span of the name, the payload.
     pub payload: Option<(String, Span, raw::RawPayload)>,
@@ -564,13 +566,29 @@ pub(super) fn parse_urdf_overlaid(
 
     let mut gravity = URDF_GRAVITY;
     let mut control_period = None;
+    let mut sampling = crate::model::Sampling::default();
     let mut description = String::new();
     let mut region = RawRegion::default();
     if let Some(ext) = ext {
-        check_attrs(&ctx, ext, &["gravity", "control_period"])?;
+        check_attrs(
+            &ctx,
+            ext,
+            &[
+                "gravity",
+                "control_period",
+                "control_velocity",
+                "control_delay",
+            ],
+        )?;
         gravity = vec_attr(&ctx, ext, "gravity", gravity, Limit::GRAVITY)?;
         if let Some(t) = num_attr(&ctx, ext, "control_period")? {
             control_period = Some(raw::check_period(&ctx, t, el_span(ext))?);
+        }
+        if let Some(v) = ext.attribute("control_velocity") {
+            sampling.velocity = raw::check_velocity(&ctx, v, attr_span(ext, "control_velocity"))?;
+        }
+        if let Some(d) = num_attr(&ctx, ext, "control_delay")? {
+            sampling.delay = raw::check_delay(&ctx, d, attr_span(ext, "control_delay"))?;
         }
         apply_extension(
             &ctx,
@@ -589,6 +607,12 @@ pub(super) fn parse_urdf_overlaid(
         }
         if let Some(t) = ov.control_period {
             control_period = Some(t);
+        }
+        if let Some(v) = ov.control_velocity {
+            sampling.velocity = v;
+        }
+        if let Some(d) = ov.control_delay {
+            sampling.delay = d;
         }
         if let Some(d) = &ov.description {
             description.clone_from(d);
@@ -658,6 +682,7 @@ pub(super) fn parse_urdf_overlaid(
         description,
         gravity,
         control_period,
+        sampling,
         links,
         region,
         span: el_span(robot),

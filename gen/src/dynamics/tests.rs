@@ -50,6 +50,7 @@ pub(crate) fn two_link() -> Arm {
         elasticity: None,
         warnings: Vec::new(),
         control_period: None,
+        sampling: Default::default(),
         region: Region {
             q: vec![[-3.2, 3.2]; 2],
             qd: vec![5.0; 2],

@@ -434,8 +434,11 @@ fn view(report: &Report) -> View<'_> {
         simulation_outcome: cell(&report.simulation_outcome()),
         control_period: match report.control_period {
             Some(t) => format!(
-                "T = {} s: the controller runs every T and its command is held (zero-order hold)",
-                fmt_num(t)
+                "T = {} s: the controller runs every T and its command is held (zero-order hold){}",
+                fmt_num(t),
+                report
+                    .sampling
+                    .map_or(String::new(), |s| format!("; {}", s.describe()))
             ),
             None => "not recorded".into(),
         },

@@ -88,6 +88,10 @@ pub struct Report {
     /// held, in the simulation as on the robot (`None` in reports older than schema 4).
     #[serde(default)]
     pub control_period: Option<f64>,
+    /// How the implemented loop obtains q̇ and when its command acts (`None` in reports older
+    /// than schema 7).
+    #[serde(default)]
+    pub sampling: Option<armgen_gen::model::Sampling>,
     /// The check of the implemented loop at that period (`None` in reports older than schema 4,
     /// which read as not verified).
     #[serde(default)]
@@ -119,7 +123,7 @@ pub struct Report {
 }
 
 /// The version of the report's JSON layout; raised whenever a field changes meaning or is added.
-pub const SCHEMA_VERSION: u32 = 6;
+pub const SCHEMA_VERSION: u32 = 7;
 
 /// Where a report comes from.
 #[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]

@@ -172,6 +172,7 @@ fn sample() -> Report {
         lmis: vec![lyapunov_entry()],
         certificates: "P ≻ 0 with -(AᵀP + PA) = I; eigenvalues recomputed.".into(),
         control_period: Some(0.01),
+        sampling: Some(Default::default()),
         implementation: Some(implementation(Verdict::Pass)),
         uncertainty: None,
         simulation: Some(Simulation {

@@ -1,0 +1,10 @@
+<!-- expect: `control_delay` is 2: armgen models a delay of 0 or 1 control periods @ 9:26 -->
+<robot name="bad">
+  <link name="base"/>
+  <link name="l1"><inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="j1" type="revolute">
+    <parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="10" velocity="1"/>
+  </joint>
+  <armgen control_delay="2"/>
+</robot>
