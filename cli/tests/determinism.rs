@@ -51,9 +51,10 @@ fn generate_is_byte_for_byte_deterministic() {
     }
 }
 
-/// `armgen report` twice into two fresh folders gives byte-identical files (Markdown, JSON,
-/// SVG, index), for computed torque and for a controller whose conditions are LMIs solved by
-/// clarabel (spong-saturation).
+/// `armgen report` twice into two fresh folders, and once more with one worker thread for the
+/// bounds (`ARMGEN_THREADS=1`), gives byte-identical files (Markdown, JSON, SVG, index), for
+/// computed torque and for a controller whose conditions are LMIs solved by clarabel
+/// (spong-saturation).
 #[test]
 fn report_is_byte_for_byte_deterministic() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
@@ -65,23 +66,30 @@ fn report_is_byte_for_byte_deterministic() {
     .unwrap();
     for slug in ["computed-torque", "spong-saturation"] {
         let mut runs = Vec::new();
-        for k in 0..2 {
+        // Twice with the two bound searches side by side, once with one worker thread.
+        for (k, threads) in ["2", "2", "1"].iter().enumerate() {
             let out = format!("{slug}-{k}");
-            let r = armgen(
+            let r = common::armgen_command(
                 sb.path(),
                 &["report", "arm.toml", "--controller", slug, "-o", &out],
-            );
+            )
+            .env("ARMGEN_THREADS", threads)
+            .output()
+            .unwrap();
             assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
             runs.push(snapshot(&sb.path().join(&out)));
         }
         assert!(runs[0].len() >= 4, "{slug}: {:?}", runs[0].keys());
-        for (path, contents) in &runs[0] {
-            assert!(
-                runs[1].get(path) == Some(contents),
-                "{slug}: {} differs between two runs",
-                path.display()
-            );
+        for (k, run) in runs.iter().enumerate().skip(1) {
+            for (path, contents) in &runs[0] {
+                assert!(
+                    run.get(path) == Some(contents),
+                    "{slug}: {} differs between run 0 and run {k} ({} worker threads)",
+                    path.display(),
+                    if k == 2 { 1 } else { 2 }
+                );
+            }
+            assert_eq!(runs[0].len(), run.len());
         }
-        assert_eq!(runs[0].len(), runs[1].len());
     }
 }

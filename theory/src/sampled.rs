@@ -631,6 +631,9 @@ pub fn carry_over(
     Err(last)
 }
 
+/// The branch-and-bound budget of each norm in [`drift_rate`], boxes.
+const DRIFT_BOXES: usize = 4_000;
+
 /// Rounds of [`carry_over`]'s search for a box of q̇ that its drift bound keeps q̇ in.
 const DRIFT_ITERATIONS: usize = 6;
 
@@ -679,9 +682,11 @@ pub fn drift_rate(ctx: &Context<'_>, qd: &[f64]) -> Result<[f64; 2], String> {
         *bx = Interval::symmetric(v.min(bx.hi()));
     }
     region.qdd = vec![Interval::point(0.0); n];
+    // A smaller budget than the model bounds': the two norms cost minutes at 6 DOF with 20 000
+    // boxes, and a looser enclosure is still an upper bound (its gap is what is lost).
     let opts = Options {
         gap: 0.05,
-        max_boxes: 20_000,
+        max_boxes: DRIFT_BOXES,
         ..Options::default()
     };
     let b_b = bound_matrix_norm(&g, &dq, n, 1, &region, &opts).map_err(|e| e.to_string())?;

@@ -315,7 +315,8 @@ fn square(len: usize, what: &str) -> Result<usize, BoundsError> {
 
 /// Certified enclosures of `inf λ_min(M)` and `sup λ_max(M)` over `region`, for a symmetric
 /// matrix expression M (n×n row-major; the bounds are those of the symmetric part (M + Mᵀ)/2).
-/// For the mass matrix these are μ1 and μ2 (kg·m²). The two searches run on two threads.
+/// For the mass matrix these are μ1 and μ2 (kg·m²). The two searches run on two threads unless
+/// [`worker_threads`] is 1.
 pub fn bound_eigs_sym(
     graph: &Graph,
     matrix: &[Ex],
@@ -323,12 +324,28 @@ pub fn bound_eigs_sym(
     opts: &Options,
 ) -> Result<(Bound, Bound), BoundsError> {
     let search = EigSearch::new(graph, matrix, region)?;
+    // Each search is sequential and deterministic: running them side by side changes the
+    // wall time only, never a result (tested with ARMGEN_THREADS=1 against 2).
+    if worker_threads() < 2 {
+        return Ok((
+            search.run(Sense::Min, opts),
+            search.run(Sense::Max, opts),
+        ));
+    }
     let (lo, hi) = std::thread::scope(|s| {
         let h = s.spawn(|| search.run(Sense::Max, opts));
         let lo = search.run(Sense::Min, opts);
         (lo, h.join().expect("λ_max search panicked"))
     });
     Ok((lo, hi))
+}
+
+/// The worker threads the bounds may use: `ARMGEN_THREADS` (at least 1), else 2.
+pub fn worker_threads() -> usize {
+    std::env::var("ARMGEN_THREADS")
+        .ok()
+        .and_then(|v| v.trim().parse::<usize>().ok())
+        .map_or(2, |n| n.max(1))
 }
 
 /// Certified enclosure of `inf λ_min(M)` alone (see [`bound_eigs_sym`]), on the calling thread,
