@@ -327,10 +327,7 @@ pub fn bound_eigs_sym(
     // Each search is sequential and deterministic: running them side by side changes the
     // wall time only, never a result (tested with ARMGEN_THREADS=1 against 2).
     if worker_threads() < 2 {
-        return Ok((
-            search.run(Sense::Min, opts),
-            search.run(Sense::Max, opts),
-        ));
+        return Ok((search.run(Sense::Min, opts), search.run(Sense::Max, opts)));
     }
     let (lo, hi) = std::thread::scope(|s| {
         let h = s.spawn(|| search.run(Sense::Max, opts));
