@@ -513,6 +513,12 @@ fn implementation_message(
     let skip = "`continuous_only` after the gains checks the theorem alone, `unverified` skips \
                 every stability check";
     let (what, help) = match imp.verdict {
+        Verdict::Fail if sampling.delay => (
+            "is unstable",
+            "shorten the period with `period = SECONDS`, lower the gains, or apply the command \
+             without the computation delay (`delay = 0`)"
+                .to_string(),
+        ),
         Verdict::Fail => (
             "is unstable",
             "shorten the period with `period = SECONDS` or lower the gains".to_string(),
