@@ -40,14 +40,14 @@ fn report(sb: &Sandbox, period: &str, extra: &[&str]) -> serde_json::Value {
     serde_json::from_str(&json).unwrap()
 }
 
-/// k_p = 400, k_v = 60 at T = 20 ms: the held loop contracts with q̇ measured (k_v T = 1.2, inside
+/// k_p = 400, k_v = 60 at T = 18 ms: the held loop contracts with q̇ measured (k_v T = 1.08, inside
 /// Jury's boundary), a one-period delay makes it unstable. The report certifies the first and
 /// finds evidence against the second, and the simulation of each (which runs the selected loop)
 /// agrees: it reaches its end in the first case and stops, diverging, in the second.
 #[test]
 fn the_delay_decides_stability_and_the_simulation_agrees() {
     let sb = Sandbox::new("implementation-model");
-    let plain = report(&sb, "0.02", &[]);
+    let plain = report(&sb, "0.018", &[]);
     assert_eq!(
         plain["implementation"]["verdict"], "PASS",
         "{}",
@@ -57,7 +57,7 @@ fn the_delay_decides_stability_and_the_simulation_agrees() {
     assert_eq!(plain["sampling"]["velocity"], "measured");
     assert_eq!(plain["sampling"]["delay"], false);
 
-    let delayed = report(&sb, "0.02", &["--delay", "1"]);
+    let delayed = report(&sb, "0.018", &["--delay", "1"]);
     assert_eq!(
         delayed["implementation"]["verdict"], "FAIL",
         "{}",

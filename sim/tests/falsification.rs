@@ -223,10 +223,12 @@ fn no_simulation_contradicts_a_pass() {
         contradictions.len(),
         contradictions.join("\n")
     );
-    // The test must have something to falsify: the computed-torque family passes over most of
-    // the drawn range (per joint the held loop is stable for T < 2/k_v, and k_v ≤ 4·1.4·20 here).
+    // The test must have something to falsify: computed torque passes over most of the drawn
+    // range (per joint the held loop is stable for T < 2/k_v, and k_v ≤ 4·1.4·20 here), about
+    // one instance in every controller's count; the model-error laws pass only at periods near
+    // the bottom of the range (their drift bound), rarely drawn.
     assert!(
-        simulated >= instances(),
+        simulated * 2 >= instances(),
         "only {simulated} PASS instances: {passes:?}"
     );
 }

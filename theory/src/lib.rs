@@ -321,7 +321,7 @@ pub fn implementation(
     checks: &Checks,
 ) -> checks::Implementation {
     let mut imp = match th.sampled_loop(ctx, gains) {
-        Ok(lp) => sampled::check(ctx, &lp, period),
+        Ok(lp) => sampled::check(ctx, &lp, period, &scenario_for(th, ctx.arm, gains)),
         Err(why) => return sampled::not_modelled(period, ctx.sampling, &why),
     };
     // Evidence of instability needs no word on the bounds.

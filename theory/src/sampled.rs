@@ -181,8 +181,9 @@ pub fn not_modelled(period: f64, sampling: Sampling, why: &str) -> Implementatio
     }
 }
 
-/// Checks the sampled loop `lp` at period `period` s on `ctx`'s arm.
-pub fn check(ctx: &Context<'_>, lp: &SampledLoop, period: f64) -> Implementation {
+/// Checks the sampled loop `lp` at period `period` s on `ctx`'s arm; `sc` is the scenario from
+/// whose start the held loop's path is checked where the certificate is a contraction.
+pub fn check(ctx: &Context<'_>, lp: &SampledLoop, period: f64, sc: &Scenario) -> Implementation {
     let mut rows = Vec::new();
     let (w_range, mu_note) = match ctx.bounds(ThetaRange::Uncertain) {
         Ok(mb) if mb.mu1.certified[0] > 0.0 && mb.mu2.certified[1].is_finite() => (
@@ -293,6 +294,8 @@ pub fn check(ctx: &Context<'_>, lp: &SampledLoop, period: f64) -> Implementation
                 .collect();
             if let Ok(blocks) = blocks {
                 let p = blocks.iter().copied().max().unwrap_or(1);
+                let path = path_row(ctx, sc, &joints, period);
+                let contained = path.verdict == Verdict::Pass;
                 rows.push(ImplementationRow {
                     name: "contraction of each joint's held loop (exact model: ë = −K x_k)".into(),
                     value: format!("‖Φᵢ^p‖₂ ≤ 1/2 with p ≤ {p} periods"),
@@ -311,13 +314,27 @@ pub fn check(ctx: &Context<'_>, lp: &SampledLoop, period: f64) -> Implementation
                         )
                     },
                 });
+                let why = path.note.clone();
+                rows.push(path);
                 return Implementation {
                     period,
-                    verdict: Verdict::Pass,
-                    summary: format!(
-                        "certified at T = {} s: each joint's held loop contracts (‖Φᵢ^p‖₂ ≤ 1/2, p ≤ {p})",
-                        fmt_num(period)
-                    ),
+                    verdict: if contained {
+                        Verdict::Pass
+                    } else {
+                        Verdict::Inconclusive
+                    },
+                    summary: if contained {
+                        format!(
+                            "certified at T = {} s: each joint's held loop contracts (‖Φᵢ^p‖₂ ≤ 1/2, p ≤ {p})",
+                            fmt_num(period)
+                        )
+                    } else {
+                        format!(
+                            "stable but not certified in the region at T = {} s: each joint's held loop \
+                             contracts, but {why}",
+                            fmt_num(period)
+                        )
+                    },
                     model: format!("{} {}", model_text(ctx.sampling), lp.note),
                     rows,
                     p: None,
@@ -379,6 +396,105 @@ pub fn check(ctx: &Context<'_>, lp: &SampledLoop, period: f64) -> Implementation
         model: format!("{} {}", model_text(ctx.sampling), lp.note),
         rows,
         p,
+    }
+}
+
+/// The held loop's path from the scenario's start, joint by joint in the implementation model
+/// ([`SampledPd::free_samples`], the plant frozen as in the contraction certificate): q̇ = q̇_d − ė
+/// within the speed bound and, on a bounded joint, q = q_d − e within the joint box, at every
+/// time (within a period from its two ends and a slope bound: |q̈| ≤ sup|q̈_d| + |u_k|,
+/// |q̇| ≤ sup|q̇_d| + max|ė|; after the samples from their tail bound). The run stops where the
+/// state leaves the region, so a certificate whose path leaves it is not a PASS.
+fn path_row(
+    ctx: &Context<'_>,
+    sc: &Scenario,
+    joints: &[(f64, f64)],
+    period: f64,
+) -> ImplementationRow {
+    let name = "the held loop's path from the start stays in the region".to_string();
+    let (_, qd_sup, qdd_sup) = sc.trajectory.sup_norms();
+    let half = 0.5 * period;
+    let up = 1.0 + 1e-9;
+    let mut peaks = Vec::new();
+    for (i, &(kp, kv)) in joints.iter().enumerate() {
+        let [qd0, qdd0, ..] = sc.trajectory.joint(i, 0.0);
+        let x0 = [qd0 - sc.q0[i], qdd0 - sc.qd0[i]];
+        let free = match SampledPd::new(kp, kv, period)
+            .with(sc.sampling)
+            .free_samples(x0)
+        {
+            Ok(f) => f,
+            Err(e) => {
+                return ImplementationRow {
+                    name,
+                    value: "not computed".into(),
+                    verdict: Verdict::Inconclusive,
+                    note: format!("joint {}: {e}", i + 1),
+                }
+            }
+        };
+        let speed = ctx.arm.region.qd.get(i).map_or(f64::INFINITY, |v| v.abs());
+        let [lo, hi] = ctx.arm.region.q[i];
+        let bounded = hi - lo < 2.0 * std::f64::consts::PI - 1e-9;
+        // The largest |q̇| and the nearest approach of q to the box over the whole path.
+        let (mut top, mut q_lo, mut q_hi) = (0.0f64, f64::INFINITY, f64::NEG_INFINITY);
+        for (k, w) in free.samples.windows(2).enumerate() {
+            let ([e0, ed0, u], [e1, ed1, _]) = (w[0], w[1]);
+            let (t0, t1) = (k as f64 * period, (k + 1) as f64 * period);
+            let (a, b) = (sc.trajectory.joint(i, t0), sc.trajectory.joint(i, t1));
+            // ė at the end of the period under the held command: the next sample's.
+            let ed_end = ed1;
+            let qd_ends = (a[1] - ed0).abs().max((b[1] - ed_end).abs());
+            top = top.max(qd_ends + half * (qdd_sup[i] + u.abs()));
+            let slope = qd_sup[i] + ed0.abs().max(ed_end.abs());
+            for q in [a[0] - e0, b[0] - e1] {
+                q_lo = q_lo.min(q - half * slope);
+                q_hi = q_hi.max(q + half * slope);
+            }
+        }
+        let [e_tail, ed_tail] = free.tail;
+        top = top.max(qd_sup[i] + ed_tail) * up;
+        let room_after = crate::common::joint_room(ctx.arm, &sc.trajectory, i);
+        peaks.push(format!("{}/{}", fmt_num(top), fmt_num(speed)));
+        if top > speed {
+            return ImplementationRow {
+                name,
+                value: "leaves the speed box".into(),
+                verdict: Verdict::Inconclusive,
+                note: format!(
+                    "joint {}'s path from the start reaches |q̇| ≤ {} above its speed bound {} (the held \
+                     loop's free response in the implementation model, q̇ = q̇_d − ė)",
+                    i + 1,
+                    fmt_num(top),
+                    fmt_num(speed)
+                ),
+            };
+        }
+        if bounded && (q_lo < lo || q_hi > hi || e_tail > room_after) {
+            return ImplementationRow {
+                name,
+                value: "leaves the joint box".into(),
+                verdict: Verdict::Inconclusive,
+                note: format!(
+                    "joint {}'s path from the start reaches q ∈ [{}, {}] against its box [{}, {}] (the held \
+                     loop's free response in the implementation model, q = q_d − e)",
+                    i + 1,
+                    fmt_num(q_lo),
+                    fmt_num(q_hi),
+                    fmt_num(lo),
+                    fmt_num(hi)
+                ),
+            };
+        }
+    }
+    ImplementationRow {
+        name,
+        value: format!("sup|q̇ᵢ| against the speed bound: {}", peaks.join(", ")),
+        verdict: Verdict::Pass,
+        note: "q̇ = q̇_d − ė and q = q_d − e along each joint's held loop from the scenario's start, in \
+               the implementation model, at every sample and between them by a slope bound \
+               (certify/src/lmi/sampled_linf.rs)"
+            .into(),
     }
 }
 

@@ -91,6 +91,17 @@ pub struct FreePeaks {
     pub u: f64,
 }
 
+/// The free response at the samples: within period k, e(τ) = e_k + τė_k − τ²u_k/2 and
+/// ė(τ) = ė_k − τu_k exactly (u_k the command applied over the period).
+#[derive(Clone, Debug, PartialEq)]
+pub struct FreeSamples {
+    /// [e_k, ė_k, u_k] per period from t = 0 (rad, rad/s, rad/s²), until the state is below
+    /// 10⁻¹⁰ of its start or the cap.
+    pub samples: Vec<[f64; 3]>,
+    /// Bounds of |e(t)| and |ė(t)| for every t after the samples.
+    pub tail: [f64; 2],
+}
+
 /// ∫₀^T |α s + β| ds, exactly.
 fn int_abs_linear(alpha: f64, beta: f64, t: f64) -> f64 {
     if alpha == 0.0 {
@@ -293,6 +304,36 @@ impl<const M: usize> Augmented<M> {
         Ok(SampledGains { e, ed, u, block })
     }
 
+    fn free_samples(&self, xi0: SVector<f64, M>) -> Result<FreeSamples, String> {
+        let block = contraction_block(&self.phi)?;
+        let t = self.period;
+        let kan = self.ka.norm();
+        let mut x = xi0;
+        let mut samples = Vec::new();
+        let start = xi0.norm();
+        let mut largest = start;
+        for _ in 0..(MAX_TERMS / block).max(1) {
+            largest = 0.0;
+            for _ in 0..block {
+                samples.push([x[0], x[1], self.ka.dot(&x)]);
+                largest = largest.max(x.norm());
+                x = self.phi * x;
+            }
+            if largest <= TAIL * start {
+                break;
+            }
+        }
+        // Every later state is at most `largest` (‖Φ^p‖₂ ≤ 1/2 from each state of the last block).
+        let up = 1.0 + ALLOWANCE;
+        Ok(FreeSamples {
+            samples,
+            tail: [
+                largest * (1.0 + t + 0.5 * t * t * kan) * up,
+                largest * (1.0 + t * kan) * up,
+            ],
+        })
+    }
+
     fn free_response(&self, xi0: SVector<f64, M>) -> Result<FreePeaks, String> {
         let block = contraction_block(&self.phi)?;
         let t = self.period;
@@ -420,6 +461,13 @@ impl SampledPd {
     pub fn gains(&self) -> Result<SampledGains, String> {
         self.check()?;
         with_augmented!(self, |a| a.gains())
+    }
+
+    /// The free response from `x0` at the samples, for checks of its path (w = 0; the start
+    /// as the module text says).
+    pub fn free_samples(&self, x0: [f64; 2]) -> Result<FreeSamples, String> {
+        self.check()?;
+        with_augmented!(self, |a| a.free_samples(a.start(x0, self.sampling)))
     }
 
     /// The free response's peaks from `x0` = [e(0), ė(0)] (w = 0; the state before t = 0 as the
@@ -777,5 +825,31 @@ mod tests {
         });
         assert!(delayed.spectral_radius() > 1.0);
         assert!(delayed.gains().is_err());
+    }
+
+    /// The free response's samples in every implementation model equal the brute-force run at
+    /// the period boundaries, and the tail bounds every later state of it.
+    #[test]
+    fn free_samples_are_the_brute_force_run_at_the_samples() {
+        let x0 = [0.1, -0.4];
+        for sampling in std::iter::once(Sampling::default()).chain(MODELS) {
+            let pd = SampledPd::new(104.0, 12.0, 0.012).with(sampling);
+            let f = pd.free_samples(x0).unwrap();
+            let sub = 16;
+            let run = brute_force(&pd, x0, sub, sub * (f.samples.len() + 200), &|_| 0.0);
+            for (k, s) in f.samples.iter().enumerate().skip(1) {
+                let (e, ed, _) = run[k * sub - 1];
+                assert!(
+                    (s[0] - e).abs() < 1e-9 && (s[1] - ed).abs() < 1e-9,
+                    "{sampling:?} k = {k}"
+                );
+            }
+            for r in &run[sub * f.samples.len()..] {
+                assert!(
+                    r.0.abs() <= f.tail[0] && r.1.abs() <= f.tail[1],
+                    "{sampling:?}: tail"
+                );
+            }
+        }
     }
 }
