@@ -11,10 +11,10 @@
 //! Same loop as [`crate::simulate::run`] ([`armgen::closed_loop`]): the controller at the period
 //! `dt`, its command held, the whole state integrated with error control in between.
 
-use crate::simulate::{desired, outside, Recorder, SimFailure, Step};
-use armgen::closed_loop::{self, LoopOptions, Sampler};
+use crate::simulate::{desired, outside, sampler, Recorder, SimFailure, Step};
+use armgen::closed_loop::{self, LoopOptions};
 use armgen::{ActuatedController, Desired, Dynamics, State, Vector};
-use armgen_gen::model::{Region, Velocity};
+use armgen_gen::model::Region;
 use armgen_reports::render::Simulation;
 use armgen_theory::scenario::Scenario;
 
@@ -88,13 +88,7 @@ where
     let (s0, _) = split(&x0);
     // The arm's q̇ and the command as the implementation model gives them (the actuator's
     // states are passed as measured).
-    let mut sampler = Sampler::new(
-        sc.dt,
-        sc.sampling.velocity == Velocity::Difference,
-        sc.sampling.delay,
-        &s0.q,
-        &s0.qd,
-    );
+    let mut sampler = sampler(sc, &s0.q, &s0.qd);
     closed_loop::run(
         x0,
         &opts,

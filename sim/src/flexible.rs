@@ -9,9 +9,8 @@
 //! v(0) = u(0), v̇(0) = 0 (y(0) = 0 in the paper's variables), q(0), q̇(0) from the scenario.
 
 use crate::simulate::{desired, Scenario, SimFailure};
-use armgen::closed_loop::{self, LoopOptions, Sampler};
+use armgen::closed_loop::{self, LoopOptions};
 use armgen::{Controller, Desired, Dynamics, State, Vector};
-use armgen_gen::model::Velocity;
 use armgen_reports::render::fmt_num;
 use armgen_theory::campion_bastin::{FLEX_C1, FLEX_C2};
 use armgen_theory::Checks;
@@ -68,13 +67,7 @@ where
     // first sample is taken before the loop starts.
     let d0: Desired<N> = desired(&sc.trajectory, 0.0);
     // q̇ and the command as the implementation model gives them.
-    let mut sampler = Sampler::new(
-        sc.dt,
-        sc.sampling.velocity == Velocity::Difference,
-        sc.sampling.delay,
-        &q0,
-        &qd0,
-    );
+    let mut sampler = crate::simulate::sampler(sc, &q0, &qd0);
     let m0 = sampler.measure(&q0, &qd0);
     let mut first = Some(sampler.apply(controller.step(0.0, sc.dt, &m0, &d0)));
     let v0 = first.unwrap_or_else(Vector::<N>::zeros);

@@ -56,6 +56,17 @@ where
     run_in_region(plant, controller, sc, Limits::default(), observe).map(|_| ())
 }
 
+/// The sampler of `sc`'s implementation model for a run from `q0`, `qd0` (every harness's).
+pub fn sampler<const N: usize>(sc: &Scenario, q0: &Vector<N>, qd0: &Vector<N>) -> Sampler<N> {
+    Sampler::new(
+        sc.dt,
+        sc.sampling.velocity == Velocity::Difference,
+        sc.sampling.delay,
+        q0,
+        qd0,
+    )
+}
+
 /// What a run is held to besides its scenario.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Limits<'a> {
@@ -119,13 +130,7 @@ where
     });
     // The command held over the last period: what drove the state where it is.
     let mut held = Vector::<N>::zeros();
-    let mut sampler = Sampler::new(
-        sc.dt,
-        sc.sampling.velocity == Velocity::Difference,
-        sc.sampling.delay,
-        &x0[0],
-        &x0[1],
-    );
+    let mut sampler = sampler(sc, &x0[0], &x0[1]);
     closed_loop::run(
         x0,
         &opts,

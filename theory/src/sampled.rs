@@ -420,7 +420,7 @@ fn path_row(
         let [qd0, qdd0, ..] = sc.trajectory.joint(i, 0.0);
         let x0 = [qd0 - sc.q0[i], qdd0 - sc.qd0[i]];
         let free = match SampledPd::new(kp, kv, period)
-            .with(sc.sampling)
+            .with(ctx.sampling)
             .free_samples(x0)
         {
             Ok(f) => f,
@@ -608,13 +608,13 @@ pub type DriftBound<'a> = dyn Fn(&[f64]) -> Result<[f64; 2], String> + 'a;
 pub fn carry_over(
     kp: &[f64],
     kv: &[f64],
-    period: f64,
+    (period, sampling): (f64, Sampling),
     t: &Terms,
     sc: &Scenario,
     drift: &DriftBound<'_>,
 ) -> Result<SampledBound, String> {
     let n = kp.len();
-    if sc.sampling.velocity == Velocity::Difference {
+    if sampling.velocity == Velocity::Difference {
         return Err(
             "with q̇ from the backward difference the law's velocity terms see the estimate's error \
              (N̂(q, q̂̇) against N(q, q̇), |q̂̇ − q̇| ≤ T sup|q̈|/2 with q̈ not bounded by this check), which \
@@ -625,11 +625,7 @@ pub fn carry_over(
     // A delayed command meets the plant up to two periods after its sample: q̈_d and the plant
     // move against it over 2T (a drawn craig-small-gain instance at T = 18.6 ms whose bound left
     // that out was exceeded by 30 %).
-    let hold = if sc.sampling.delay {
-        2.0 * period
-    } else {
-        period
-    };
+    let hold = if sampling.delay { 2.0 * period } else { period };
     let mut gains = SampledGains {
         e: 0.0,
         ed: 0.0,
@@ -644,7 +640,7 @@ pub fn carry_over(
     // Joints with the same gains have the same held loop: its gains are computed once.
     let mut known: Vec<((u64, u64), SampledGains)> = Vec::new();
     for i in 0..n {
-        let pd = SampledPd::new(kp[i], kv[i], period).with(sc.sampling);
+        let pd = SampledPd::new(kp[i], kv[i], period).with(sampling);
         let key = (kp[i].to_bits(), kv[i].to_bits());
         let g = match known.iter().find(|(k, _)| *k == key) {
             Some((_, g)) => *g,
@@ -761,59 +757,80 @@ const DRIFT_ITERATIONS: usize = 6;
 /// the region's speed bound); ‖M⁻¹‖ is the certified model bound. Coulomb friction (sign q̇) has
 /// no derivative: refused.
 pub fn drift_rate(ctx: &Context<'_>, qd: &[f64]) -> Result<[f64; 2], String> {
-    use armgen_certify::bounds::{bound_matrix_norm, region_box, Interval, Options};
-    use armgen_gen::sym::{Node, Var};
-    let d = ctx.dynamics;
-    let n = d.n;
-    let mut g = d.graph.clone();
-    if g.reachable(&d.friction)
-        .into_iter()
-        .any(|e| matches!(g.node(e), Node::Sign(_)))
-    {
-        return Err(
-            "Coulomb friction sign(q̇) makes the plant's change over a period unbounded".into(),
-        );
-    }
-    // b = (∂τ/∂q)q̇ at q̈ = 0 (the box below fixes q̈ = 0); A = ∂/∂q̈ of (∂τ/∂q)q̇ + (∂τ/∂q̇)q̈,
-    // column j: (∂/∂q̈ⱼ)(∂τ/∂q)q̇ + ∂τ/∂q̇ⱼ, independent of q̈ (τ is affine in q̈).
-    let mut dq = vec![g.zero(); n];
-    for j in 0..n {
-        let by_q = g.diff_all(&d.inverse_dynamics, Var::Q(j as u16));
-        let qdj = g.var(Var::Qd(j as u16));
-        for i in 0..n {
-            let t = g.mul(by_q[i], qdj);
-            dq[i] = g.add(dq[i], t);
+    Drift::of(ctx)?.rate(ctx, qd)
+}
+
+/// The expressions A and b of [`drift_rate`], derived once and bounded on each speed box asked.
+pub struct Drift {
+    graph: armgen_gen::sym::Graph,
+    b: Vec<armgen_gen::sym::Ex>,
+    a: Vec<armgen_gen::sym::Ex>,
+}
+
+impl Drift {
+    /// A and b of `ctx`'s dynamics, or why the drift has no bound (Coulomb friction).
+    pub fn of(ctx: &Context<'_>) -> Result<Drift, String> {
+        use armgen_gen::sym::{Node, Var};
+        let d = ctx.dynamics;
+        let n = d.n;
+        let mut g = d.graph.clone();
+        if g.reachable(&d.friction)
+            .into_iter()
+            .any(|e| matches!(g.node(e), Node::Sign(_)))
+        {
+            return Err(
+                "Coulomb friction sign(q̇) makes the plant's change over a period unbounded".into(),
+            );
         }
-    }
-    let mut a = vec![g.zero(); n * n];
-    for j in 0..n {
-        let by_qdd = g.diff_all(&dq, Var::Qdd(j as u16));
-        let by_qd = g.diff_all(&d.inverse_dynamics, Var::Qd(j as u16));
-        for i in 0..n {
-            a[i * n + j] = g.add(by_qdd[i], by_qd[i]);
+        // b = (∂τ/∂q)q̇ at q̈ = 0 (the box of `rate` fixes q̈ = 0); A = ∂/∂q̈ of (∂τ/∂q)q̇ +
+        // (∂τ/∂q̇)q̈, column j: (∂/∂q̈ⱼ)(∂τ/∂q)q̇ + ∂τ/∂q̇ⱼ, independent of q̈ (τ is affine in q̈).
+        let mut b = vec![g.zero(); n];
+        for j in 0..n {
+            let by_q = g.diff_all(&d.inverse_dynamics, Var::Q(j as u16));
+            let qdj = g.var(Var::Qd(j as u16));
+            for i in 0..n {
+                let t = g.mul(by_q[i], qdj);
+                b[i] = g.add(b[i], t);
+            }
         }
+        let mut a = vec![g.zero(); n * n];
+        for j in 0..n {
+            let by_qdd = g.diff_all(&b, Var::Qdd(j as u16));
+            let by_qd = g.diff_all(&d.inverse_dynamics, Var::Qd(j as u16));
+            for i in 0..n {
+                a[i * n + j] = g.add(by_qdd[i], by_qd[i]);
+            }
+        }
+        Ok(Drift { graph: g, b, a })
     }
-    let mut region = region_box(&ctx.arm.region, &ctx.arm.params, ThetaRange::Uncertain);
-    for (bx, &v) in region.qd.iter_mut().zip(qd) {
-        *bx = Interval::symmetric(v.min(bx.hi()));
-    }
-    region.qdd = vec![Interval::point(0.0); n];
-    // A smaller budget than the model bounds': the two norms cost minutes at 6 DOF with 20 000
-    // boxes, and a looser enclosure is still an upper bound (its gap is what is lost).
-    let opts = Options {
-        gap: 0.05,
-        max_boxes: DRIFT_BOXES,
-        ..Options::default()
-    };
-    let b_b = bound_matrix_norm(&g, &dq, n, 1, &region, &opts).map_err(|e| e.to_string())?;
-    let a_b = bound_matrix_norm(&g, &a, n, n, &region, &opts).map_err(|e| e.to_string())?;
-    let mb = ctx.bounds(ThetaRange::Uncertain)?;
-    let minv = mb.minv_norm.certified[1];
-    let r = [minv * b_b.certified[1], minv * a_b.certified[1]];
-    if r.iter().all(|x| x.is_finite()) {
-        Ok(r)
-    } else {
-        Err("the plant's change over a period is not bounded (an infinite bound)".into())
+
+    /// [r0, r1] of [`drift_rate`] on the speed box `qd` (rad/s per joint, at most the region's).
+    pub fn rate(&self, ctx: &Context<'_>, qd: &[f64]) -> Result<[f64; 2], String> {
+        use armgen_certify::bounds::{bound_matrix_norm, region_box, Interval, Options};
+        let n = self.b.len();
+        let mut region = region_box(&ctx.arm.region, &ctx.arm.params, ThetaRange::Uncertain);
+        for (bx, &v) in region.qd.iter_mut().zip(qd) {
+            *bx = Interval::symmetric(v.min(bx.hi()));
+        }
+        region.qdd = vec![Interval::point(0.0); n];
+        // A smaller budget than the model bounds': the two norms cost minutes at 6 DOF with
+        // 20 000 boxes, and a looser enclosure is still an upper bound (its gap is what is lost).
+        let opts = Options {
+            gap: 0.05,
+            max_boxes: DRIFT_BOXES,
+            ..Options::default()
+        };
+        let g = &self.graph;
+        let b_b = bound_matrix_norm(g, &self.b, n, 1, &region, &opts).map_err(|e| e.to_string())?;
+        let a_b = bound_matrix_norm(g, &self.a, n, n, &region, &opts).map_err(|e| e.to_string())?;
+        let mb = ctx.bounds(ThetaRange::Uncertain)?;
+        let minv = mb.minv_norm.certified[1];
+        let r = [minv * b_b.certified[1], minv * a_b.certified[1]];
+        if r.iter().all(|x| x.is_finite()) {
+            Ok(r)
+        } else {
+            Err("the plant's change over a period is not bounded (an infinite bound)".into())
+        }
     }
 }
 
@@ -931,8 +948,12 @@ pub fn carry_claims(
     } else {
         crate::common::trajectory_room(ctx.arm, &sc.trajectory)
     };
-    let drift = |qd: &[f64]| drift_rate(ctx, qd);
-    let bound = carry_over(kp, kv, ctx.period, t, sc, &drift);
+    // The derivatives once; each speed box the carry-over tries is bounded with them.
+    let exprs = Drift::of(ctx);
+    let drift = |qd: &[f64]| exprs.as_ref().map_err(Clone::clone)?.rate(ctx, qd);
+    // The period and the implementation model are the context's (`controller!` may override the
+    // arm's); the scenario gives the start and the trajectory.
+    let bound = carry_over(kp, kv, (ctx.period, ctx.sampling), t, sc, &drift);
     let (claims, row) = carried_claims(bound, ctx.period, [speed_room, q_room], ctx.n());
     if let Some(mut claims) = claims {
         claims.extend(out.claims.iter().filter(|c| !c.for_all_t).cloned());

@@ -366,6 +366,18 @@ fn embed_expr(p: &AffineMat, m: usize) -> AffineMat {
 mod tests {
     use super::*;
 
+    /// One joint of computed torque with an exact model and a unit inertia.
+    fn exact_ct(period: f64, kp: f64, kv: f64, sampling: Sampling) -> SampledErrorLoop {
+        SampledErrorLoop {
+            period,
+            k_model: pd(1, kp, kv),
+            k_torque: DMatrix::zeros(1, 2),
+            beta: 0.0,
+            w_range: [1.0, 1.0],
+            sampling,
+        }
+    }
+
     fn pd(n: usize, kp: f64, kv: f64) -> DMatrix<f64> {
         let mut k = DMatrix::zeros(n, 2 * n);
         for i in 0..n {
@@ -437,14 +449,7 @@ mod tests {
     #[test]
     fn model_error_bound_enters_the_certificate() {
         let (t, kp, kv) = (1e-2, 100.0, 120.0);
-        let lp = SampledErrorLoop {
-            period: t,
-            k_model: pd(1, kp, kv),
-            k_torque: DMatrix::zeros(1, 2),
-            beta: 0.0,
-            w_range: [1.0, 1.0],
-            sampling: Sampling::default(),
-        };
+        let lp = exact_ct(t, kp, kv, Sampling::default());
         assert_eq!(lp.certify().unwrap().verdict, Verdict::Pass);
         // With gain factor g = 1 + δ the scalar loop is unstable once T k_v g > 2 − ...: at
         // δ = 0.8, g k_v T = 2.16 > 2 (|a0| ≥ 1).
@@ -480,14 +485,7 @@ mod tests {
             let sampling = Sampling { velocity, delay };
             let (mut passed, mut refused) = (0, 0);
             for t in [1e-3, 3e-3, 6e-3, 1e-2, 1.5e-2, 2e-2, 3e-2] {
-                let lp = SampledErrorLoop {
-                    period: t,
-                    k_model: pd(1, kp, kv),
-                    k_torque: DMatrix::zeros(1, 2),
-                    beta: 0.0,
-                    w_range: [1.0, 1.0],
-                    sampling,
-                };
+                let lp = exact_ct(t, kp, kv, sampling);
                 let rho = lp.frozen_radius(&DMatrix::from_element(1, 1, 1.0));
                 let other = SampledPd::new(kp, kv, t).with(sampling).spectral_radius();
                 assert!(
